@@ -1,0 +1,103 @@
+cmake_minimum_required(VERSION 3.22)
+project(debias VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DEBIAS_WERROR "Treat warnings as errors" OFF)
+option(DEBIAS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(DEBIAS_BUILD_TESTS "Build the test suite" ON)
+option(DEBIAS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(GNUInstallDirs)
+include(cmake/Dependencies.cmake)
+
+add_library(debias_warnings INTERFACE)
+target_compile_options(debias_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${DEBIAS_WERROR}>:-Werror>)
+if(DEBIAS_SANITIZE)
+  target_compile_options(debias_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(debias_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One static library per module; sources are every .cpp in src/<module>/.
+# Arrows point one way: a module may only depend on modules declared before it.
+function(debias_module name)
+  cmake_parse_arguments(M "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(debias_${name} STATIC ${sources})
+  add_library(debias::${name} ALIAS debias_${name})
+  target_include_directories(debias_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(debias_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS}
+    $<BUILD_INTERFACE:debias_warnings>)
+  set_target_properties(debias_${name} PROPERTIES EXPORT_NAME ${name})
+  set(DEBIAS_MODULES ${DEBIAS_MODULES} debias_${name} PARENT_SCOPE)
+endfunction()
+
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp @ONLY)
+
+debias_module(geometry   PUBLIC_DEPS Eigen3::Eigen)
+debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} spdlog::spdlog fmt::fmt)
+debias_module(cloud      PUBLIC_DEPS debias::io PRIVATE_DEPS TBB::tbb spdlog::spdlog)
+debias_module(features   PUBLIC_DEPS debias::cloud)
+debias_module(odometry   PUBLIC_DEPS debias::cloud PRIVATE_DEPS Ceres::ceres TBB::tbb spdlog::spdlog)
+debias_module(gp         PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Ceres::ceres TBB::tbb ${DEBIAS_HDF5_TARGETS} spdlog::spdlog)
+debias_module(correction PUBLIC_DEPS debias::io)
+debias_module(eval       PUBLIC_DEPS debias::io PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
+debias_module(sim        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_EMBREE} TBB::tbb spdlog::spdlog)
+debias_module(map        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog)
+debias_module(pipeline   PUBLIC_DEPS debias::features debias::odometry debias::gp debias::correction
+                                     debias::eval debias::sim debias::map
+                         PRIVATE_DEPS yaml-cpp TBB::tbb spdlog::spdlog nlohmann_json::nlohmann_json fmt::fmt)
+
+add_library(debias_core INTERFACE)
+add_library(debias::core ALIAS debias_core)
+target_link_libraries(debias_core INTERFACE debias::pipeline)
+set_target_properties(debias_core PROPERTIES EXPORT_NAME core)
+
+file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(debias ${cli_sources})
+target_link_libraries(debias PRIVATE debias::core CLI11::CLI11 spdlog::spdlog fmt::fmt
+  nlohmann_json::nlohmann_json TBB::tbb debias_warnings)
+
+if(DEBIAS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DEBIAS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Install: libraries, headers, the executable and a CMake package config.
+install(TARGETS ${DEBIAS_MODULES} debias_core debias_warnings EXPORT debiasTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS debias RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/debias DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/debias)
+install(EXPORT debiasTargets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/debiasConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/debiasConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/debiasConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/debiasConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/debiasConfigVersion.cmake
+  cmake/Dependencies.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)

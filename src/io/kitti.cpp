@@ -1,0 +1,298 @@
+#include "debias/io/kitti.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "debias/io/error.hpp"
+
+namespace debias::io {
+namespace {
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::ifstream open_text(const fs::path& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(std::string("cannot open ") + what + " " + quoted(path));
+  return in;
+}
+
+// Parses whitespace-separated doubles; returns false on any token that is not a number.
+bool parse_numbers(const std::string& text, std::vector<double>& out) {
+  out.clear();
+  std::istringstream ss(text);
+  std::string tok;
+  while (ss >> tok) {
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') return false;
+    out.push_back(v);
+  }
+  return true;
+}
+
+bool is_blank(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
+}
+
+}  // namespace
+
+Scan read_velodyne_bin(const fs::path& path) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  if (ec) throw InputError("cannot read scan " + quoted(path) + ": " + ec.message());
+  if (bytes % 16 != 0) {
+    throw InputError("scan " + quoted(path) + " is truncated or misaligned: " + std::to_string(bytes) +
+                     " bytes is not a multiple of 16 (float32 x, y, z, reflectance)");
+  }
+  std::vector<PointXYZI> raw(bytes / 16);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError("cannot open scan " + quoted(path));
+  const std::size_t got = std::fread(raw.data(), 16, raw.size(), f);
+  std::fclose(f);
+  if (got != raw.size()) throw InputError("short read on scan " + quoted(path));
+  Scan scan;
+  scan.points.reserve(raw.size());
+  for (const auto& p : raw) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.reflectance)) {
+      scan.points.push_back(p);
+    } else {
+      ++scan.dropped_nonfinite;
+    }
+  }
+  return scan;
+}
+
+void write_velodyne_bin(const fs::path& path, const Scan& scan) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write scan " + quoted(path));
+  const std::size_t n = std::fwrite(scan.points.data(), sizeof(PointXYZI), scan.points.size(), f);
+  std::fclose(f);
+  if (n != scan.points.size()) throw std::runtime_error("short write on scan " + quoted(path));
+}
+
+std::vector<float> read_point_times(const fs::path& path, std::size_t expected_points) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  if (ec) throw InputError("cannot read point times " + quoted(path) + ": " + ec.message());
+  if (bytes != expected_points * sizeof(float)) {
+    throw InputError("point times " + quoted(path) + " hold " + std::to_string(bytes / sizeof(float)) +
+                     " stamps for a scan of " + std::to_string(expected_points) + " points");
+  }
+  std::vector<float> t(expected_points);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError("cannot open point times " + quoted(path));
+  const std::size_t got = std::fread(t.data(), sizeof(float), t.size(), f);
+  std::fclose(f);
+  if (got != t.size()) throw InputError("short read on point times " + quoted(path));
+  return t;
+}
+
+void write_point_times(const fs::path& path, const std::vector<float>& times) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write point times " + quoted(path));
+  std::fwrite(times.data(), sizeof(float), times.size(), f);
+  std::fclose(f);
+}
+
+Trajectory read_poses(const fs::path& path) {
+  auto in = open_text(path, "pose file");
+  Trajectory poses;
+  std::string line;
+  std::vector<double> v;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (is_blank(line)) continue;
+    if (!parse_numbers(line, v) || v.size() != 12) {
+      throw InputError("pose file " + quoted(path) + " line " + std::to_string(line_no) +
+                       ": expected 12 numbers (3x4 row-major), got '" + line + "'");
+    }
+    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
+      throw InputError("pose file " + quoted(path) + " line " + std::to_string(line_no) + ": non-finite value");
+    }
+    Mat4 T = Mat4::Identity();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) T(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+    poses.push_back(T);
+  }
+  return poses;
+}
+
+void write_poses(const fs::path& path, const Trajectory& poses) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  // Write next to the target and rename, so a reader never sees half a trajectory.
+  const fs::path tmp = path.string() + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write pose file " + quoted(tmp));
+  for (const auto& T : poses) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) std::fprintf(f, (r == 2 && c == 3) ? "%.17e\n" : "%.17e ", T(r, c));
+  }
+  std::fclose(f);
+  fs::rename(tmp, path);
+}
+
+Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback_Tr) {
+  auto in = open_text(path, "calibration");
+  Calibration calib;
+  std::string line;
+  std::vector<double> v;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (is_blank(line)) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) {
+      throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) + ": expected 'NAME: values'");
+    }
+    const std::string key = line.substr(0, colon);
+    if (!parse_numbers(line.substr(colon + 1), v) || v.size() != 12) {
+      throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) + ": '" + key +
+                       "' needs 12 numbers");
+    }
+    Eigen::Matrix<double, 3, 4> M;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) M(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+    if (key == "Tr" || key == "Tr_velo_to_cam") {
+      calib.Tr.topRows<3>() = M;
+      calib.has_Tr = true;
+    } else {
+      calib.projection_names.push_back(key);
+      calib.projections.push_back(M);
+    }
+  }
+  if (!calib.has_Tr) {
+    if (!fallback_Tr) {
+      throw InputError("calibration " + quoted(path) +
+                       " has no 'Tr' (velodyne -> camera-0); give dataset.Tr in the job for this layout");
+    }
+    calib.Tr = *fallback_Tr;
+    calib.has_Tr = true;
+  }
+  return calib;
+}
+
+void write_calib(const fs::path& path, const Calibration& calib) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write calibration " + quoted(path));
+  auto row = [&](const std::string& name, const Eigen::Matrix<double, 3, 4>& M) {
+    std::fprintf(f, "%s:", name.c_str());
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) std::fprintf(f, " %.12e", M(r, c));
+    std::fprintf(f, "\n");
+  };
+  for (std::size_t i = 0; i < calib.projections.size(); ++i) row(calib.projection_names[i], calib.projections[i]);
+  row("Tr", calib.Tr.topRows<3>());
+  std::fclose(f);
+}
+
+std::vector<double> read_times(const fs::path& path) {
+  auto in = open_text(path, "times file");
+  std::vector<double> times;
+  std::string line;
+  std::vector<double> v;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (is_blank(line)) continue;
+    if (!parse_numbers(line, v) || v.size() != 1 || !std::isfinite(v[0])) {
+      throw InputError("times file " + quoted(path) + " line " + std::to_string(line_no) +
+                       ": expected one number, got '" + line + "'");
+    }
+    if (!times.empty() && v[0] <= times.back()) {
+      throw InputError("times file " + quoted(path) + " line " + std::to_string(line_no) +
+                       ": time " + std::to_string(v[0]) + " does not increase (previous " +
+                       std::to_string(times.back()) + ")");
+    }
+    times.push_back(v[0]);
+  }
+  return times;
+}
+
+void write_times(const fs::path& path, const std::vector<double>& times) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write times " + quoted(path));
+  for (double t : times) std::fprintf(f, "%.6e\n", t);
+  std::fclose(f);
+}
+
+Trajectory camera_to_velodyne(const Trajectory& camera_poses, const Mat4& Tr) {
+  const Mat4 Tr_inv = geometry::se3_inverse(Tr);
+  Trajectory out;
+  out.reserve(camera_poses.size());
+  for (const auto& T : camera_poses) out.push_back(Tr_inv * T * Tr);
+  return out;
+}
+
+Trajectory velodyne_to_camera(const Trajectory& velodyne_poses, const Mat4& Tr) {
+  const Mat4 Tr_inv = geometry::se3_inverse(Tr);
+  Trajectory out;
+  out.reserve(velodyne_poses.size());
+  for (const auto& T : velodyne_poses) out.push_back(Tr * T * Tr_inv);
+  return out;
+}
+
+KittiSequence::KittiSequence(const fs::path& root, const std::string& name, const std::optional<Mat4>& fallback_Tr)
+    : name_(name), dir_(root / "sequences" / name) {
+  if (!fs::is_directory(dir_)) throw InputError("sequence folder " + quoted(dir_) + " does not exist");
+  const fs::path calib_path = dir_ / "calib.txt";
+  if (!fs::exists(calib_path)) {
+    if (!fallback_Tr) throw InputError("sequence " + name + " has no calibration: " + quoted(calib_path) + " is missing");
+    calib_.Tr = *fallback_Tr;
+    calib_.has_Tr = true;
+  } else {
+    calib_ = read_calib(calib_path, fallback_Tr);
+  }
+  const fs::path velo = dir_ / "velodyne";
+  if (!fs::is_directory(velo)) throw InputError("sequence " + name + " has no scans: " + quoted(velo) + " is missing");
+  for (const auto& e : fs::directory_iterator(velo)) {
+    if (e.path().extension() == ".bin") scan_paths_.push_back(e.path());
+  }
+  std::sort(scan_paths_.begin(), scan_paths_.end());
+  if (scan_paths_.empty()) throw InputError("sequence " + name + ": no .bin scans in " + quoted(velo));
+  const fs::path times_path = dir_ / "times.txt";
+  if (fs::exists(times_path)) {
+    times_ = read_times(times_path);
+    if (times_.size() != scan_paths_.size()) {
+      throw InputError("times file " + quoted(times_path) + " has " + std::to_string(times_.size()) +
+                       " lines for " + std::to_string(scan_paths_.size()) + " scans");
+    }
+  } else {
+    spdlog::warn("sequence {}: no times.txt, assuming 10 Hz", name);
+    for (std::size_t i = 0; i < scan_paths_.size(); ++i) times_.push_back(0.1 * static_cast<double>(i));
+  }
+  const fs::path gt_path = root / "poses" / (name + ".txt");
+  if (fs::exists(gt_path)) {
+    gt_camera_ = read_poses(gt_path);
+    if (gt_camera_.size() != scan_paths_.size()) {
+      throw InputError("pose file " + quoted(gt_path) + " has " + std::to_string(gt_camera_.size()) +
+                       " poses for " + std::to_string(scan_paths_.size()) + " scans in " + quoted(velo) +
+                       (gt_camera_.size() < scan_paths_.size() ? " (missing pose lines)" : " (extra pose lines)"));
+    }
+    gt_velodyne_ = camera_to_velodyne(gt_camera_, calib_.Tr);
+  }
+}
+
+Scan KittiSequence::read_scan(std::size_t frame) const {
+  Scan scan = read_velodyne_bin(scan_paths_.at(frame));
+  const fs::path tpath = dir_ / "velodyne_times" / scan_paths_[frame].filename();
+  if (fs::exists(tpath)) {
+    if (scan.dropped_nonfinite != 0) {
+      throw InputError("scan " + quoted(scan_paths_[frame]) + " has non-finite points and a per-point time sidecar;"
+                       " cannot align them");
+    }
+    scan.times = read_point_times(tpath, scan.points.size());
+  }
+  return scan;
+}
+
+}  // namespace debias::io

@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per module: every .cpp in tests/<module>/ is part of test_<module>.
+# DEBIAS_DATA points the tests at ../shared/data (read only); tests write to a temporary folder.
+set(DEBIAS_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data (read only)")
+function(debias_test module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock debias_warnings)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${module} PRIVATE
+    DEBIAS_DATA_DIR="${DEBIAS_SHARED_DATA}" DEBIAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+debias_test(geometry debias::geometry)
+debias_test(io debias::io)
+debias_test(cloud debias::cloud debias::features TBB::tbb)
+debias_test(features debias::features)
+debias_test(odometry debias::odometry debias::sim TBB::tbb)
+debias_test(gp debias::gp TBB::tbb)
+debias_test(correction debias::correction debias::eval)
+debias_test(eval debias::eval debias::correction)
+debias_test(sim debias::sim debias::eval)
+debias_test(map debias::map debias::sim)
+debias_test(pipeline debias::pipeline)
+
+# Integration tests that drive the `debias` command end to end (scripts in tests/integration).
+file(GLOB integration_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.sh)
+foreach(script ${integration_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME integration.${name}
+    COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 900)
+endforeach()
+file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(script ${python_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME python.${name} COMMAND python3 ${script} ${CMAKE_SOURCE_DIR} $<TARGET_FILE:debias>)
+  set_tests_properties(python.${name} PROPERTIES LABELS python)
+endforeach()
