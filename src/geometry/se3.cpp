@@ -5,8 +5,23 @@
 
 namespace debias::geometry {
 namespace {
-constexpr double kSmallAngle = 1e-8;
+// Below this angle the trigonometric coefficients are evaluated by their Taylor series:
+// forms like (a - sin a) / a^3 lose all precision to cancellation long before a reaches 0.
+constexpr double kSeriesAngle = 1e-2;
+
+// (1 - cos a) / a^2 without cancellation.
+double coeff_one_minus_cos(double a) {
+  if (a < 1e-12) return 0.5;
+  const double s = std::sin(0.5 * a) / (0.5 * a);
+  return 0.5 * s * s;
 }
+// (a - sin a) / a^3.
+double coeff_a_minus_sin(double a) {
+  const double a2 = a * a;
+  if (a < kSeriesAngle) return 1.0 / 6.0 - a2 / 120.0 + a2 * a2 / 5040.0;
+  return (a - std::sin(a)) / (a2 * a);
+}
+}  // namespace
 
 Mat3 hat(const Vec3& p) {
   Mat3 m;
@@ -33,49 +48,47 @@ Vec6 vee(const Mat4& m) {
 Mat3 so3_exp(const Vec3& phi) {
   const double angle = phi.norm();
   const Mat3 W = hat(phi);
-  if (angle < kSmallAngle) return Mat3::Identity() + W + 0.5 * W * W;
-  const double s = std::sin(angle), c = std::cos(angle);
-  return Mat3::Identity() + (s / angle) * W + ((1.0 - c) / (angle * angle)) * W * W;
+  const double sinc = angle < 1e-12 ? 1.0 : std::sin(angle) / angle;
+  return Mat3::Identity() + sinc * W + coeff_one_minus_cos(angle) * W * W;
 }
 
 Vec3 so3_log(const Mat3& C) {
-  const double cos_angle = std::clamp(0.5 * (C.trace() - 1.0), -1.0, 1.0);
-  const double angle = std::acos(cos_angle);
-  if (angle < 1e-6) {
-    // First order: C ~= I + phi^; the antisymmetric part gives phi.
-    return 0.5 * Vec3(C(2, 1) - C(1, 2), C(0, 2) - C(2, 0), C(1, 0) - C(0, 1));
-  }
-  if (M_PI - angle < 1e-4) {
-    // Near pi the antisymmetric part vanishes; the axis comes from C + I = 2 a a^T (+ O(eps)).
-    const Mat3 B = 0.5 * (C + Mat3::Identity());
-    int k = 0;
-    B.diagonal().maxCoeff(&k);
-    Vec3 axis = B.col(k) / std::sqrt(std::max(B(k, k), 1e-300));
-    axis.normalize();
-    // Pick the sign consistent with the small antisymmetric part.
-    const Vec3 w(C(2, 1) - C(1, 2), C(0, 2) - C(2, 0), C(1, 0) - C(0, 1));
-    if (w.dot(axis) < 0.0) axis = -axis;
-    return angle * axis;
-  }
-  const Vec3 w(C(2, 1) - C(1, 2), C(0, 2) - C(2, 0), C(1, 0) - C(0, 1));
-  return (angle / (2.0 * std::sin(angle))) * w;
+  // The angle from atan2(sin, cos) stays accurate near 0 and near pi, where acos does not.
+  const Vec3 w(C(2, 1) - C(1, 2), C(0, 2) - C(2, 0), C(1, 0) - C(0, 1));  // 2 sin(angle) axis
+  const double sin_angle = 0.5 * w.norm();
+  const double cos_angle = 0.5 * (C.trace() - 1.0);
+  const double angle = std::atan2(sin_angle, cos_angle);
+  if (angle < 1e-6) return 0.5 * w;  // C ~= I + phi^ to first order
+  if (cos_angle > -0.5) return (angle / (2.0 * std::sin(angle))) * w;
+  // Past 120 degrees the antisymmetric part loses precision; take the axis from the
+  // symmetric part instead: (C + C^T)/2 = cos(angle) I + (1 - cos(angle)) a a^T.
+  const Mat3 aaT = (0.5 * (C + C.transpose()) - cos_angle * Mat3::Identity()) / (1.0 - cos_angle);
+  int k = 0;
+  aaT.diagonal().maxCoeff(&k);
+  Vec3 axis = aaT.col(k) / std::sqrt(std::max(aaT(k, k), 1e-300));
+  axis.normalize();
+  if (w.dot(axis) < 0.0) axis = -axis;
+  return angle * axis;
 }
 
 Mat3 so3_left_jacobian(const Vec3& phi) {
   const double a = phi.norm();
   const Mat3 W = hat(phi);
-  if (a < 1e-6) return Mat3::Identity() + 0.5 * W + (1.0 / 6.0) * W * W;
-  const double a2 = a * a;
-  return Mat3::Identity() + ((1.0 - std::cos(a)) / a2) * W + ((a - std::sin(a)) / (a2 * a)) * W * W;
+  return Mat3::Identity() + coeff_one_minus_cos(a) * W + coeff_a_minus_sin(a) * W * W;
 }
 
 Mat3 so3_left_jacobian_inverse(const Vec3& phi) {
   const double a = phi.norm();
   const Mat3 W = hat(phi);
-  if (a < 1e-6) return Mat3::Identity() - 0.5 * W + (1.0 / 12.0) * W * W;
-  const double half = 0.5 * a;
-  const double cot = std::cos(half) / std::sin(half);
-  return Mat3::Identity() - 0.5 * W + ((1.0 - half * cot) / (a * a)) * W * W;
+  double c;
+  if (a < kSeriesAngle) {
+    const double a2 = a * a;
+    c = 1.0 / 12.0 + a2 / 720.0 + a2 * a2 / 30240.0;
+  } else {
+    const double half = 0.5 * a;
+    c = (1.0 - half * std::cos(half) / std::sin(half)) / (a * a);
+  }
+  return Mat3::Identity() - 0.5 * W + c * W * W;
 }
 
 Mat4 se3_exp(const Vec6& xi) {
@@ -121,14 +134,18 @@ Mat3 se3_q(const Vec6& xi) {
   const Vec3 rho = xi.head<3>(), phi = xi.tail<3>();
   const Mat3 R = hat(rho), P = hat(phi);
   const double a = phi.norm();
-  if (a < 1e-5) {
-    return 0.5 * R + (1.0 / 6.0) * (P * R + R * P + P * R * P);
+  const double a2 = a * a;
+  const double c1 = coeff_a_minus_sin(a);
+  double c2, c3;
+  if (a < kSeriesAngle) {
+    c2 = 1.0 / 24.0 - a2 / 720.0 + a2 * a2 / 40320.0;
+    c3 = 1.0 / 120.0 - a2 / 2520.0 + a2 * a2 / 120960.0;
+  } else {
+    const double a4 = a2 * a2, a5 = a4 * a;
+    const double s = std::sin(a), c = std::cos(a);
+    c2 = (a2 + 2.0 * c - 2.0) / (2.0 * a4);
+    c3 = (2.0 * a - 3.0 * s + a * c) / (2.0 * a5);
   }
-  const double a2 = a * a, a3 = a2 * a, a4 = a3 * a, a5 = a4 * a;
-  const double s = std::sin(a), c = std::cos(a);
-  const double c1 = (a - s) / a3;
-  const double c2 = (a2 + 2.0 * c - 2.0) / (2.0 * a4);
-  const double c3 = (2.0 * a - 3.0 * s + a * c) / (2.0 * a5);
   return 0.5 * R + c1 * (P * R + R * P + P * R * P) + c2 * (P * P * R + R * P * P - 3.0 * P * R * P) +
          c3 * (P * R * P * P + P * P * R * P);
 }

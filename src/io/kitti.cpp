@@ -225,8 +225,10 @@ void write_times(const fs::path& path, const std::vector<double>& times) {
   std::fclose(f);
 }
 
+// Tr as printed in calib.txt is orthonormal only to ~1e-7, so the general inverse keeps the
+// camera <-> velodyne round trip exact where the rigid-body inverse would not.
 Trajectory camera_to_velodyne(const Trajectory& camera_poses, const Mat4& Tr) {
-  const Mat4 Tr_inv = geometry::se3_inverse(Tr);
+  const Mat4 Tr_inv = Tr.inverse();
   Trajectory out;
   out.reserve(camera_poses.size());
   for (const auto& T : camera_poses) out.push_back(Tr_inv * T * Tr);
@@ -234,7 +236,7 @@ Trajectory camera_to_velodyne(const Trajectory& camera_poses, const Mat4& Tr) {
 }
 
 Trajectory velodyne_to_camera(const Trajectory& velodyne_poses, const Mat4& Tr) {
-  const Mat4 Tr_inv = geometry::se3_inverse(Tr);
+  const Mat4 Tr_inv = Tr.inverse();
   Trajectory out;
   out.reserve(velodyne_poses.size());
   for (const auto& T : velodyne_poses) out.push_back(Tr * T * Tr_inv);

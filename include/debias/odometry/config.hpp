@@ -1,0 +1,96 @@
+#pragma once
+// Configuration and per-frame result of the lidar odometry (paper, "Point Matching" and
+// "Trajectory Estimation"). Plain structs with defaults; validated once by validate().
+#include <cstddef>
+#include <string>
+
+#include "debias/geometry/se3.hpp"
+
+namespace debias::odometry {
+
+/// Which normal the point-to-plane term uses.
+enum class NormalSource {
+  kKeypoint,  ///< the keypoint's own plane normal, rotated into the world (the paper's choice)
+  kMap,       ///< the normal stored with the matched map point
+};
+
+/// Which solver minimizes the (identical) cost.
+enum class SolverKind {
+  kGaussNewton,  ///< hand-written IRLS Gauss-Newton on the 24-dim window; fast (default)
+  kCeres,        ///< Ceres Levenberg-Marquardt with the custom Geman-McClure loss
+};
+
+struct OdometryConfig {
+  // --- local map (voxel hash, as KISS-ICP) ---
+  double voxel_size = 1.0;            ///< metres, edge of a map voxel
+  int max_points_per_voxel = 20;      ///< points kept per voxel (first come)
+  double min_point_distance = 0.1;    ///< metres; a new map point this close to one in its voxel is skipped
+  double max_range = 100.0;           ///< metres; keypoints beyond are ignored, map voxels beyond are dropped
+  double min_range = 1.0;             ///< metres; keypoints closer (the ego vehicle) are ignored
+
+  // --- matching gate (KISS-ICP adaptive threshold) ---
+  double initial_threshold = 2.0;     ///< metres, sigma before any motion has been observed
+  double min_motion = 0.1;            ///< metres; frames whose model error is smaller don't update sigma
+  double gate_sigmas = 3.0;           ///< max correspondence distance = gate_sigmas * sigma
+  double fixed_gate = 0.0;            ///< metres; > 0 replaces the adaptive gate by a fixed one
+
+  // --- cost terms (paper eq. point-to-plane / point-to-point, Geman-McClure) ---
+  NormalSource normal_source = NormalSource::kKeypoint;
+  double plane_sigma = 1.0;           ///< metres; u = |n^T e| / plane_sigma (1 = the paper literally)
+  double point_sigma = 1.0;           ///< metres; R = point_sigma^2 I for point-to-point terms
+  /// Geman-McClure scale c in whitened units; <= 0 means adaptive: c = sigma / (3 * plane_sigma),
+  /// with sigma the adaptive gate (KISS-ICP's kernel choice).
+  double gm_scale = -1.0;
+  bool use_nonplanar = true;          ///< include point-to-point terms for non-planar keypoints
+
+  // --- motion prior (white-noise-on-acceleration, STEAM) ---
+  /// Power spectral density Q_c = diag(qc_translation x3, qc_rotation x3), units (m/s^2)^2 s and
+  /// (rad/s^2)^2 s, in the same whitened units as the measurements.
+  double qc_translation = 1.0;
+  double qc_rotation = 0.1;
+  double initial_velocity_sigma = 100.0;  ///< prior sigma on the first frame's velocity (unknown)
+  bool use_motion_prior = true;
+
+  // --- continuous time ---
+  /// When true and the keypoints carry times, each point's pose is T(t) = exp(t varpi^) T_k.
+  bool continuous_time = true;
+
+  // --- solver ---
+  SolverKind solver = SolverKind::kGaussNewton;
+  int max_iterations = 30;            ///< outer iterations (each re-matches)
+  int first_frame_iterations = 60;    ///< used while the velocity is still unknown (frames 1, 2)
+  double convergence_translation = 1e-4;  ///< metres; stop when the update is smaller ...
+  double convergence_rotation = 1e-5;     ///< ... and the rotation update (rad) too
+  int ceres_inner_iterations = 5;     ///< LM iterations per outer iteration (Ceres solver)
+
+  // --- robustness ---
+  std::size_t min_matches = 50;       ///< fewer matches: fall back to the motion prior
+  double degeneracy_eigenvalue = 1e-6;  ///< smallest information eigenvalue below this warns
+
+  // --- parallelism ---
+  std::size_t block_size = 512;       ///< points per TBB block (fixed; makes sums thread-count independent)
+
+  /// Throws debias::InputError naming the bad field.
+  void validate() const;
+};
+
+/// What the odometry reports per frame (written to the store by the pipeline).
+struct FrameResult {
+  geometry::Mat4 T_w_s = geometry::Mat4::Identity();  ///< pose: maps sensor points into the world
+  /// Body-centric velocity varpi (STEAM convention, dT_{k,0}/dt = varpi^ T_{k,0}), [nu; omega],
+  /// m/s and rad/s. For forward motion nu_x is negative.
+  geometry::Vec6 velocity = geometry::Vec6::Zero();
+  int iterations = 0;
+  std::size_t matches = 0;            ///< correspondences within the gate at the last iteration
+  std::size_t keypoints = 0;          ///< keypoints offered (after range filtering)
+  double inlier_fraction = 0.0;       ///< matches with u < gm scale, over keypoints
+  double final_cost = 0.0;            ///< total cost (measurements + priors) at the solution
+  double seconds = 0.0;               ///< wall time of register_frame
+  double min_eigenvalue = 0.0;        ///< smallest eigenvalue of the 6x6 measurement information of the pose
+  double gate = 0.0;                  ///< metres, the correspondence distance used
+  bool fallback = false;              ///< true when the pose came from the motion prior alone
+  bool degenerate = false;            ///< min_eigenvalue below OdometryConfig::degeneracy_eigenvalue
+  std::string warning;                ///< empty, or why this frame is suspect
+};
+
+}  // namespace debias::odometry

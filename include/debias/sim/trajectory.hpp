@@ -1,0 +1,53 @@
+#pragma once
+// Trajectories that drive the simulator: real KITTI ground truth, or built-in test paths.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "debias/geometry/se3.hpp"
+#include "debias/io/kitti.hpp"
+
+namespace debias::sim {
+
+/// Velodyne-frame poses T_w_s(k) with their time stamps and the calibration to write out.
+struct SimTrajectory {
+  geometry::Trajectory T_w_s;
+  std::vector<double> times;  ///< seconds, strictly increasing
+  io::Calibration calib;      ///< Tr (velodyne -> camera-0) and projections, written as calib.txt
+};
+
+/// Tr of KITTI odometry sequence 00 (kitti-gt/sequences/00/calib.txt), used when a pose file
+/// comes without calibration.
+geometry::Mat4 kitti00_Tr();
+/// The full calib.txt of KITTI 00 (P0..P3 and Tr).
+io::Calibration kitti00_calibration();
+
+/// Loads a KITTI camera-0 pose file and converts it with Tr: T_w_velo = Tr^-1 T_w_cam Tr.
+/// calib/times default to <poses>/../sequences/<stem>/{calib.txt,times.txt} when those exist,
+/// else KITTI 00's Tr and 10 Hz. `max_frames` = 0 keeps all frames.
+SimTrajectory load_kitti_trajectory(const std::filesystem::path& poses,
+                                    const std::optional<std::filesystem::path>& calib = std::nullopt,
+                                    const std::optional<std::filesystem::path>& times = std::nullopt,
+                                    std::size_t max_frames = 0);
+
+enum class PathKind {
+  kStraight,  ///< along +x on flat ground
+  kLoop,      ///< a circle of circumference `length`, turning left, returning to the start
+  kHills      ///< straight in x, height z = amplitude sin(2 pi x / wavelength), pitched along it
+};
+PathKind parse_path_kind(const std::string& name);
+
+struct PathConfig {
+  PathKind kind = PathKind::kStraight;
+  double length = 200.0;     ///< [m]
+  double speed = 10.0;       ///< [m/s]
+  double rate_hz = 10.0;     ///< frame rate
+  double hill_amplitude = 3.0;
+  double hill_wavelength = 120.0;
+};
+
+/// Poses every 1/rate_hz seconds along the path (first pose = identity), calib = KITTI 00.
+SimTrajectory builtin_path(const PathConfig& config);
+
+}  // namespace debias::sim

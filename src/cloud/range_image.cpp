@@ -1,0 +1,92 @@
+#include "debias/cloud/range_image.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace debias::cloud {
+namespace {
+
+// Ring starts by scan order: a ring ends where the azimuth passes from quadrant IV into I.
+// A minimum ring length guards against jitter around azimuth 0 inside one ring.
+std::vector<std::size_t> ring_starts(const io::Scan& scan, std::size_t min_length) {
+  std::vector<std::size_t> starts{0};
+  const auto& p = scan.points;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const bool crosses = p[i - 1].x > 0.0F && p[i - 1].y < 0.0F && p[i].x > 0.0F && p[i].y >= 0.0F;
+    if (crosses && i - starts.back() >= min_length) starts.push_back(i);
+  }
+  return starts;
+}
+
+float elevation(const io::PointXYZI& p) { return std::atan2(p.z, std::hypot(p.x, p.y)); }
+
+}  // namespace
+
+RangeImage build_range_image(const io::Scan& scan, const RangeImageConfig& config) {
+  RangeImage image;
+  const std::size_t n = scan.points.size();
+  image.columns = config.columns;
+  image.row.assign(n, 0);
+  image.column.assign(n, 0);
+  image.range.resize(n);
+  image.valid.resize(n);
+  const auto& pts = scan.points;
+  const float col_scale = static_cast<float>(config.columns) / (2.0F * std::numbers::pi_v<float>);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = pts[i];
+    image.range[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+    image.valid[i] = image.range[i] >= config.min_range ? 1 : 0;
+    const int c = static_cast<int>((std::atan2(p.y, p.x) + std::numbers::pi_v<float>) * col_scale);
+    image.column[i] = static_cast<std::uint16_t>(std::clamp(c, 0, config.columns - 1));
+  }
+
+  const auto starts = n == 0 ? std::vector<std::size_t>{} : ring_starts(scan, static_cast<std::size_t>(config.columns / 8));
+  const int rings = static_cast<int>(starts.size());
+  if (rings >= config.min_rings && rings <= config.max_rings) {
+    image.ring_ordered = true;
+    image.rows = rings;
+    // Number rows from the top: reverse when the first ring looks lower than the last.
+    auto mean_elevation = [&](std::size_t b, std::size_t e) {
+      double s = 0.0;
+      for (std::size_t i = b; i < e; ++i) s += elevation(pts[i]);
+      return s / static_cast<double>(std::max<std::size_t>(1, e - b));
+    };
+    const bool reverse = mean_elevation(0, starts.size() > 1 ? starts[1] : n) < mean_elevation(starts.back(), n);
+    for (int r = 0; r < rings; ++r) {
+      const std::size_t b = starts[static_cast<std::size_t>(r)];
+      const std::size_t e = r + 1 < rings ? starts[static_cast<std::size_t>(r) + 1] : n;
+      const auto row = static_cast<std::uint16_t>(reverse ? rings - 1 - r : r);
+      std::fill(image.row.begin() + static_cast<std::ptrdiff_t>(b), image.row.begin() + static_cast<std::ptrdiff_t>(e), row);
+    }
+  } else {
+    image.ring_ordered = false;
+    image.rows = std::max(1, config.fallback_rows);
+    float lo = std::numeric_limits<float>::max();
+    float hi = std::numeric_limits<float>::lowest();
+    std::vector<float> el(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      el[i] = elevation(pts[i]);
+      if (image.valid[i] != 0U) {
+        lo = std::min(lo, el[i]);
+        hi = std::max(hi, el[i]);
+      }
+    }
+    const float scale = hi > lo ? static_cast<float>(image.rows) / (hi - lo) : 0.0F;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int r = static_cast<int>((hi - el[i]) * scale);
+      image.row[i] = static_cast<std::uint16_t>(std::clamp(r, 0, image.rows - 1));
+    }
+  }
+
+  image.pixels.assign(static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (image.valid[i] == 0U) continue;
+    auto& px = image.pixels[static_cast<std::size_t>(image.row[i]) * static_cast<std::size_t>(image.columns) + image.column[i]];
+    if (px < 0) px = static_cast<std::int32_t>(i);
+  }
+  return image;
+}
+
+}  // namespace debias::cloud

@@ -1,0 +1,33 @@
+#include <string>
+
+#include "debias/correction/correction.hpp"
+#include "debias/io/error.hpp"
+
+namespace debias::correction {
+
+using geometry::Mat4;
+using geometry::se3_inverse;
+
+std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s,
+                                      int kappa) {
+  const auto n = static_cast<int>(gt_T_w_s.size());
+  if (odom_T_w_s.size() != gt_T_w_s.size())
+    throw InputError("kappa-window errors: ground truth has " + std::to_string(gt_T_w_s.size()) +
+                     " poses but odometry has " + std::to_string(odom_T_w_s.size()));
+  if (kappa < 1 || kappa >= n)
+    throw InputError("kappa-window errors: kappa = " + std::to_string(kappa) +
+                     " must be in [1, " + std::to_string(n - 1) + "] for " + std::to_string(n) +
+                     " poses");
+  std::vector<Vec6> xi(static_cast<std::size_t>(n - kappa));
+  for (int tau = kappa; tau < n; ++tau) {
+    const auto a = static_cast<std::size_t>(tau - kappa);
+    const auto b = static_cast<std::size_t>(tau);
+    // T_{b,a} = T_{b,0} T_{a,0}^-1 = T_w_s(b)^-1 T_w_s(a).
+    const Mat4 gt_rel = se3_inverse(gt_T_w_s[b]) * gt_T_w_s[a];
+    const Mat4 odom_rel = se3_inverse(odom_T_w_s[b]) * odom_T_w_s[a];
+    xi[a] = geometry::se3_log(gt_rel * se3_inverse(odom_rel));
+  }
+  return xi;
+}
+
+}  // namespace debias::correction

@@ -1,0 +1,507 @@
+#include "debias/io/store.hpp"
+
+#include <H5Cpp.h>
+
+#include <mutex>
+#include <sstream>
+
+#include "debias/io/error.hpp"
+#include "debias/version.hpp"
+
+namespace debias::io {
+namespace {
+
+constexpr const char* kPartialSuffix = ".partial";
+
+// HDF5 objects are not safe to share between threads even in a thread-safe build; all calls
+// on one process go through this lock (HDF5 serializes internally anyway).
+std::recursive_mutex& hdf5_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : path) {
+    if (c == '/') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+bool link_exists(hid_t loc, const std::string& path) {
+  // H5Lexists needs every intermediate link to exist, so walk the path.
+  std::string cur;
+  for (const auto& part : split_path(path)) {
+    cur += "/" + part;
+    if (H5Lexists(loc, cur.c_str(), H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct H5Store::Impl {
+  std::filesystem::path path;
+  H5::H5File file;
+  Mode mode;
+  std::vector<std::string> open_groups;  // groups begun and not yet committed
+
+  [[nodiscard]] std::string resolve(const std::string& p) const {
+    auto parts = split_path(p);
+    if (parts.empty()) return "/";
+    for (const auto& g : open_groups) {
+      if (parts[0] == g) {
+        parts[0] += kPartialSuffix;
+        break;
+      }
+    }
+    std::string out;
+    for (const auto& s : parts) out += "/" + s;
+    return out;
+  }
+
+  H5::Group ensure_group(const std::string& abs) {
+    std::string cur;
+    for (const auto& part : split_path(abs)) {
+      cur += "/" + part;
+      if (!link_exists(file.getId(), cur)) file.createGroup(cur);
+    }
+    return abs == "/" || abs.empty() ? file.openGroup("/") : file.openGroup(cur);
+  }
+
+  std::string parent_of(const std::string& abs) const {
+    const auto pos = abs.find_last_of('/');
+    return pos == 0 || pos == std::string::npos ? "/" : abs.substr(0, pos);
+  }
+
+  [[noreturn]] void fail(const std::string& what, const H5::Exception& e) const {
+    throw InputError("HDF5 store '" + path.string() + "': " + what + " (" + e.getDetailMsg() + ")");
+  }
+
+  // A group or a dataset, whichever `abs` names (H5Object itself cannot be held by value).
+  struct Object {
+    H5::Group group;
+    H5::DataSet dataset;
+    bool is_dataset = false;
+    H5::H5Object* operator->() { return is_dataset ? static_cast<H5::H5Object*>(&dataset) : &group; }
+  };
+  Object open_object(const std::string& abs) const {
+    Object o;
+    if (abs != "/" && file.childObjType(abs) == H5O_TYPE_DATASET) {
+      o.dataset = file.openDataSet(abs);
+      o.is_dataset = true;
+    } else {
+      o.group = file.openGroup(abs);
+    }
+    return o;
+  }
+
+  void write_meta(H5::DataSet& ds, const DatasetMeta& meta) {
+    auto put = [&](const char* n, const std::string& v) {
+      H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, v.size()));
+      auto a = ds.createAttribute(n, t, H5::DataSpace(H5S_SCALAR));
+      a.write(t, v.empty() ? std::string(" ") : v);
+    };
+    put("units", meta.units);
+    put("frame", meta.frame);
+    put("convention", meta.convention);
+  }
+
+  template <typename T>
+  void write_array(const std::string& p, const T* data, const std::vector<hsize_t>& dims, const H5::PredType& type,
+                   const DatasetMeta& meta) {
+    std::lock_guard lock(hdf5_mutex());
+    if (mode != Mode::kReadWrite) throw std::logic_error("store opened read-only: " + path.string());
+    const std::string abs = resolve(p);
+    try {
+      ensure_group(parent_of(abs));
+      if (link_exists(file.getId(), abs)) H5Ldelete(file.getId(), abs.c_str(), H5P_DEFAULT);
+      H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
+      H5::DSetCreatPropList props;
+      hsize_t total = 1;
+      for (auto d : dims) total *= d;
+      if (total >= 4096 && dims[0] > 0) {
+        // Chunk along rows (~64k elements a chunk) and compress: keypoints and features are large.
+        std::vector<hsize_t> chunk = dims;
+        hsize_t row = total / dims[0];
+        chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, row)));
+        props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+        props.setShuffle();
+        props.setDeflate(4);
+      }
+      H5::DataSet ds = file.createDataSet(abs, type, space, props);
+      if (total > 0) ds.write(data, type);
+      write_meta(ds, meta);
+    } catch (const H5::Exception& e) {
+      fail("cannot write '" + abs + "'", e);
+    }
+  }
+
+  H5::DataSet open_dataset(const std::string& p, std::vector<hsize_t>& dims) const {
+    const std::string abs = resolve(p);
+    if (!link_exists(file.getId(), abs)) {
+      throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
+    }
+    try {
+      H5::DataSet ds = file.openDataSet(abs);
+      H5::DataSpace space = ds.getSpace();
+      dims.resize(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+      space.getSimpleExtentDims(dims.data());
+      return ds;
+    } catch (const H5::Exception& e) {
+      fail("cannot read '" + abs + "'", e);
+    }
+  }
+};
+
+H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make_unique<Impl>()) {
+  std::lock_guard lock(hdf5_mutex());
+  H5::Exception::dontPrint();
+  impl_->path = path;
+  impl_->mode = mode;
+  try {
+    if (mode == Mode::kRead) {
+      if (!std::filesystem::exists(path)) throw InputError("HDF5 store '" + path.string() + "' does not exist");
+      impl_->file = H5::H5File(path.string(), H5F_ACC_RDONLY);
+    } else if (std::filesystem::exists(path)) {
+      impl_->file = H5::H5File(path.string(), H5F_ACC_RDWR);
+    } else {
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+      impl_->file = H5::H5File(path.string(), H5F_ACC_EXCL);
+      set_attribute("/", "software_version", std::string(kVersion));
+      set_attribute("/", "software", std::string("debias"));
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError("HDF5 store '" + path.string() +
+                     "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
+                     "or rerun with --force) [" + e.getDetailMsg() + "]");
+  }
+}
+
+H5Store::~H5Store() {
+  if (!impl_) return;
+  std::lock_guard lock(hdf5_mutex());
+  try {
+    impl_->file.close();
+  } catch (...) {
+  }
+}
+H5Store::H5Store(H5Store&&) noexcept = default;
+H5Store& H5Store::operator=(H5Store&&) noexcept = default;
+
+const std::filesystem::path& H5Store::path() const { return impl_->path; }
+
+bool H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash,
+                          bool resume) {
+  std::lock_guard lock(hdf5_mutex());
+  const std::string partial = "/" + name + kPartialSuffix;
+  bool kept = false;
+  if (link_exists(impl_->file.getId(), partial)) {
+    const bool same_job = has_attribute(partial, "job_hash") && string_attribute(partial, "job_hash") == job_hash;
+    if (resume && same_job) {
+      kept = true;
+    } else {
+      H5Ldelete(impl_->file.getId(), partial.c_str(), H5P_DEFAULT);
+    }
+  }
+  if (!kept) impl_->file.createGroup(partial);
+  impl_->open_groups.push_back(name);
+  set_attribute(partial, "stage", stage);
+  set_attribute(partial, "job_hash", job_hash);
+  set_attribute(partial, "software_version", std::string(kVersion));
+  set_attribute(partial, "complete", std::int64_t{0});
+  return kept;
+}
+
+void H5Store::commit_group(const std::string& name) {
+  std::lock_guard lock(hdf5_mutex());
+  const std::string partial = "/" + name + kPartialSuffix;
+  const std::string final_name = "/" + name;
+  if (!link_exists(impl_->file.getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  if (link_exists(impl_->file.getId(), final_name)) H5Ldelete(impl_->file.getId(), final_name.c_str(), H5P_DEFAULT);
+  if (H5Lmove(impl_->file.getId(), partial.c_str(), impl_->file.getId(), final_name.c_str(), H5P_DEFAULT,
+              H5P_DEFAULT) < 0) {
+    throw std::runtime_error("cannot publish group " + name + " in " + impl_->path.string());
+  }
+  std::erase(impl_->open_groups, name);
+  set_attribute(final_name, "complete", std::int64_t{1});
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+}
+
+bool H5Store::is_complete(const std::string& name, const std::string& job_hash) const {
+  std::lock_guard lock(hdf5_mutex());
+  // Looks at the published group itself, even while a newer partial one is being written.
+  const std::string g = "/" + name;
+  if (!link_exists(impl_->file.getId(), g)) return false;
+  H5::Group group = impl_->file.openGroup(g);
+  if (!group.attrExists("complete")) return false;
+  std::int64_t complete = 0;
+  group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
+  if (complete != 1) return false;
+  if (job_hash.empty()) return true;
+  if (!group.attrExists("job_hash")) return false;
+  auto a = group.openAttribute("job_hash");
+  std::string stored;
+  a.read(a.getStrType(), stored);
+  return stored == job_hash;
+}
+
+void H5Store::remove(const std::string& p) {
+  std::lock_guard lock(hdf5_mutex());
+  const std::string abs = impl_->resolve(p);
+  if (link_exists(impl_->file.getId(), abs)) H5Ldelete(impl_->file.getId(), abs.c_str(), H5P_DEFAULT);
+}
+
+bool H5Store::exists(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  return link_exists(impl_->file.getId(), impl_->resolve(p));
+}
+
+std::vector<std::string> H5Store::list(const std::string& group) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<std::string> names;
+  const std::string abs = impl_->resolve(group);
+  if (abs != "/" && !link_exists(impl_->file.getId(), abs)) return names;
+  H5::Group g = impl_->file.openGroup(abs);
+  const hsize_t n = g.getNumObjs();
+  for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
+  return names;
+}
+
+void H5Store::write(const std::string& p, const RowMatrixXd& m, const DatasetMeta& meta) {
+  impl_->write_array(p, m.data(), {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())},
+                     H5::PredType::NATIVE_DOUBLE, meta);
+}
+void H5Store::write(const std::string& p, const RowMatrixXf& m, const DatasetMeta& meta) {
+  impl_->write_array(p, m.data(), {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())},
+                     H5::PredType::NATIVE_FLOAT, meta);
+}
+void H5Store::write(const std::string& p, const std::vector<double>& v, const DatasetMeta& meta) {
+  impl_->write_array(p, v.data(), {static_cast<hsize_t>(v.size())}, H5::PredType::NATIVE_DOUBLE, meta);
+}
+void H5Store::write(const std::string& p, const std::vector<std::int64_t>& v, const DatasetMeta& meta) {
+  impl_->write_array(p, v.data(), {static_cast<hsize_t>(v.size())}, H5::PredType::NATIVE_INT64, meta);
+}
+void H5Store::write(const std::string& p, const geometry::Trajectory& poses, const DatasetMeta& meta) {
+  std::vector<double> flat;
+  flat.reserve(poses.size() * 16);
+  for (const auto& T : poses)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) flat.push_back(T(r, c));
+  impl_->write_array(p, flat.data(), {static_cast<hsize_t>(poses.size()), 4, 4}, H5::PredType::NATIVE_DOUBLE, meta);
+}
+
+namespace {
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_2d(const H5::DataSet& ds,
+                                                                                 const std::vector<hsize_t>& dims,
+                                                                                 const H5::PredType& type) {
+  const Eigen::Index rows = dims.empty() ? 0 : static_cast<Eigen::Index>(dims[0]);
+  Eigen::Index cols = 1;
+  for (std::size_t i = 1; i < dims.size(); ++i) cols *= static_cast<Eigen::Index>(dims[i]);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(rows, cols);
+  if (m.size() > 0) ds.read(m.data(), type);
+  return m;
+}
+}  // namespace
+
+RowMatrixXd H5Store::read_matrix(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<hsize_t> dims;
+  auto ds = impl_->open_dataset(p, dims);
+  try {
+    return read_2d<double>(ds, dims, H5::PredType::NATIVE_DOUBLE);
+  } catch (const H5::Exception& e) {
+    impl_->fail("cannot read '" + p + "'", e);
+  }
+}
+
+RowMatrixXf H5Store::read_matrix_f(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<hsize_t> dims;
+  auto ds = impl_->open_dataset(p, dims);
+  try {
+    return read_2d<float>(ds, dims, H5::PredType::NATIVE_FLOAT);
+  } catch (const H5::Exception& e) {
+    impl_->fail("cannot read '" + p + "'", e);
+  }
+}
+
+std::vector<double> H5Store::read_vector(const std::string& p) const {
+  const RowMatrixXd m = read_matrix(p);
+  return {m.data(), m.data() + m.size()};
+}
+
+std::vector<std::int64_t> H5Store::read_int64(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<hsize_t> dims;
+  auto ds = impl_->open_dataset(p, dims);
+  hsize_t n = 1;
+  for (auto d : dims) n *= d;
+  std::vector<std::int64_t> v(n);
+  try {
+    if (n > 0) ds.read(v.data(), H5::PredType::NATIVE_INT64);
+  } catch (const H5::Exception& e) {
+    impl_->fail("cannot read '" + p + "'", e);
+  }
+  return v;
+}
+
+geometry::Trajectory H5Store::read_poses(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<hsize_t> dims;
+  auto ds = impl_->open_dataset(p, dims);
+  if (dims.size() != 3 || dims[1] != 4 || dims[2] != 4) {
+    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' is not an [N x 4 x 4] pose array");
+  }
+  std::vector<double> flat(dims[0] * 16);
+  try {
+    if (!flat.empty()) ds.read(flat.data(), H5::PredType::NATIVE_DOUBLE);
+  } catch (const H5::Exception& e) {
+    impl_->fail("cannot read '" + p + "'", e);
+  }
+  geometry::Trajectory poses(dims[0]);
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) poses[k](r, c) = flat[16 * k + static_cast<std::size_t>(4 * r + c)];
+  return poses;
+}
+
+std::vector<std::size_t> H5Store::shape(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  std::vector<hsize_t> dims;
+  impl_->open_dataset(p, dims);
+  return {dims.begin(), dims.end()};
+}
+
+void H5Store::set_attribute(const std::string& p, const std::string& name, const std::string& value) {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (obj->attrExists(name)) obj->removeAttr(name);
+  H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, value.size()));
+  obj->createAttribute(name, t, H5::DataSpace(H5S_SCALAR)).write(t, value.empty() ? std::string(" ") : value);
+}
+void H5Store::set_attribute(const std::string& p, const std::string& name, double value) {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (obj->attrExists(name)) obj->removeAttr(name);
+  obj->createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+      .write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+void H5Store::set_attribute(const std::string& p, const std::string& name, std::int64_t value) {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (obj->attrExists(name)) obj->removeAttr(name);
+  obj->createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
+      .write(H5::PredType::NATIVE_INT64, &value);
+}
+
+std::string H5Store::string_attribute(const std::string& p, const std::string& name) const {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  auto a = obj->openAttribute(name);
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v == " " ? std::string() : v;
+}
+double H5Store::double_attribute(const std::string& p, const std::string& name) const {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  double v = 0;
+  obj->openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+std::int64_t H5Store::int_attribute(const std::string& p, const std::string& name) const {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  std::int64_t v = 0;
+  obj->openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
+  return v;
+}
+bool H5Store::has_attribute(const std::string& p, const std::string& name) const {
+  std::lock_guard lock(hdf5_mutex());
+  const std::string abs = impl_->resolve(p);
+  if (abs != "/" && !link_exists(impl_->file.getId(), abs)) return false;
+  return impl_->open_object(abs)->attrExists(name);
+}
+
+std::vector<std::string> H5Store::attribute_names(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  std::vector<std::string> names;
+  const int n = obj->getNumAttrs();
+  for (int i = 0; i < n; ++i) names.push_back(obj->openAttribute(static_cast<unsigned>(i)).getName());
+  return names;
+}
+
+void H5Store::flush() {
+  std::lock_guard lock(hdf5_mutex());
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+}
+
+namespace {
+void describe_rec(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
+  const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+  auto attrs = [&](const std::string& p) {
+    for (const auto& a : s.attribute_names(p)) {
+      std::string v;
+      try {
+        v = s.string_attribute(p, a);
+      } catch (...) {
+        try {
+          v = std::to_string(s.int_attribute(p, a));
+        } catch (...) {
+          try {
+            v = std::to_string(s.double_attribute(p, a));
+          } catch (...) {
+            v = "?";
+          }
+        }
+      }
+      out << indent << "  @" << a << " = " << v << "\n";
+    }
+  };
+  if (depth == 0) attrs("/");
+  for (const auto& name : s.list(group)) {
+    const std::string p = group == "/" ? "/" + name : group + "/" + name;
+    bool is_dataset = true;
+    std::vector<std::size_t> shp;
+    try {
+      shp = s.shape(p);
+    } catch (...) {
+      is_dataset = false;
+    }
+    if (is_dataset) {
+      out << indent << name << "  [";
+      for (std::size_t i = 0; i < shp.size(); ++i) out << (i ? " x " : "") << shp[i];
+      out << "]\n";
+      attrs(p);
+    } else {
+      out << indent << name << "/\n";
+      attrs(p);
+      describe_rec(s, p, depth + 1, out);
+    }
+  }
+}
+}  // namespace
+
+std::string describe_store(const std::filesystem::path& path) {
+  H5Store s(path, H5Store::Mode::kRead);
+  std::ostringstream out;
+  out << path.string() << "\n";
+  describe_rec(s, "/", 0, out);
+  return out.str();
+}
+
+}  // namespace debias::io

@@ -1,0 +1,114 @@
+#include "debias/sim/trajectory.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "debias/io/error.hpp"
+
+namespace debias::sim {
+namespace fs = std::filesystem;
+using geometry::Mat3;
+using geometry::Mat4;
+using geometry::Vec3;
+
+Mat4 kitti00_Tr() {
+  Mat4 Tr = Mat4::Identity();
+  Tr << 4.276802385584e-04, -9.999672484946e-01, -8.084491683471e-03, -1.198459927713e-02,  //
+      -7.210626507497e-03, 8.081198471645e-03, -9.999413164504e-01, -5.403984729748e-02,   //
+      9.999738645903e-01, 4.859485810390e-04, -7.206933692422e-03, -2.921968648686e-01,    //
+      0, 0, 0, 1;
+  return Tr;
+}
+
+io::Calibration kitti00_calibration() {
+  io::Calibration c;
+  const double fx = 7.188560000000e+02, cx = 6.071928000000e+02, cy = 1.852157000000e+02;
+  const double tx[4] = {0.0, -3.861448000000e+02, 4.538225000000e+01, -3.372877000000e+02};
+  const double ty[4] = {0.0, 0.0, -1.130887000000e-01, 2.369057000000e+00};
+  const double tz[4] = {0.0, 0.0, 3.779761000000e-03, 4.915215000000e-03};
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Matrix<double, 3, 4> P;
+    P << fx, 0, cx, tx[i], 0, fx, cy, ty[i], 0, 0, 1, tz[i];
+    c.projection_names.push_back("P" + std::to_string(i));
+    c.projections.push_back(P);
+  }
+  c.Tr = kitti00_Tr();
+  c.has_Tr = true;
+  return c;
+}
+
+SimTrajectory load_kitti_trajectory(const fs::path& poses, const std::optional<fs::path>& calib,
+                                    const std::optional<fs::path>& times, std::size_t max_frames) {
+  SimTrajectory out;
+  auto cam = io::read_poses(poses);
+  if (cam.empty()) throw InputError("pose file '" + poses.string() + "' holds no poses");
+  if (max_frames > 0 && cam.size() > max_frames) cam.resize(max_frames);
+  const fs::path seq_dir = poses.parent_path().parent_path() / "sequences" / poses.stem();
+  fs::path calib_path = calib ? *calib : seq_dir / "calib.txt";
+  if (calib || fs::exists(calib_path)) {
+    out.calib = io::read_calib(calib_path, kitti00_Tr());
+  } else {
+    spdlog::info("no calib.txt next to '{}': using KITTI 00's Tr", poses.string());
+    out.calib = kitti00_calibration();
+  }
+  const fs::path times_path = times ? *times : seq_dir / "times.txt";
+  if (times || fs::exists(times_path)) {
+    out.times = io::read_times(times_path);
+    if (out.times.size() < cam.size()) {
+      throw InputError("times file '" + times_path.string() + "' has " + std::to_string(out.times.size()) +
+                       " stamps for " + std::to_string(cam.size()) + " poses");
+    }
+    out.times.resize(cam.size());
+  } else {
+    for (std::size_t k = 0; k < cam.size(); ++k) out.times.push_back(0.1 * static_cast<double>(k));
+  }
+  out.T_w_s = io::camera_to_velodyne(cam, out.calib.Tr);
+  for (auto& T : out.T_w_s) T = geometry::orthonormalize(T);
+  return out;
+}
+
+PathKind parse_path_kind(const std::string& name) {
+  if (name == "straight") return PathKind::kStraight;
+  if (name == "loop") return PathKind::kLoop;
+  if (name == "hills") return PathKind::kHills;
+  throw InputError("unknown path '" + name + "' (expected straight, loop or hills)");
+}
+
+SimTrajectory builtin_path(const PathConfig& cfg) {
+  if (!(cfg.length > 0) || !(cfg.speed > 0) || !(cfg.rate_hz > 0))
+    throw InputError("built-in path needs positive length, speed and rate");
+  SimTrajectory out;
+  out.calib = kitti00_calibration();
+  const double dt = 1.0 / cfg.rate_hz;
+  const auto n = static_cast<std::size_t>(std::floor(cfg.length / (cfg.speed * dt))) + 1;
+  const double pi = std::numbers::pi;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = cfg.speed * dt * static_cast<double>(k);
+    Vec3 r = Vec3::Zero();
+    Mat3 C = Mat3::Identity();
+    switch (cfg.kind) {
+      case PathKind::kStraight: r = Vec3(s, 0, 0); break;
+      case PathKind::kLoop: {
+        const double R = cfg.length / (2 * pi), a = s / R;
+        r = Vec3(R * std::sin(a), R * (1 - std::cos(a)), 0);
+        C = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+        break;
+      }
+      case PathKind::kHills: {
+        const double w = 2 * pi / cfg.hill_wavelength;
+        r = Vec3(s, 0, cfg.hill_amplitude * std::sin(w * s));
+        const double slope = cfg.hill_amplitude * w * std::cos(w * s);
+        // Pitch nose-up on an ascent: rotation about y by -atan(slope).
+        C = Eigen::AngleAxisd(-std::atan(slope), Vec3::UnitY()).toRotationMatrix();
+        break;
+      }
+    }
+    out.T_w_s.push_back(geometry::make_pose(C, r));
+    out.times.push_back(dt * static_cast<double>(k));
+  }
+  return out;
+}
+
+}  // namespace debias::sim

@@ -1,0 +1,137 @@
+// Algorithm 1 and the kappa-window errors on a real KITTI path with a known per-frame bias.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "debias/correction/correction.hpp"
+#include "debias/eval/kitti_metric.hpp"
+#include "debias/io/error.hpp"
+#include "debias/io/kitti.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using debias::correction::apply_correction;
+using debias::correction::kappa_window_errors;
+using namespace debias::geometry;
+
+const fs::path kGt = fs::path(DEBIAS_DATA_DIR) / "kitti-gt";
+
+struct Fixture {
+  Mat4 Tr;
+  Trajectory gt;    // T_w_velo
+  Trajectory odom;  // every step biased: T_odom(k,k-1) = exp(b^) T_gt(k,k-1)
+};
+
+// A z drift of 1 cm and a pitch of 0.03 deg per frame (the kind of bias the paper corrects), plus
+// a little of every other DOF so that all six are exercised.
+Vec6 bias() {
+  Vec6 b;
+  b << 0.004, -0.002, 0.01, 0.0002, 0.0005, -0.0003;
+  return b;
+}
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    x.Tr = debias::io::read_calib(kGt / "sequences" / "04" / "calib.txt").Tr;
+    x.gt = debias::io::camera_to_velodyne(debias::io::read_poses(kGt / "poses" / "04.txt"), x.Tr);
+    const Mat4 B = se3_exp(bias());
+    // Paper form T_{k,0}: T_odom(k,0) = B T_gt(k,k-1) T_odom(k-1,0).
+    Mat4 T_prev = se3_inverse(x.gt[0]);
+    x.odom.push_back(x.gt[0]);
+    for (std::size_t k = 1; k < x.gt.size(); ++k) {
+      const Mat4 step = se3_inverse(x.gt[k]) * x.gt[k - 1];
+      const Mat4 T = B * step * T_prev;
+      x.odom.push_back(se3_inverse(T));
+      T_prev = T;
+    }
+    return x;
+  }();
+  return f;
+}
+
+double max_pose_difference(const Trajectory& a, const Trajectory& b) {
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+double kitti_t_err(const Fixture& f, const Trajectory& T_w_velo) {
+  return debias::eval::evaluate_sequence("04", debias::io::velodyne_to_camera(f.gt, f.Tr),
+                                         debias::io::velodyne_to_camera(T_w_velo, f.Tr))
+      .metrics.t_err_pct;
+}
+
+TEST(KappaWindowErrors, OneFrameErrorOfAConstantBiasIsMinusTheBias) {
+  const Fixture& f = fixture();
+  const auto xi = kappa_window_errors(f.gt, f.odom, 1);
+  ASSERT_EQ(xi.size(), f.gt.size() - 1);
+  for (const Vec6& e : xi) EXPECT_LT((e + bias()).norm(), 1e-9);
+}
+
+TEST(KappaWindowErrors, RowCountAndIdentityForPerfectOdometry) {
+  const Fixture& f = fixture();
+  for (int kappa : {1, 5, 20}) {
+    const auto xi = kappa_window_errors(f.gt, f.gt, kappa);
+    ASSERT_EQ(xi.size(), f.gt.size() - static_cast<std::size_t>(kappa));
+    for (const Vec6& e : xi) EXPECT_LT(e.norm(), 1e-9);
+  }
+}
+
+// Row i must be the window (kappa + i, i): check one row against a direct computation.
+TEST(KappaWindowErrors, RowIndexing) {
+  const Fixture& f = fixture();
+  const int kappa = 7;
+  const auto xi = kappa_window_errors(f.gt, f.odom, kappa);
+  const std::size_t i = 100, tau = i + kappa;
+  const Mat4 gt_rel = se3_inverse(f.gt[tau]) * f.gt[i];
+  const Mat4 odom_rel = se3_inverse(f.odom[tau]) * f.odom[i];
+  EXPECT_LT((xi[i] - se3_log(gt_rel * se3_inverse(odom_rel))).norm(), 1e-12);
+}
+
+TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
+  const Fixture& f = fixture();
+  const auto xi = kappa_window_errors(f.gt, f.odom, 1);
+  const Trajectory corrected = apply_correction(f.odom, xi, 1);
+  ASSERT_EQ(corrected.size(), f.gt.size());
+  EXPECT_LT(max_pose_difference(corrected, f.gt), 1e-9);
+  EXPECT_GT(max_pose_difference(f.odom, f.gt), 1.0);  // the bias is not small
+}
+
+TEST(Algorithm1, ZeroCorrectionKeepsOdometry) {
+  const Fixture& f = fixture();
+  const std::vector<Vec6> zero(f.odom.size() - 5, Vec6::Zero());
+  EXPECT_LT(max_pose_difference(apply_correction(f.odom, zero, 5), f.odom), 1e-9);
+}
+
+// Frames before kappa - 1 are untouched and frame kappa - 1 starts the recursion.
+TEST(Algorithm1, EarlyFramesKeepOdometry) {
+  const Fixture& f = fixture();
+  const int kappa = 10;
+  const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
+  for (int k = 0; k < kappa; ++k) EXPECT_EQ(corrected[static_cast<std::size_t>(k)], f.odom[static_cast<std::size_t>(k)]);
+  EXPECT_NE(corrected[static_cast<std::size_t>(kappa)], f.odom[static_cast<std::size_t>(kappa)]);
+}
+
+class OracleCorrection : public ::testing::TestWithParam<int> {};
+
+TEST_P(OracleCorrection, ReducesKittiErrorByALargeMargin) {
+  const Fixture& f = fixture();
+  const int kappa = GetParam();
+  const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
+  const double before = kitti_t_err(f, f.odom), after = kitti_t_err(f, corrected);
+  EXPECT_GT(before, 1.0);  // several % of drift from the bias
+  EXPECT_LT(after, 0.1 * before) << "kappa " << kappa << ": " << before << " % -> " << after << " %";
+}
+
+INSTANTIATE_TEST_SUITE_P(Kappas, OracleCorrection, ::testing::Values(2, 5, 10, 20));
+
+TEST(Algorithm1, SizeMismatchIsInputError) {
+  const Fixture& f = fixture();
+  EXPECT_THROW(apply_correction(f.odom, std::vector<Vec6>(3), 5), debias::InputError);
+  EXPECT_THROW(apply_correction(f.odom, {}, 0), debias::InputError);
+  EXPECT_THROW(kappa_window_errors(f.gt, Trajectory(f.gt.begin(), f.gt.end() - 1), 1), debias::InputError);
+}
+
+}  // namespace

@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "debias/io/error.hpp"
+#include "debias/io/store.hpp"
+#include "test_tmpdir.hpp"
+
+using namespace debias;
+using namespace debias::io;
+
+TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
+  TempDir tmp;
+  const auto file = tmp.path() / "store" / "00.h5";
+  RowMatrixXd m(300, 6);
+  m.setRandom();
+  RowMatrixXf f(5000, 8);
+  f.setRandom();
+  geometry::Trajectory poses = {geometry::Mat4::Identity(), geometry::se3_exp((geometry::Vec6() << 1, 2, 3, .1, .2, .3).finished())};
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("errors", "errors", "abc123");
+    s.write("errors/xi", m, {"m|rad", "velodyne", "xi = ln(T_gt T_odom^-1)^vee, [rho; phi]"});
+    s.write("errors/big", f, {"m", "sensor", ""});
+    s.write("errors/poses", poses, {"m", "world<-sensor", "T_w_s"});
+    s.write("errors/ids", std::vector<std::int64_t>{1, 2, 3}, {});
+    s.set_attribute("errors", "kappa", std::int64_t{5});
+    s.commit_group("errors");
+  }
+  H5Store s(file, H5Store::Mode::kRead);
+  EXPECT_TRUE(s.is_complete("errors", "abc123"));
+  EXPECT_FALSE(s.is_complete("errors", "other-job"));
+  EXPECT_EQ(s.read_matrix("errors/xi"), m);
+  EXPECT_EQ(s.read_matrix_f("errors/big"), f);
+  const auto back = s.read_poses("errors/poses");
+  ASSERT_EQ(back.size(), 2U);
+  EXPECT_EQ(back[1], poses[1]);
+  EXPECT_EQ(s.read_int64("errors/ids"), (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_EQ(s.int_attribute("errors", "kappa"), 5);
+  EXPECT_EQ(s.string_attribute("errors/xi", "units"), "m|rad");
+  EXPECT_EQ(s.string_attribute("errors", "stage"), "errors");
+  EXPECT_TRUE(s.has_attribute("/", "software_version"));
+  EXPECT_NE(describe_store(file).find("xi  [300 x 6]"), std::string::npos);
+}
+
+TEST(Store, InterruptedWriteIsNeverReadAsComplete) {
+  TempDir tmp;
+  const auto file = tmp.path() / "01.h5";
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("odometry", "odometry", "h1");
+    s.write("odometry/t", std::vector<double>{1, 2, 3}, {});
+    s.flush();
+    // Destroyed without commit_group: what a killed run leaves behind.
+  }
+  {
+    H5Store s(file, H5Store::Mode::kRead);
+    EXPECT_FALSE(s.is_complete("odometry"));
+    EXPECT_FALSE(s.exists("odometry/t"));
+    EXPECT_TRUE(s.exists("odometry.partial/t"));
+  }
+  {
+    // Resuming with the same job keeps the partial data; another job discards it.
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    EXPECT_TRUE(s.begin_group("odometry", "odometry", "h1", /*resume=*/true));
+    EXPECT_TRUE(s.exists("odometry/t"));
+    s.commit_group("odometry");
+    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+    EXPECT_FALSE(s.begin_group("odometry", "odometry", "h2", /*resume=*/true));
+    EXPECT_FALSE(s.exists("odometry/t"));
+    // The older complete group stays readable until the new one is committed.
+    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+  }
+}
+
+TEST(Store, CorruptOrMissingFileGivesOneClearError) {
+  TempDir tmp;
+  const auto file = tmp.path() / "corrupt.h5";
+  std::ofstream(file) << "this is not hdf5";
+  try {
+    H5Store s(file, H5Store::Mode::kRead);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt.h5"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("corrupt"), std::string::npos);
+  }
+  EXPECT_THROW(H5Store(tmp.path() / "missing.h5", H5Store::Mode::kRead), InputError);
+  H5Store s(tmp.path() / "ok.h5", H5Store::Mode::kReadWrite);
+  EXPECT_THROW((void)s.read_matrix("nothing/here"), InputError);
+}
