@@ -14,7 +14,8 @@ constexpr std::ptrdiff_t kColumnBlock = 256;
 void scaled_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h,
                    Eigen::MatrixXd& As, Eigen::MatrixXd& Bs) {
   const Eigen::RowVectorXd inv_l = (-h.log_length.array()).exp().matrix().transpose();
-  const Eigen::RowVectorXd mean = A.rows() > 0 ? A.colwise().mean() : Eigen::RowVectorXd::Zero(A.cols());
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(A.cols());
+  if (A.rows() > 0) mean = A.colwise().mean();
   As = (A.rowwise() - mean).array().rowwise() * inv_l.array();
   Bs = (B.rowwise() - mean).array().rowwise() * inv_l.array();
 }
