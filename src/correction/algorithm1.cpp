@@ -6,7 +6,6 @@
 namespace debias::correction {
 
 using geometry::Mat4;
-using geometry::se3_inverse;
 
 Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6>& xi_star, int kappa) {
   const auto n = static_cast<int>(odom_T_w_s.size());
@@ -18,15 +17,18 @@ Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6
                      std::to_string(n) + " poses and kappa = " + std::to_string(kappa) +
                      " (expected " + std::to_string(n - kappa) + ")");
   Trajectory corrected(odom_T_w_s.begin(), odom_T_w_s.end());
-  // Recursion on T_corr(tau,0) (world -> sensor), as Algorithm 1 writes it.
-  Mat4 T_corr_prev = se3_inverse(odom_T_w_s[static_cast<std::size_t>(kappa - 1)]);
+  // Algorithm 1 written on T_w_s = T_{k,0}^-1:
+  //   T_w_s_corr(tau) = T_w_s_corr(tau-1) T_odom(tau,tau-1)^-1 exp(-(xi*(tau)/kappa)^).
+  // Same recursion, but composing world-frame poses with small frame-to-frame motions keeps the
+  // rounding error ~1e-13 m over thousands of frames; the T_{k,0} form multiplies rotation
+  // rounding by the distance from the origin at every step (1e-8 m after 270 KITTI frames).
   for (int tau = kappa; tau < n; ++tau) {
     const auto t = static_cast<std::size_t>(tau);
-    const Mat4 odom_step = se3_inverse(odom_T_w_s[t]) * odom_T_w_s[t - 1];  // T_odom(tau,tau-1)
+    // The general inverse, because poses that went through many products or a text file are
+    // orthonormal only to 1e-13..1e-6, and the rigid inverse's error then grows with |r|.
+    const Mat4 odom_step_inv = odom_T_w_s[t - 1].inverse() * odom_T_w_s[t];  // T_odom(tau,tau-1)^-1
     const Vec6 step_correction = xi_star[t - static_cast<std::size_t>(kappa)] / kappa;
-    const Mat4 T_corr = geometry::se3_exp(step_correction) * odom_step * T_corr_prev;
-    corrected[t] = se3_inverse(T_corr);
-    T_corr_prev = T_corr;
+    corrected[t] = corrected[t - 1] * odom_step_inv * geometry::se3_exp(-step_correction);
   }
   return corrected;
 }

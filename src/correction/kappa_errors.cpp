@@ -6,7 +6,6 @@
 namespace debias::correction {
 
 using geometry::Mat4;
-using geometry::se3_inverse;
 
 std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s,
                                       int kappa) {
@@ -22,10 +21,11 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
   for (int tau = kappa; tau < n; ++tau) {
     const auto a = static_cast<std::size_t>(tau - kappa);
     const auto b = static_cast<std::size_t>(tau);
-    // T_{b,a} = T_{b,0} T_{a,0}^-1 = T_w_s(b)^-1 T_w_s(a).
-    const Mat4 gt_rel = se3_inverse(gt_T_w_s[b]) * gt_T_w_s[a];
-    const Mat4 odom_rel = se3_inverse(odom_T_w_s[b]) * odom_T_w_s[a];
-    xi[a] = geometry::se3_log(gt_rel * se3_inverse(odom_rel));
+    // T_{b,a} = T_{b,0} T_{a,0}^-1 = T_w_s(b)^-1 T_w_s(a). General inverses: poses read from
+    // KITTI files are orthonormal only to ~1e-6, and the rigid inverse's error grows with |r|.
+    const Mat4 gt_rel = gt_T_w_s[b].inverse() * gt_T_w_s[a];
+    const Mat4 odom_rel = odom_T_w_s[b].inverse() * odom_T_w_s[a];
+    xi[a] = geometry::se3_log(gt_rel * odom_rel.inverse());
   }
   return xi;
 }
