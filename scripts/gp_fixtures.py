@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""Reference values for the gp module's tests, computed with scikit-learn.
+
+Writes tests/gp/fixtures/sklearn_d{3,16}.txt: a sequence of named matrices, each as a header line
+"name rows cols" followed by rows of numbers (repr precision). Kernel: ConstantKernel * RBF(ARD)
++ WhiteKernel, normalize_y=False, alpha=0, i.e. exactly the zero-mean SE-ARD GP with
+theta = [log sf^2, log l_1..log l_D, log sn^2] in sklearn's order.
+
+Usage: python3 scripts/gp_fixtures.py [output_dir]
+"""
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from sklearn.gaussian_process import GaussianProcessRegressor
+from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
+
+def kernel(sf2, lengths, noise, bounds=(1e-8, 1e8)):
+    return (ConstantKernel(sf2, constant_value_bounds=bounds) *
+            RBF(length_scale=np.asarray(lengths, dtype=float), length_scale_bounds=bounds) +
+            WhiteKernel(noise, noise_level_bounds=bounds))
+
+
+def make_data(d, n, nstar, rng):
+    X = rng.normal(size=(n, d))
+    X[:, 0] *= 2.0
+    y = np.sin(X[:, 0]) + 0.5 * X[:, 1] ** 2 - 0.3 * X[:, 2] + 0.1 * rng.normal(size=n)
+    Xs = rng.normal(size=(nstar, d))
+    return X, y, Xs
+
+
+def write(path, blocks):
+    with open(path, "w") as f:
+        for name, a in blocks:
+            a = np.atleast_2d(np.asarray(a, dtype=float))
+            if a.shape[0] == 1 and name not in ("theta_fixed", "theta_opt", "grad_fixed", "start"):
+                a = a.T  # vectors as columns
+            f.write(f"{name} {a.shape[0]} {a.shape[1]}\n")
+            for row in a:
+                f.write(" ".join(repr(float(v)) for v in row) + "\n")
+
+
+def fixture(d, seed, outdir):
+    rng = np.random.default_rng(seed)
+    X, y, Xs = make_data(d, 200, 50, rng)
+    lengths = np.linspace(0.8, 4.0, d)
+    k = kernel(1.3, lengths, 0.05)
+    gp = GaussianProcessRegressor(kernel=k, optimizer=None, alpha=0.0, normalize_y=False).fit(X, y)
+    theta = gp.kernel_.theta
+    lml, grad = gp.log_marginal_likelihood(theta, eval_gradient=True, clone_kernel=False)
+    mean, std = gp.predict(Xs, return_std=True)
+
+    # MATLAB fitrgp's default start: l_d = std(x_d), sf = sn = std(y)/sqrt(2) (sample std).
+    sy = np.std(y, ddof=1)
+    start = kernel(sy ** 2 / 2, np.std(X, axis=0, ddof=1), sy ** 2 / 2)
+    t0 = time.time()
+    opt = GaussianProcessRegressor(kernel=start, alpha=0.0, normalize_y=False,
+                                   n_restarts_optimizer=0).fit(X, y)
+    print(f"D={d}: sklearn fit {time.time() - t0:.2f} s, LML {opt.log_marginal_likelihood_value_:.6f}")
+    write(outdir / f"sklearn_d{d}.txt", [
+        ("X", X), ("y", y), ("Xstar", Xs),
+        ("theta_fixed", theta), ("lml_fixed", [lml]), ("grad_fixed", grad),
+        ("mean_fixed", mean), ("std_fixed", std),
+        ("start", start.theta), ("theta_opt", opt.kernel_.theta),
+        ("lml_opt", [opt.log_marginal_likelihood_value_]),
+    ])
+
+
+def main():
+    outdir = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent.parent / "tests/gp/fixtures"
+    outdir.mkdir(parents=True, exist_ok=True)
+    fixture(3, 3, outdir)
+    fixture(16, 16, outdir)
+
+
+if __name__ == "__main__":
+    main()
