@@ -11,14 +11,15 @@ namespace debias::cloud {
 namespace {
 
 // Ground flags, I r^2 and the candidate mask: everything before the neighbourhood loop.
-FrameGeometry prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& image) {
-  image = build_range_image(scan, config.image);
-  FrameGeometry g;
+// Writes into `g`, reusing its memory; entries of g.local that are not computed are stale.
+void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& image, FrameGeometry& g) {
+  build_range_image(scan, config.image, image);
   const std::size_t n = scan.points.size();
   g.ring_ordered = image.ring_ordered;
-  g.ground = segment_ground(scan, image, config.ground);
+  g.ground_points = 0;
+  segment_ground(scan, image, config.ground, g.ground);
   g.normalized_intensity.resize(n);
-  g.computed.assign(n, 0);
+  g.computed.resize(n);
   g.local.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float r = image.range[i];
@@ -27,39 +28,60 @@ FrameGeometry prepare(const io::Scan& scan, const ExtractionConfig& config, Rang
     const bool candidate = g.ground[i] == 0U || static_cast<double>(g.normalized_intensity[i]) > config.eps_intensity;
     g.computed[i] = (image.valid[i] != 0U && candidate) ? 1 : 0;
   }
-  return g;
 }
 
+// Normals are only needed for points that will be kept, so the eigenvectors are computed only
+// for bright points and for points whose planarity passes eps_p (a few percent of candidates).
 void compute_range(const detail::NeighbourFinder& finder, FrameGeometry& g, std::size_t begin, std::size_t end,
-                   const io::Scan& scan) {
+                   const io::Scan& scan, const ExtractionConfig& config) {
   std::vector<Eigen::Vector3f> buffer(finder.capacity());
-  std::vector<std::size_t> scratch(finder.capacity());
+  std::vector<std::uint32_t> scratch(finder.capacity());
   for (std::size_t i = begin; i < end; ++i) {
     if (g.computed[i] == 0U) continue;
     const std::size_t count = finder.gather(i, buffer.data(), scratch);
     const auto& p = scan.points[i];
-    g.local[i] = local_geometry(buffer.data(), count, Eigen::Vector3f(p.x, p.y, p.z));
+    const Eigen::Vector3f q(p.x, p.y, p.z);
+    const bool bright = static_cast<double>(g.normalized_intensity[i]) > config.eps_intensity;
+    LocalGeometry local = local_geometry(buffer.data(), count, q, Eigen::Vector3f::Zero(), bright);
+    if (!bright && local.valid && static_cast<double>(local.planarity) > config.eps_planarity) {
+      local = local_geometry(buffer.data(), count, q, Eigen::Vector3f::Zero(), true);
+    }
+    g.local[i] = local;
   }
 }
 
+// One image per thread, reused from frame to frame.
+thread_local RangeImage t_image;
+// Workspace of extract_keypoints on this thread.
+thread_local FrameGeometry t_geometry;
+
 }  // namespace
 
+void compute_geometry(const io::Scan& scan, const ExtractionConfig& config, FrameGeometry& g) {
+  prepare(scan, config, t_image, g);
+  const detail::NeighbourFinder finder(scan, t_image, config);
+  compute_range(finder, g, 0, scan.points.size(), scan, config);
+}
+
 FrameGeometry compute_geometry(const io::Scan& scan, const ExtractionConfig& config) {
-  RangeImage image;
-  FrameGeometry g = prepare(scan, config, image);
-  const detail::NeighbourFinder finder(scan, image, config);
-  compute_range(finder, g, 0, scan.points.size(), scan);
+  FrameGeometry g;
+  compute_geometry(scan, config, g);
   return g;
 }
 
-FrameGeometry compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config) {
-  RangeImage image;
-  FrameGeometry g = prepare(scan, config, image);
+void compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config, FrameGeometry& g) {
+  RangeImage& image = t_image;
+  prepare(scan, config, image, g);
   const detail::NeighbourFinder finder(scan, image, config);
   // Every point's result depends only on the (read-only) scan and image, so any split gives
   // the same numbers as the serial loop.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.points.size(), 4096),
-                    [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan); });
+                    [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan, config); });
+}
+
+FrameGeometry compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config) {
+  FrameGeometry g;
+  compute_geometry_parallel(scan, config, g);
   return g;
 }
 
@@ -82,7 +104,7 @@ KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& g, con
     Keypoint kp;
     kp.position = Eigen::Vector3f(p.x, p.y, p.z);
     const float r = kp.position.norm();
-    if (has_geometry) {
+    if (has_geometry && local.has_normal) {
       kp.normal = local.normal;
       kp.planarity = local.planarity;
     } else if (r > 0.0F) {
@@ -98,11 +120,13 @@ KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& g, con
 }
 
 KeypointCloud extract_keypoints(const io::Scan& scan, const ExtractionConfig& config) {
-  return select_keypoints(scan, compute_geometry(scan, config), config.thresholds());
+  compute_geometry(scan, config, t_geometry);
+  return select_keypoints(scan, t_geometry, config.thresholds());
 }
 
 KeypointCloud extract_keypoints_parallel(const io::Scan& scan, const ExtractionConfig& config) {
-  return select_keypoints(scan, compute_geometry_parallel(scan, config), config.thresholds());
+  compute_geometry_parallel(scan, config, t_geometry);
+  return select_keypoints(scan, t_geometry, config.thresholds());
 }
 
 }  // namespace debias::cloud

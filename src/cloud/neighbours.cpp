@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <nanoflann.hpp>
 
 namespace debias::cloud::detail {
@@ -53,11 +54,11 @@ NeighbourFinder::NeighbourFinder(const io::Scan& scan, const RangeImage& image, 
 
 NeighbourFinder::~NeighbourFinder() = default;
 
-std::size_t NeighbourFinder::gather(std::size_t i, Eigen::Vector3f* out, std::vector<std::size_t>& scratch) const {
+std::size_t NeighbourFinder::gather(std::size_t i, Eigen::Vector3f* out, std::vector<std::uint32_t>& scratch) const {
   return tree_ ? gather_tree(i, out, scratch) : gather_image(i, out);
 }
 
-std::size_t NeighbourFinder::gather_tree(std::size_t i, Eigen::Vector3f* out, std::vector<std::size_t>& scratch) const {
+std::size_t NeighbourFinder::gather_tree(std::size_t i, Eigen::Vector3f* out, std::vector<std::uint32_t>& scratch) const {
   const auto& p = scan_.points[i];
   const float q[3] = {p.x, p.y, p.z};
   std::vector<float> d2(capacity_);
@@ -72,47 +73,59 @@ std::size_t NeighbourFinder::gather_tree(std::size_t i, Eigen::Vector3f* out, st
 
 // Hand-written rather than a generic k-NN: this is the hot loop of extraction (one call per
 // candidate point, ~60k a frame), and the ring structure bounds the search to a few dozen pixels.
+// Distances of a ring's window are computed in one branch-free pass.
 std::size_t NeighbourFinder::gather_image(std::size_t i, Eigen::Vector3f* out) const {
   const auto& p = scan_.points[i];
-  const Eigen::Vector3f query = xyz(p);
-  out[0] = query;
+  out[0] = xyz(p);
   std::size_t n = 1;
   const int r0 = image_.row[i];
   const int c0 = image_.column[i];
   const int cols = image_.columns;
-  const int cw = std::min(config_.column_window, cols / 2 - 1);
+  constexpr int kMaxWindow = 64;
+  const int cw = std::min({config_.column_window, cols / 2 - 1, (kMaxWindow - 1) / 2});
+  const int width = 2 * cw + 1;
   const float max_d2 = config_.max_neighbour_distance * config_.max_neighbour_distance;
-  constexpr int kMaxPerRing = 32;
-  const int m = std::min(per_ring_, kMaxPerRing);
+  const int m = std::min(per_ring_, width);
+  const bool wraps = c0 - cw < 0 || c0 + cw >= cols;
   int rings = 1;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  std::array<float, kMaxWindow> d2;
+  std::array<const RangeImage::Cell*, kMaxWindow> cell;
   for (int r = std::max(0, r0 - config_.ring_window); r <= std::min(image_.rows - 1, r0 + config_.ring_window); ++r) {
-    // m smallest distances on this ring, kept sorted by insertion (m is ~4).
-    std::array<float, kMaxPerRing> best_d;
-    std::array<std::int32_t, kMaxPerRing> best_i;
-    int count = 0;
-    const std::int32_t* row = image_.pixels.data() + static_cast<std::ptrdiff_t>(r) * cols;
-    for (int dc = -cw; dc <= cw; ++dc) {
-      int c = c0 + dc;
-      c += c < 0 ? cols : (c >= cols ? -cols : 0);
-      const std::int32_t j = row[c];
-      if (j < 0 || static_cast<std::size_t>(j) == i) continue;
-      const auto& q = scan_.points[static_cast<std::size_t>(j)];
+    const RangeImage::Cell* row = image_.pixels.data() + static_cast<std::ptrdiff_t>(r) * cols;
+    for (int t = 0; t < width; ++t) {
+      int c = c0 - cw + t;
+      if (wraps) c += c < 0 ? cols : (c >= cols ? -cols : 0);
+      const RangeImage::Cell& q = row[c];
       const float dx = q.x - p.x;
       const float dy = q.y - p.y;
       const float dz = q.z - p.z;
-      const float d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > max_d2 || (count == m && d2 >= best_d[static_cast<std::size_t>(m - 1)])) continue;
-      int pos = count < m ? count++ : m - 1;
-      while (pos > 0 && best_d[static_cast<std::size_t>(pos - 1)] > d2) {
-        best_d[static_cast<std::size_t>(pos)] = best_d[static_cast<std::size_t>(pos - 1)];
-        best_i[static_cast<std::size_t>(pos)] = best_i[static_cast<std::size_t>(pos - 1)];
-        --pos;
-      }
-      best_d[static_cast<std::size_t>(pos)] = d2;
-      best_i[static_cast<std::size_t>(pos)] = j;
+      const float d = dx * dx + dy * dy + dz * dz;
+      const bool usable = q.index >= 0 && static_cast<std::size_t>(q.index) != i && d <= max_d2;
+      d2[static_cast<std::size_t>(t)] = usable ? d : kInf;
+      cell[static_cast<std::size_t>(t)] = &q;
     }
-    if (count > 0 && r != r0) ++rings;
-    for (int t = 0; t < count; ++t) out[n++] = xyz(scan_.points[static_cast<std::size_t>(best_i[static_cast<std::size_t>(t)])]);
+    // Start at the nearest column and grow the run left or right, whichever side is nearer:
+    // along a ring distances rise away from the nearest return on a surface, so this picks
+    // the m nearest in O(width + m) without sorting.
+    int best = 0;
+    for (int t = 1; t < width; ++t) best = d2[static_cast<std::size_t>(t)] < d2[static_cast<std::size_t>(best)] ? t : best;
+    int taken = 0;
+    if (d2[static_cast<std::size_t>(best)] != kInf) {
+      int lo = best - 1;
+      int hi = best + 1;
+      const RangeImage::Cell* q = cell[static_cast<std::size_t>(best)];
+      out[n++] = Eigen::Vector3f(q->x, q->y, q->z);
+      for (taken = 1; taken < m; ++taken) {
+        const float dl = lo >= 0 ? d2[static_cast<std::size_t>(lo)] : kInf;
+        const float dh = hi < width ? d2[static_cast<std::size_t>(hi)] : kInf;
+        if (dl == kInf && dh == kInf) break;
+        const int t = dl <= dh ? lo-- : hi++;
+        q = cell[static_cast<std::size_t>(t)];
+        out[n++] = Eigen::Vector3f(q->x, q->y, q->z);
+      }
+    }
+    if (taken > 0 && r != r0) ++rings;
   }
   return rings >= config_.min_rings ? n : 0;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Internal: neighbourhood gathering for compute_geometry.
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -20,11 +21,11 @@ class NeighbourFinder {
   [[nodiscard]] std::size_t capacity() const { return capacity_; }
   /// Returns the number of points written to out, or 0 when the neighbourhood is rejected
   /// (spans fewer than min_rings rings). `scratch` must hold capacity() entries too.
-  std::size_t gather(std::size_t i, Eigen::Vector3f* out, std::vector<std::size_t>& scratch) const;
+  std::size_t gather(std::size_t i, Eigen::Vector3f* out, std::vector<std::uint32_t>& scratch) const;
 
  private:
   std::size_t gather_image(std::size_t i, Eigen::Vector3f* out) const;
-  std::size_t gather_tree(std::size_t i, Eigen::Vector3f* out, std::vector<std::size_t>& scratch) const;
+  std::size_t gather_tree(std::size_t i, Eigen::Vector3f* out, std::vector<std::uint32_t>& scratch) const;
 
   const io::Scan& scan_;
   const RangeImage& image_;

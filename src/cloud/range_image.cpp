@@ -26,12 +26,18 @@ float elevation(const io::PointXYZI& p) { return std::atan2(p.z, std::hypot(p.x,
 
 RangeImage build_range_image(const io::Scan& scan, const RangeImageConfig& config) {
   RangeImage image;
+  build_range_image(scan, config, image);
+  return image;
+}
+
+void build_range_image(const io::Scan& scan, const RangeImageConfig& config, RangeImage& image) {
   const std::size_t n = scan.points.size();
   image.columns = config.columns;
   image.row.assign(n, 0);
   image.column.assign(n, 0);
   image.range.resize(n);
   image.valid.resize(n);
+  image.pixels.clear();
   const auto& pts = scan.points;
   const float col_scale = static_cast<float>(config.columns) / (2.0F * std::numbers::pi_v<float>);
   for (std::size_t i = 0; i < n; ++i) {
@@ -65,7 +71,8 @@ RangeImage build_range_image(const io::Scan& scan, const RangeImageConfig& confi
     image.rows = std::max(1, config.fallback_rows);
     float lo = std::numeric_limits<float>::max();
     float hi = std::numeric_limits<float>::lowest();
-    std::vector<float> el(n);
+    thread_local std::vector<float> el;
+    el.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       el[i] = elevation(pts[i]);
       if (image.valid[i] != 0U) {
@@ -80,13 +87,12 @@ RangeImage build_range_image(const io::Scan& scan, const RangeImageConfig& confi
     }
   }
 
-  image.pixels.assign(static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns), -1);
+  image.pixels.assign(static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns), RangeImage::Cell{});
   for (std::size_t i = 0; i < n; ++i) {
     if (image.valid[i] == 0U) continue;
     auto& px = image.pixels[static_cast<std::size_t>(image.row[i]) * static_cast<std::size_t>(image.columns) + image.column[i]];
-    if (px < 0) px = static_cast<std::int32_t>(i);
+    if (px.index < 0) px = {pts[i].x, pts[i].y, pts[i].z, static_cast<std::int32_t>(i)};
   }
-  return image;
 }
 
 }  // namespace debias::cloud

@@ -42,7 +42,7 @@ struct ExtractionConfig {
   double eps_planarity = 1.0e9;     ///< eps_p
   NeighbourSearch search = NeighbourSearch::kRangeImage;
   int ring_window = 1;              ///< w: rings above and below searched (range image)
-  int column_window = 6;            ///< columns left and right searched (range image)
+  int column_window = 4;            ///< columns left and right searched (range image)
   float max_neighbour_distance = 1.0F;  ///< metres; farther returns are not neighbours
   int min_rings = 2;                ///< range image: neighbourhoods spanning fewer rings get no geometry
   RangeImageConfig image;
@@ -70,14 +70,19 @@ struct FrameGeometry {
 /// with I r^2 > eps_intensity (kept anyway, needs its normal). Ground points below eps_I are
 /// skipped, which saves about half of the work on a road scene. Single-threaded.
 FrameGeometry compute_geometry(const io::Scan& scan, const ExtractionConfig& config);
+/// Same, reusing the memory of `geometry` (for loops over frames).
+void compute_geometry(const io::Scan& scan, const ExtractionConfig& config, FrameGeometry& geometry);
 /// Same numbers, the neighbourhood loop split over TBB tasks (each point is independent, so
 /// the result does not depend on the thread count).
 FrameGeometry compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config);
+void compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config, FrameGeometry& geometry);
 
 /// Applies the selection rule to computed geometry; keypoints keep the scan order.
 KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& geometry, const Thresholds& thresholds);
 
-/// compute_geometry + select_keypoints. Deterministic and single-threaded, for one TBB task per frame.
+/// compute_geometry + select_keypoints. Deterministic and single-threaded, for one TBB task per
+/// frame. Its working memory (~10 MB) is kept per thread and reused by the next call, because
+/// first-touch page faults on fresh buffers cost as much as the geometry itself.
 KeypointCloud extract_keypoints(const io::Scan& scan, const ExtractionConfig& config);
 /// Internally parallel variant; identical output.
 KeypointCloud extract_keypoints_parallel(const io::Scan& scan, const ExtractionConfig& config);

@@ -24,5 +24,8 @@ struct GroundConfig {
 /// local (not global) reference makes ramps and hills ground. Points farther than the last
 /// ground return but too high (cars, walls, trees) are not ground.
 std::vector<std::uint8_t> segment_ground(const io::Scan& scan, const RangeImage& image, const GroundConfig& config = {});
+/// Same, writing into `ground` (resized to the scan) and reusing its memory.
+void segment_ground(const io::Scan& scan, const RangeImage& image, const GroundConfig& config,
+                    std::vector<std::uint8_t>& ground);
 
 }  // namespace debias::cloud

@@ -29,18 +29,28 @@ struct RangeImageConfig {
 /// Several points may fall into one pixel; the image keeps the first (scan order), the others
 /// still know their row and column and find their neighbours through the image.
 struct RangeImage {
+  /// A pixel: the coordinates of its point stored inline so that neighbour search reads the
+  /// image row by row instead of jumping through the scan.
+  struct Cell {
+    float x = 0.0F, y = 0.0F, z = 0.0F;
+    std::int32_t index = -1;  ///< point index or -1 (empty)
+  };
   int rows = 0;
   int columns = 0;
   bool ring_ordered = false;          ///< rows came from scan order (true) or elevation bins
-  std::vector<std::int32_t> pixels;   ///< rows * columns, point index or -1
+  std::vector<Cell> pixels;           ///< rows * columns, row-major
   std::vector<std::uint16_t> row;     ///< per point
   std::vector<std::uint16_t> column;  ///< per point
   std::vector<float> range;           ///< per point, metres (3-D)
   std::vector<std::uint8_t> valid;    ///< per point: range >= min_range
 
-  [[nodiscard]] std::int32_t at(int r, int c) const { return pixels[static_cast<std::size_t>(r) * columns + c]; }
+  [[nodiscard]] const Cell& at(int r, int c) const {
+    return pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)];
+  }
 };
 
 RangeImage build_range_image(const io::Scan& scan, const RangeImageConfig& config = {});
+/// Same, reusing the memory of `image` (page faults on fresh buffers cost more than the work).
+void build_range_image(const io::Scan& scan, const RangeImageConfig& config, RangeImage& image);
 
 }  // namespace debias::cloud
