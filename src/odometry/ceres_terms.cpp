@@ -14,7 +14,8 @@ void write_pose_jacobian(const Eigen::Matrix<double, K, 6>& J, double* out) {
 }
 template <int K>
 void write_velocity_jacobian(const Eigen::Matrix<double, K, 6>& J, double* out) {
-  Eigen::Map<Eigen::Matrix<double, K, 6, Eigen::RowMajor>>(out) = J;
+  Eigen::Map<Eigen::Matrix<double, K, 6, Eigen::RowMajor>> A(out);
+  A = J;
 }
 
 }  // namespace
@@ -34,8 +35,10 @@ Mat4 pose_from_params(const double* x) {
 }
 
 void pose_to_params(const Mat4& T, double* x) {
-  Eigen::Map<Mat3>(x) = T.topLeftCorner<3, 3>();
-  Eigen::Map<Vec3>(x + 9) = T.topRightCorner<3, 1>();
+  Eigen::Map<Mat3> C(x);
+  Eigen::Map<Vec3> r(x + 9);
+  C = T.topLeftCorner<3, 3>();
+  r = T.topRightCorner<3, 1>();
 }
 
 bool PoseManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
@@ -52,7 +55,8 @@ bool PoseManifold::PlusJacobian(const double* /*x*/, double* jacobian) const {
 }
 
 bool PoseManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
-  Eigen::Map<Vec6>(y_minus_x) = se3_log(pose_from_params(y) * se3_inverse(pose_from_params(x)));
+  Eigen::Map<Vec6> d(y_minus_x);
+  d = se3_log(pose_from_params(y) * se3_inverse(pose_from_params(x)));
   return true;
 }
 
@@ -95,7 +99,8 @@ bool PointToPointCost::Evaluate(const double* const* parameters, double* residua
   const bool want = jacobians != nullptr;
   const Vec3 e = measurement_error(T, w, p_, q_, t_, continuous_, want ? &Je : nullptr,
                                    want ? &Jw : nullptr);
-  Eigen::Map<Vec3>(residuals) = inv_sigma_ * e;
+  Eigen::Map<Vec3> res(residuals);
+  res = inv_sigma_ * e;
   if (want) {
     if (jacobians[0] != nullptr) write_pose_jacobian<3>(Mat3x6(inv_sigma_ * Je), jacobians[0]);
     if (jacobians[1] != nullptr) write_velocity_jacobian<3>(Mat3x6(inv_sigma_ * Jw), jacobians[1]);
@@ -111,8 +116,8 @@ bool MotionPriorCost::Evaluate(const double* const* parameters, double* residual
   const Vec6 w2 = Eigen::Map<const Vec6>(parameters[3]);
   Mat12x6 J[4];
   const auto want = [&](int i) { return jacobians != nullptr && jacobians[i] != nullptr; };
-  Eigen::Map<Vec12>(residuals) =
-      motion_prior_residual(T1, w1, T2, w2, dt_, W_, want(0) ? &J[0] : nullptr,
+  Eigen::Map<Vec12> res(residuals);
+  res = motion_prior_residual(T1, w1, T2, w2, dt_, W_, want(0) ? &J[0] : nullptr,
                             want(1) ? &J[1] : nullptr, want(2) ? &J[2] : nullptr,
                             want(3) ? &J[3] : nullptr);
   if (want(0)) write_pose_jacobian<12>(J[0], jacobians[0]);
@@ -128,7 +133,8 @@ bool StatePriorCost::Evaluate(const double* const* parameters, double* residuals
   const Vec6 w = Eigen::Map<const Vec6>(parameters[1]);
   Mat12x6 Je, Jw;
   const auto want = [&](int i) { return jacobians != nullptr && jacobians[i] != nullptr; };
-  Eigen::Map<Vec12>(residuals) = state_prior_residual(
+  Eigen::Map<Vec12> res(residuals);
+  res = state_prior_residual(
       T, w, T_mean_, w_mean_, W_, want(0) ? &Je : nullptr, want(1) ? &Jw : nullptr);
   if (want(0)) write_pose_jacobian<12>(Je, jacobians[0]);
   if (want(1)) write_velocity_jacobian<12>(Jw, jacobians[1]);

@@ -1,0 +1,62 @@
+#pragma once
+// Frame-to-map lidar odometry on keypoints (paper, "Point Matching" and "Trajectory
+// Estimation"): each frame is registered against a voxel-hash local map of earlier registered
+// keypoints, with the Geman-McClure point-to-plane / point-to-point cost and a STEAM constant-
+// velocity prior over a two-state sliding window (registration.hpp), then added to the map.
+//
+// Per frame:
+//   1. predict x_k = (exp(dt varpi_{k-1}^) T_{k-1}, varpi_{k-1}) (constant velocity);
+//   2. gate = 3 sigma, Geman-McClure c = sigma / 3 (KISS-ICP's adaptive threshold: sigma is the
+//      RMS of past deviations of the registered pose from the prediction);
+//   3. register (re-matching each iteration) and marginalize x_{k-1}: the Schur complement of the
+//      window information becomes the Gaussian prior on x_k for the next frame;
+//   4. add the keypoints to the map (world frame, normals rotated), drop voxels beyond max_range.
+// Robustness: the first frame's velocity has a weak prior (initial_velocity_sigma), so frame 1's
+// registration sets it; the first frames iterate longer; in continuous time frame 0 is put into
+// the map again, de-skewed with the velocity frame 1 estimated, and frame 1 re-registered. A frame with too few matches or a
+// non-finite solve takes the motion-prior prediction (FrameResult::fallback, counted and logged).
+// A pose is never NaN.
+#include <cstddef>
+
+#include "debias/cloud/keypoint.hpp"
+#include "debias/odometry/config.hpp"
+#include "debias/odometry/registration.hpp"
+#include "debias/odometry/voxel_map.hpp"
+
+namespace debias::odometry {
+
+class LidarOdometry {
+ public:
+  /// Validates the configuration (throws InputError).
+  explicit LidarOdometry(const OdometryConfig& config);
+
+  /// Registers the next frame (frames in order). `timestamp` in seconds (e.g. times.txt);
+  /// keypoint times, when present, are relative to it.
+  FrameResult register_frame(const cloud::KeypointCloud& keypoints, double timestamp);
+
+  [[nodiscard]] const OdometryConfig& config() const { return config_; }
+  [[nodiscard]] const VoxelMap& map() const { return map_; }
+  [[nodiscard]] const geometry::Trajectory& poses() const { return poses_; }
+  [[nodiscard]] std::size_t frames() const { return poses_.size(); }
+  [[nodiscard]] std::size_t fallbacks() const { return fallbacks_; }
+  /// The adaptive threshold sigma (metres) that the next frame will use.
+  [[nodiscard]] double sigma() const;
+
+ private:
+  std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;
+  void update_map(const std::vector<Sample>& samples, const State& x, bool continuous);
+  void update_threshold(const Mat4& predicted, const Mat4& registered);
+
+  OdometryConfig config_;
+  VoxelMap map_;
+  geometry::Trajectory poses_;
+  State last_;                                // x_{k-1}
+  Mat12 last_W_ = Mat12::Identity();          // whitening of its marginal
+  double last_time_ = 0.0;
+  std::vector<Sample> first_samples_;         // frame 0, re-deskewed once varpi_0 is known
+  std::size_t fallbacks_ = 0;
+  double model_sse_ = 0.0;
+  std::size_t model_samples_ = 0;
+};
+
+}  // namespace debias::odometry

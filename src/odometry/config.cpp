@@ -1,0 +1,48 @@
+#include "debias/odometry/config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "debias/io/error.hpp"
+
+namespace debias::odometry {
+namespace {
+
+void require(bool ok, const char* field, double value, const char* rule) {
+  if (!ok) {
+    throw InputError(fmt::format("odometry config: {} = {} must be {}", field, value, rule));
+  }
+}
+
+}  // namespace
+
+void OdometryConfig::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  require(positive(voxel_size), "voxel_size", voxel_size, "> 0");
+  require(max_points_per_voxel >= 1, "max_points_per_voxel", max_points_per_voxel, ">= 1");
+  require(std::isfinite(min_point_distance) && min_point_distance >= 0.0, "min_point_distance",
+          min_point_distance, ">= 0");
+  require(positive(max_range), "max_range", max_range, "> 0");
+  require(std::isfinite(min_range) && min_range >= 0.0 && min_range < max_range, "min_range",
+          min_range, "in [0, max_range)");
+  require(positive(initial_threshold), "initial_threshold", initial_threshold, "> 0");
+  require(std::isfinite(min_motion) && min_motion >= 0.0, "min_motion", min_motion, ">= 0");
+  require(positive(gate_sigmas), "gate_sigmas", gate_sigmas, "> 0");
+  require(std::isfinite(fixed_gate), "fixed_gate", fixed_gate, "finite");
+  require(positive(plane_sigma), "plane_sigma", plane_sigma, "> 0");
+  require(positive(point_sigma), "point_sigma", point_sigma, "> 0");
+  require(std::isfinite(gm_scale), "gm_scale", gm_scale, "finite (<= 0 for adaptive)");
+  require(positive(qc_translation), "qc_translation", qc_translation, "> 0");
+  require(positive(qc_rotation), "qc_rotation", qc_rotation, "> 0");
+  require(positive(initial_velocity_sigma), "initial_velocity_sigma", initial_velocity_sigma, "> 0");
+  require(max_iterations >= 1, "max_iterations", max_iterations, ">= 1");
+  require(first_frame_iterations >= 1, "first_frame_iterations", first_frame_iterations, ">= 1");
+  require(positive(convergence_translation), "convergence_translation", convergence_translation,
+          "> 0");
+  require(positive(convergence_rotation), "convergence_rotation", convergence_rotation, "> 0");
+  require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
+  require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
+}
+
+}  // namespace debias::odometry

@@ -1,0 +1,204 @@
+#include "debias/odometry/lidar_odometry.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <chrono>
+#include <cmath>
+
+namespace debias::odometry {
+
+using namespace geometry;
+namespace {
+
+// Marginal information of x_k from the window information over [x_{k-1}, x_k] (Schur complement).
+Mat12 marginal_of_current(const Mat24& H) {
+  const Mat12 Hpp = H.topLeftCorner<12, 12>();
+  const Mat12 Hpc = H.topRightCorner<12, 12>();
+  const Mat12 Hcc = H.bottomRightCorner<12, 12>();
+  Mat12 L = Hcc - Hpc.transpose() * Hpp.ldlt().solve(Hpc);
+  L = 0.5 * (L + L.transpose());
+  // Keep it positive definite (unobservable directions get a negligible floor).
+  L.diagonal().array() += 1e-9 * (1.0 + L.diagonal().array().abs());
+  return L;
+}
+
+// KISS-ICP's model error: how far the registered pose deviated from the prediction, as a
+// displacement at max_range.
+double model_error(const Mat4& delta, double max_range) {
+  const double angle = rotation_angle(delta);
+  return delta.topRightCorner<3, 1>().norm() + 2.0 * max_range * std::sin(0.5 * angle);
+}
+
+}  // namespace
+
+LidarOdometry::LidarOdometry(const OdometryConfig& config)
+    : config_(config),
+      map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance) {
+  config_.validate();
+}
+
+double LidarOdometry::sigma() const {
+  if (model_samples_ == 0) return config_.initial_threshold;
+  return std::sqrt(model_sse_ / static_cast<double>(model_samples_));
+}
+
+std::vector<Sample> LidarOdometry::prepare(const cloud::KeypointCloud& keypoints) const {
+  std::vector<Sample> out;
+  out.reserve(keypoints.points.size());
+  const double r2min = config_.min_range * config_.min_range;
+  const double r2max = config_.max_range * config_.max_range;
+  for (const cloud::Keypoint& k : keypoints.points) {
+    const Vec3 p = k.position.cast<double>();
+    if (!p.allFinite()) continue;
+    const double r2 = p.squaredNorm();
+    if (r2 < r2min || r2 > r2max) continue;
+    Sample s;
+    s.p = p;
+    const Vec3 n = k.normal.cast<double>();
+    const double nn = n.norm();
+    // A keypoint without a usable normal can only be a point-to-point term.
+    s.planar = k.planar() && std::isfinite(nn) && nn > 0.5;
+    s.n = s.planar ? Vec3(n / nn) : Vec3::UnitZ();
+    s.t = keypoints.has_times && std::isfinite(k.time) ? static_cast<double>(k.time) : 0.0;
+    out.push_back(s);
+  }
+  return out;
+}
+
+void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& x,
+                               bool continuous) {
+  std::vector<MapPoint> points;
+  points.reserve(samples.size());
+  const Mat4 Tinv = se3_inverse(x.T);
+  for (const Sample& s : samples) {
+    const Mat4 Ti = continuous ? se3_inverse(pose_at(x.T, x.w, s.t)) : Tinv;
+    MapPoint mp;
+    mp.position = Ti.topLeftCorner<3, 3>() * s.p + Ti.topRightCorner<3, 1>();
+    mp.normal = Ti.topLeftCorner<3, 3>() * s.n;
+    mp.planar = s.planar;
+    points.push_back(mp);
+  }
+  map_.add(points);
+  map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
+}
+
+void LidarOdometry::update_threshold(const Mat4& predicted, const Mat4& registered) {
+  const double err = model_error(se3_inverse(predicted) * registered, config_.max_range);
+  if (err > config_.min_motion) {
+    model_sse_ += err * err;
+    ++model_samples_;
+  }
+}
+
+FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
+                                          double timestamp) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t k = poses_.size();
+  FrameResult out;
+  const std::vector<Sample> samples = prepare(keypoints);
+  out.keypoints = samples.size();
+  const bool continuous = config_.continuous_time && keypoints.has_times;
+
+  if (k == 0) {
+    // The first frame defines the world: T_w_s(0) = I; its velocity is unknown.
+    last_ = State{};
+    Vec12 sig;
+    sig << Vec6::Constant(1e-6), Vec6::Constant(config_.initial_velocity_sigma);
+    last_W_ = Mat12(sig.cwiseInverse().asDiagonal());
+    last_time_ = timestamp;
+    update_map(samples, last_, continuous);
+    if (continuous) first_samples_ = samples;
+    poses_.push_back(Mat4::Identity());
+    if (samples.size() < config_.min_matches) {
+      out.warning = fmt::format("frame 0: only {} keypoints", samples.size());
+      spdlog::warn("odometry: {}", out.warning);
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  double dt = timestamp - last_time_;
+  if (!std::isfinite(dt) || dt <= 1e-6) {
+    out.warning = fmt::format("frame {}: time stamp not increasing (dt = {}), using 0.1 s", k, dt);
+    spdlog::warn("odometry: {}", out.warning);
+    dt = 0.1;
+  }
+  Window window;
+  window.previous = last_;
+  window.previous_W = last_W_;
+  window.dt = dt;
+  window.current.T = se3_exp(dt * last_.w) * last_.T;
+  window.current.w = last_.w;
+
+  const double sig = sigma();
+  RegistrationOptions opt;
+  opt.gate = config_.fixed_gate > 0.0 ? config_.fixed_gate : config_.gate_sigmas * sig;
+  opt.gm_scale = config_.gm_scale > 0.0 ? config_.gm_scale : sig / (3.0 * config_.plane_sigma);
+  opt.continuous = continuous;
+  opt.max_iterations = k <= 2 ? config_.first_frame_iterations : config_.max_iterations;
+  out.gate = opt.gate;
+
+  RegistrationResult reg = register_frame_window(samples, map_, window, opt, config_);
+  for (int pass = 0; pass < 3 && k == 1 && continuous && reg.ok; ++pass) {
+    // Frame 0 entered the map with an unknown (zero) velocity, so its points were not
+    // de-skewed. Frame 1's window has now estimated varpi_0: rebuild the map from frame 0 with it
+    // and register frame 1 again against the corrected map, until varpi_0 settles.
+    map_.clear();
+    update_map(first_samples_, reg.previous, continuous);
+    window.current = reg.current;
+    RegistrationResult again = register_frame_window(samples, map_, window, opt, config_);
+    if (!again.ok) break;
+    const double change = (again.previous.w - reg.previous.w).norm();
+    again.iterations += reg.iterations;
+    reg = again;
+    if (change < 1e-3) break;
+  }
+  out.iterations = reg.iterations;
+  out.matches = reg.matches;
+  State cur;
+  if (reg.ok) {
+    cur = reg.current;
+    if (!config_.use_motion_prior) cur.w = se3_log(cur.T * se3_inverse(reg.previous.T)) / dt;
+    last_W_ = whitening(marginal_of_current(reg.information));
+    if (!last_W_.allFinite()) last_W_ = window.previous_W;
+    out.inlier_fraction =
+        samples.empty() ? 0.0 : static_cast<double>(reg.inliers) / static_cast<double>(samples.size());
+    out.final_cost = reg.cost;
+    const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);
+    out.min_eigenvalue = eig.eigenvalues()(0);
+    out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue;
+    if (out.degenerate) {
+      out.warning = fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g})",
+                                k, out.min_eigenvalue);
+      spdlog::warn("odometry: {}", out.warning);
+    }
+    update_threshold(window.current.T, cur.T);
+  } else {
+    // Matching failed: trust the motion prior alone; keep the previous marginal's confidence.
+    cur = window.current;
+    out.fallback = true;
+    ++fallbacks_;
+    out.warning = fmt::format(
+        "frame {}: registration failed ({} matches of {} keypoints), using the motion prior "
+        "({} fallbacks so far)",
+        k, reg.matches, samples.size(), fallbacks_);
+    spdlog::warn("odometry: {}", out.warning);
+  }
+  if (!cur.T.allFinite() || !cur.w.allFinite()) {  // cannot happen by construction; never emit NaN
+    cur = State{last_.T, Vec6::Zero()};
+    out.fallback = true;
+  }
+  cur.T = orthonormalize(cur.T);
+  last_ = cur;
+  last_time_ = timestamp;
+  update_map(samples, cur, continuous);
+  out.T_w_s = se3_inverse(cur.T);
+  out.velocity = cur.w;
+  poses_.push_back(out.T_w_s);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace debias::odometry

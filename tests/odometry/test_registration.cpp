@@ -1,0 +1,151 @@
+// Registration on a real pair (gicp-pair), a synthetic straight drive in a box world (discrete
+// and continuous time), solver agreement (Gauss-Newton vs Ceres), thread-count independence and
+// the fallback paths.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "debias/io/error.hpp"
+#include "debias/odometry/lidar_odometry.hpp"
+#include "test_support.hpp"
+
+namespace debias::odometry {
+namespace {
+
+using namespace geometry;
+const std::filesystem::path kData = DEBIAS_DATA_DIR;
+
+double rad2deg(double r) { return r * 180.0 / M_PI; }
+
+Mat4 read_matrix4(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  Mat4 T;
+  for (int i = 0; i < 16; ++i) in >> T(i / 4, i % 4);
+  EXPECT_TRUE(in) << path;
+  return T;
+}
+
+struct GicpPair {
+  cloud::KeypointCloud target, source;
+  Mat4 T_target_source;
+};
+const GicpPair& gicp_pair() {
+  static const GicpPair pair = [] {
+    GicpPair p;
+    const auto dir = kData / "gicp-pair";
+    p.target = test::simple_keypoints(test::read_ply_xyz(dir / "small_gicp_target.ply"), 0.5);
+    p.source = test::simple_keypoints(test::read_ply_xyz(dir / "small_gicp_source.ply"), 0.5);
+    p.T_target_source = read_matrix4(dir / "small_gicp_T_target_source.txt");
+    return p;
+  }();
+  return pair;
+}
+
+FrameResult register_pair(const OdometryConfig& config) {
+  LidarOdometry odo(config);
+  const auto& pair = gicp_pair();
+  odo.register_frame(pair.target, 0.0);
+  return odo.register_frame(pair.source, 0.1);
+}
+
+OdometryConfig pair_config() {
+  OdometryConfig c;
+  c.voxel_size = 0.5;  // HDL-32E indoor/outdoor pair: a finer map than KITTI's default
+  return c;
+}
+
+TEST(Registration, GicpPairRecoversRelativePose) {
+  const FrameResult r = register_pair(pair_config());
+  const auto& pair = gicp_pair();
+  ASSERT_FALSE(r.fallback) << r.warning;
+  const Mat4 err = se3_inverse(pair.T_target_source) * r.T_w_s;
+  EXPECT_LT(err.block(0, 3, 3, 1).norm(), 0.05);
+  EXPECT_LT(rad2deg(rotation_angle(err)), 0.2);
+  EXPECT_GT(r.matches, 1000U);
+  EXPECT_GT(r.min_eigenvalue, 0.0);
+  EXPECT_TRUE(r.T_w_s.allFinite());
+}
+
+TEST(Registration, CeresAndGaussNewtonAgree) {
+  OdometryConfig c = pair_config();
+  const FrameResult gn = register_pair(c);
+  c.solver = SolverKind::kCeres;
+  const FrameResult ce = register_pair(c);
+  ASSERT_FALSE(ce.fallback);
+  const Mat4 d = se3_inverse(gn.T_w_s) * ce.T_w_s;
+  EXPECT_LT(d.block(0, 3, 3, 1).norm(), 2e-3);
+  EXPECT_LT(rad2deg(rotation_angle(d)), 0.02);
+  // The two solvers stop at slightly different points of the same cost.
+  EXPECT_NEAR(gn.final_cost, ce.final_cost, 1e-2 * std::abs(gn.final_cost));
+}
+
+TEST(Registration, ThreadCountDoesNotChangeTheResult) {
+  OdometryConfig c = pair_config();
+  c.block_size = 256;
+  FrameResult one, many;
+  tbb::task_arena(1).execute([&] { one = register_pair(c); });
+  tbb::task_arena(4).execute([&] { many = register_pair(c); });
+  EXPECT_EQ(one.T_w_s, many.T_w_s);  // bitwise
+  EXPECT_EQ(one.final_cost, many.final_cost);
+  EXPECT_EQ(one.iterations, many.iterations);
+}
+
+// A straight drive at 10 m/s through the box world, frames every 0.1 s.
+void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r) {
+  OdometryConfig c;
+  c.continuous_time = continuous;
+  LidarOdometry odo(c);
+  Vec6 w = Vec6::Zero();
+  w(0) = -10.0;  // STEAM body velocity for 10 m/s forward
+  w(5) = -0.05;  // a gentle left curve
+  const double dt = 0.1;
+  Mat4 T_k0 = Mat4::Identity();
+  for (int k = 0; k < 8; ++k) {
+    const Mat4 T_w_s = se3_inverse(T_k0);
+    const auto scan = test::box_world_scan(T_w_s, distorted ? dt : 0.0, w, 360);
+    const FrameResult r = odo.register_frame(scan, k * dt);
+    ASSERT_FALSE(r.fallback) << r.warning;
+    const Mat4 err = se3_inverse(T_w_s) * r.T_w_s;
+    EXPECT_LT(err.block(0, 3, 3, 1).norm(), tol_t) << "frame " << k;
+    EXPECT_LT(rad2deg(rotation_angle(err)), tol_r) << "frame " << k;
+    if (k >= 2) {
+      EXPECT_LT((r.velocity - w).head<3>().norm(), 0.5) << "frame " << k;
+    }
+    T_k0 = se3_exp(dt * w) * T_k0;
+  }
+}
+
+TEST(Odometry, SyntheticStraightDriveDiscrete) { straight_drive(false, false, 0.01, 0.05); }
+TEST(Odometry, SyntheticDistortedDriveContinuousTime) { straight_drive(true, true, 0.02, 0.05); }
+
+TEST(Odometry, FewKeypointsFallBackToThePriorWithoutNaN) {
+  OdometryConfig c;
+  LidarOdometry odo(c);
+  const auto scan = test::box_world_scan(Mat4::Identity(), 0.0, Vec6::Zero(), 360);
+  odo.register_frame(scan, 0.0);
+  cloud::KeypointCloud few;
+  few.points.assign(scan.points.begin(), scan.points.begin() + 10);
+  const FrameResult r = odo.register_frame(few, 0.1);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_FALSE(r.warning.empty());
+  EXPECT_TRUE(r.T_w_s.allFinite());
+  EXPECT_EQ(odo.fallbacks(), 1U);
+  const FrameResult empty = odo.register_frame(cloud::KeypointCloud{}, 0.2);
+  EXPECT_TRUE(empty.fallback);
+  EXPECT_TRUE(empty.T_w_s.allFinite());
+  // Back to normal input: registers again.
+  const FrameResult back = odo.register_frame(scan, 0.3);
+  EXPECT_FALSE(back.fallback) << back.warning;
+  EXPECT_LT(back.T_w_s.block(0, 3, 3, 1).norm(), 0.05);
+}
+
+TEST(Odometry, InvalidConfigThrows) {
+  OdometryConfig c;
+  c.voxel_size = -1.0;
+  EXPECT_THROW(LidarOdometry{c}, InputError);
+}
+
+}  // namespace
+}  // namespace debias::odometry
