@@ -79,7 +79,9 @@ Eigen::VectorXd normal_histogram10(const cloud::KeypointCloud& cloud) {
       x(8) += 1.0;
     } else {
       double a = std::atan2(static_cast<double>(kp.normal.y()), static_cast<double>(kp.normal.x()));
-      if (a < 0.0) a += std::numbers::pi;  // fold: n and -n constrain the same direction
+      // Fold to [0, pi): n and -n constrain the same direction.
+      if (a < 0.0) a += std::numbers::pi;
+      if (a >= std::numbers::pi) a -= std::numbers::pi;
       const int b = std::min(7, static_cast<int>(a / std::numbers::pi * 8.0));
       x(b) += 1.0;
     }
