@@ -35,10 +35,11 @@ const char* to_string(SensorModel model) {
 }
 
 FootprintCombine parse_footprint_combine(const std::string& name) {
+  if (name == "leading-edge") return FootprintCombine::kLeadingEdge;
   if (name == "mean") return FootprintCombine::kMean;
   if (name == "first") return FootprintCombine::kFirst;
   if (name == "strongest") return FootprintCombine::kStrongest;
-  throw InputError("unknown footprint combine '" + name + "' (expected mean, first or strongest)");
+  throw InputError("unknown footprint combine '" + name + "' (expected leading-edge, mean, first or strongest)");
 }
 
 BiasConfig BiasConfig::all() {

@@ -31,7 +31,7 @@ io::Calibration kitti00_calibration() {
   for (int i = 0; i < 4; ++i) {
     Eigen::Matrix<double, 3, 4> P;
     P << fx, 0, cx, tx[i], 0, fx, cy, ty[i], 0, 0, 1, tz[i];
-    c.projection_names.push_back("P" + std::to_string(i));
+    c.projection_names.emplace_back(1, static_cast<char>('P')).push_back(static_cast<char>('0' + i));
     c.projections.push_back(P);
   }
   c.Tr = kitti00_Tr();

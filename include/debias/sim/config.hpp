@@ -50,6 +50,10 @@ struct CalibrationBias {
 
 /// How the returns of the sub-rays in one footprint become one reported range.
 enum class FootprintCombine {
+  /// Leading-edge (constant-fraction) detection: sub-ray returns sorted by range, the range where
+  /// their cumulative energy reaches `leading_edge_fraction` of the total (linear in between).
+  /// A pulse stretched by a grazing surface or split by a depth edge fires early.
+  kLeadingEdge,
   kMean,      ///< energy-weighted mean range (centroid of the pulse: mixed pixels at depth edges)
   kFirst,     ///< nearest sub-ray above threshold (leading edge detection)
   kStrongest  ///< range of the sub-ray with the most returned energy (Velodyne "strongest")
@@ -65,7 +69,8 @@ struct FootprintBias {
   double divergence_mrad = 3.0;
   int rings = 1;
   int rays_per_ring = 6;
-  FootprintCombine combine = FootprintCombine::kMean;
+  FootprintCombine combine = FootprintCombine::kLeadingEdge;
+  double leading_edge_fraction = 0.3;
 };
 
 /// Reflectance-dependent range walk of a threshold detector: weak returns rise later, so the

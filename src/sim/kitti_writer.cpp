@@ -1,0 +1,50 @@
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+
+#include "debias/sim/simulator.hpp"
+
+namespace debias::sim {
+
+void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& root, const std::string& name,
+                          const WriteOptions& options) {
+  const std::size_t first = options.first, last = std::min(options.last, sim.size());
+  if (first >= last) throw std::invalid_argument("write_kitti_sequence: empty frame range");
+  const auto dir = root / "sequences" / name;
+  std::filesystem::create_directories(dir / "velodyne");
+  const bool times = sim.writes_point_times();
+  if (times) std::filesystem::create_directories(dir / "velodyne_times");
+
+  // A sub-range starts its own world at its first frame, as every KITTI sequence does.
+  const geometry::Mat4 base_inv =
+      first > 0 ? geometry::se3_inverse(sim.poses()[first]) : geometry::Mat4(geometry::Mat4::Identity());
+  geometry::Trajectory velo;
+  std::vector<double> stamps;
+  for (std::size_t k = first; k < last; ++k) {
+    velo.push_back(first > 0 ? geometry::Mat4(base_inv * sim.poses()[k]) : sim.poses()[k]);
+    stamps.push_back(sim.times()[k]);
+  }
+  io::write_calib(dir / "calib.txt", options.calib);
+  io::write_times(dir / "times.txt", stamps);
+  io::write_poses(root / "poses" / (name + ".txt"), io::velodyne_to_camera(velo, options.calib.Tr));
+
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  // One frame per task; each frame is itself parallel over firing columns.
+  tbb::parallel_for(first, last, [&](std::size_t k) {
+    const io::Scan scan = sim.frame(k);
+    const auto file = fmt::format("{:06d}.bin", k - first);
+    io::write_velodyne_bin(dir / "velodyne" / file, scan);
+    if (times) io::write_point_times(dir / "velodyne_times" / file, scan.times);
+    const std::size_t n = ++done;
+    if (options.progress) {
+      const std::lock_guard lock(progress_mutex);
+      options.progress(n, last - first);
+    }
+  });
+}
+
+}  // namespace debias::sim

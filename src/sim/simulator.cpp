@@ -1,0 +1,255 @@
+#include "debias/sim/simulator.hpp"
+
+#include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "debias/io/error.hpp"
+#include "debias/sim/world_gen.hpp"
+#include "rng.hpp"
+
+namespace debias::sim {
+namespace {
+
+using geometry::Mat4;
+using geometry::Vec6;
+
+constexpr int kColumnsPerTask = 16;
+
+struct SubRay {
+  double a, b;  // angular offsets [rad] along the horizontal and vertical beam axes
+  double weight;
+};
+
+std::vector<SubRay> footprint(const FootprintBias& f) {
+  if (!f.enabled) return {{0.0, 0.0, 1.0}};
+  const double R = 0.5e-3 * f.divergence_mrad;  // cone half angle
+  std::vector<SubRay> s{{0.0, 0.0, 1.0}};
+  const int rings = std::max(1, f.rings), per = std::max(3, f.rays_per_ring);
+  for (int k = 1; k <= rings; ++k) {
+    const double rho = R * k / rings;
+    // Gaussian beam profile: radius R is the 1/e^2 intensity contour. The weight also carries the
+    // area each ring sample stands for (its circumference share), so the centre is not overcounted.
+    const double w = std::exp(-2.0 * (rho / R) * (rho / R)) * (2.0 * k) / per;
+    for (int j = 0; j < per; ++j) {
+      const double a = 2.0 * std::numbers::pi * (j + 0.5 * (k % 2)) / per;
+      s.push_back({rho * std::cos(a), rho * std::sin(a), w});
+    }
+  }
+  return s;
+}
+
+double intensity(const Hit& h, const SensorConfig& S) {
+  const double cosw = h.material.retro ? 1.0 : S.cos_weight * h.cos_incidence + (1.0 - S.cos_weight);
+  return h.material.albedo * cosw * std::exp(-h.t / S.range_attenuation);
+}
+
+// Range at which the cumulative energy of the range-sorted sub-ray returns reaches `target`.
+double leading_edge(const std::vector<Hit>& hits, const std::vector<SubRay>& subs, std::size_t base, std::size_t nsub,
+                    const SensorConfig& S, double target) {
+  std::array<std::pair<double, double>, 64> re{};  // (range, energy)
+  std::size_t m = 0;
+  for (std::size_t j = 0; j < nsub && m < re.size(); ++j) {
+    const Hit& h = hits[base + j];
+    if (h.valid) re[m++] = {h.t, subs[j].weight * intensity(h, S)};
+  }
+  std::sort(re.begin(), re.begin() + static_cast<std::ptrdiff_t>(m));
+  double c = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (c + re[i].second >= target) {
+      if (i == 0) return re[0].first;
+      return re[i - 1].first + (re[i].first - re[i - 1].first) * (target - c) / re[i].second;
+    }
+    c += re[i].second;
+  }
+  return re[m - 1].first;
+}
+
+Eigen::Vector3d beam(double elevation, double azimuth) {
+  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+}
+
+void check_inputs(const geometry::Trajectory& T, const std::vector<double>& times) {
+  if (T.empty()) throw InputError("simulator: empty trajectory");
+  if (times.size() != T.size())
+    throw InputError("simulator: " + std::to_string(times.size()) + " time stamps for " + std::to_string(T.size()) + " poses");
+  for (std::size_t k = 1; k < times.size(); ++k)
+    if (!(times[k] > times[k - 1])) throw InputError("simulator: time stamps not increasing at frame " + std::to_string(k));
+}
+
+}  // namespace
+
+Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::vector<double> times)
+    : config_(config), T_w_s_(std::move(T_w_s)), times_(std::move(times)) {
+  check_inputs(T_w_s_, times_);
+  const auto t0 = std::chrono::steady_clock::now();
+  world_ = std::make_shared<const World>(generate_world(config_.world, T_w_s_, config_.seed));
+  spdlog::info("sim world: {} triangles, {} cylinders, {} spheres ({:.1f} s)", world_->triangle_count(),
+               world_->cylinder_count(), world_->sphere_count(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  table_ = laser_table(config_.sensor);
+  calib_ = draw_calibration(table_.lasers(), config_.biases.calibration, config_.seed);
+}
+
+Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::vector<double> times,
+                     std::shared_ptr<const World> world)
+    : config_(config), T_w_s_(std::move(T_w_s)), times_(std::move(times)), world_(std::move(world)) {
+  check_inputs(T_w_s_, times_);
+  if (!world_ || !world_->committed()) throw std::invalid_argument("simulator: world must be committed");
+  table_ = laser_table(config_.sensor);
+  calib_ = draw_calibration(table_.lasers(), config_.biases.calibration, config_.seed);
+}
+
+Mat4 Simulator::pose_at(double t) const {
+  const std::size_t n = times_.size();
+  if (n == 1) return T_w_s_[0];
+  auto it = std::upper_bound(times_.begin(), times_.end(), t);
+  std::size_t i = it == times_.begin() ? 0 : static_cast<std::size_t>(it - times_.begin()) - 1;
+  i = std::min(i, n - 2);
+  const double alpha = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  return geometry::interpolate(T_w_s_[i], T_w_s_[i + 1], alpha);
+}
+
+io::Scan Simulator::frame(std::size_t k) const { return frame_detailed(k).scan; }
+
+SimFrame Simulator::frame_detailed(std::size_t k) const {
+  if (k >= size()) throw std::out_of_range("simulator: frame " + std::to_string(k) + " of " + std::to_string(size()));
+  const auto& S = config_.sensor;
+  const auto& B = config_.biases;
+  const int L = table_.lasers(), N = table_.azimuth_steps;
+  const double period = 1.0 / S.rate_hz;
+  const bool motion = B.motion.enabled;
+  const bool deskew = config_.deskew && motion;
+  const std::vector<SubRay> subs = footprint(B.footprint);
+  const std::size_t nsub = subs.size();
+  double weight_sum = 0.0;
+  for (const auto& s : subs) weight_sum += s.weight;
+
+  // Motion over the sweep: T(tau) = exp((tau / dt) xi) T_k with xi the twist of the frame
+  // interval tau falls in (the end intervals extend the sweep beyond the trajectory).
+  const Mat4& Tk = T_w_s_[k];
+  Vec6 xi_prev = Vec6::Zero(), xi_next = Vec6::Zero();
+  double dt_prev = period, dt_next = period;
+  if (motion && size() > 1) {
+    if (k > 0) {
+      xi_prev = geometry::se3_log(Tk * geometry::se3_inverse(T_w_s_[k - 1]));
+      dt_prev = times_[k] - times_[k - 1];
+    }
+    if (k + 1 < size()) {
+      xi_next = geometry::se3_log(T_w_s_[k + 1] * geometry::se3_inverse(Tk));
+      dt_next = times_[k + 1] - times_[k];
+    }
+    if (k == 0) xi_prev = xi_next, dt_prev = dt_next;
+    if (k + 1 == size()) xi_next = xi_prev, dt_next = dt_prev;
+  }
+
+  const std::size_t slots = static_cast<std::size_t>(L) * static_cast<std::size_t>(N);
+  std::vector<io::PointXYZI> pts(slots);
+  std::vector<float> ptime(slots, 0.0f);
+  std::vector<std::uint8_t> ok(slots, 0);
+  const float tmax = static_cast<float>(S.max_range + 5.0);
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, N, kColumnsPerTask), [&](const tbb::blocked_range<int>& r) {
+    const int c0 = r.begin(), nc = r.end() - r.begin();
+    std::vector<Ray> rays(static_cast<std::size_t>(nc * L) * nsub);
+    std::vector<Hit> hits(rays.size());
+    std::vector<Mat4> Tc(static_cast<std::size_t>(nc)), Mc(static_cast<std::size_t>(nc));
+    std::vector<double> tau(static_cast<std::size_t>(nc));
+    for (int ci = 0; ci < nc; ++ci) {
+      const int c = c0 + ci;
+      const double t = (static_cast<double>(c) / N - 0.5) * period;
+      tau[static_cast<std::size_t>(ci)] = motion ? t : 0.0;
+      Mat4 T = Tk;
+      if (motion) T = t < 0 ? geometry::se3_exp((t / dt_prev) * xi_prev) * Tk : geometry::se3_exp((t / dt_next) * xi_next) * Tk;
+      Tc[static_cast<std::size_t>(ci)] = T;
+      if (deskew) Mc[static_cast<std::size_t>(ci)] = geometry::se3_inverse(Tk) * T;
+      const Eigen::Matrix3d R = T.block<3, 3>(0, 0);
+      const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
+      const double phi = std::numbers::pi - 2.0 * std::numbers::pi * c / N;
+      for (int l = 0; l < L; ++l) {
+        const auto ul = static_cast<std::size_t>(l);
+        const double el = table_.elevation_rad[ul] + calib_.d_elevation_rad[ul];
+        const double az = phi + calib_.d_azimuth_rad[ul];
+        const Eigen::Vector3d d = beam(el, az);
+        const Eigen::Vector3d u(-std::sin(az), std::cos(az), 0.0);
+        const Eigen::Vector3d v = beam(el + std::numbers::pi / 2, az);
+        for (std::size_t j = 0; j < nsub; ++j) {
+          const Eigen::Vector3d dj = (d + subs[j].a * u + subs[j].b * v).normalized();
+          Ray& ray = rays[(static_cast<std::size_t>(ci * L + l)) * nsub + j];
+          ray.origin = o;
+          ray.dir = (R * dj).cast<float>();
+          ray.tmax = tmax;
+        }
+      }
+    }
+    world_->cast(rays, hits);
+    for (int ci = 0; ci < nc; ++ci) {
+      const int c = c0 + ci;
+      const double phi = std::numbers::pi - 2.0 * std::numbers::pi * c / N;
+      for (int l = 0; l < L; ++l) {
+        const auto ul = static_cast<std::size_t>(l);
+        const std::size_t base = static_cast<std::size_t>(ci * L + l) * nsub;
+        // Energy-weighted combination of the footprint's sub-rays.
+        double e_sum = 0.0, er_sum = 0.0, best_e = -1.0, best_r = 0.0, first_r = 1e30;
+        for (std::size_t j = 0; j < nsub; ++j) {
+          const Hit& h = hits[base + j];
+          if (!h.valid) continue;
+          const double I = intensity(h, S);
+          const double e = subs[j].weight * I;
+          e_sum += e;
+          er_sum += e * h.t;
+          if (e > best_e) best_e = e, best_r = h.t;
+          if (e / weight_sum >= S.min_intensity) first_r = std::min(first_r, static_cast<double>(h.t));
+        }
+        const double I = e_sum / weight_sum;
+        if (e_sum <= 0.0 || I < S.min_intensity) continue;
+        double range = er_sum / e_sum;
+        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kLeadingEdge)
+          range = leading_edge(hits, subs, base, nsub, S, B.footprint.leading_edge_fraction * e_sum);
+        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kStrongest) range = best_r;
+        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kFirst) {
+          if (first_r > 1e29) continue;
+          range = first_r;
+        }
+        rng::Stream rs(rng::hash(config_.seed, 0x5CA7ULL, k, static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(N) + static_cast<std::uint64_t>(c)));
+        if (rs.chance(S.dropout_probability)) continue;
+        const double noise = S.range_noise_sigma * rs.normal();
+        range += calib_.d_range[ul] + noise;
+        if (B.range_walk.enabled) range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, I), B.range_walk.exponent);
+        if (range < S.min_range || range > S.max_range) continue;
+        Eigen::Vector3d p = range * beam(table_.elevation_rad[ul], phi);
+        if (deskew) p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p + Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
+        const std::size_t slot = ul * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
+        const float refl = static_cast<float>(std::round(std::clamp(I, 0.0, 1.0) * 100.0) / 100.0);
+        pts[slot] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), refl};
+        ptime[slot] = static_cast<float>(tau[static_cast<std::size_t>(ci)]);
+        ok[slot] = 1;
+      }
+    }
+  });
+
+  SimFrame out;
+  const std::size_t n_ok = static_cast<std::size_t>(std::count(ok.begin(), ok.end(), std::uint8_t{1}));
+  out.scan.points.reserve(n_ok);
+  out.laser.reserve(n_ok);
+  out.column.reserve(n_ok);
+  const bool times = writes_point_times();
+  if (times) out.scan.times.reserve(n_ok);
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (!ok[s]) continue;
+    out.scan.points.push_back(pts[s]);
+    out.laser.push_back(static_cast<std::uint16_t>(s / static_cast<std::size_t>(N)));
+    out.column.push_back(static_cast<std::uint32_t>(s % static_cast<std::size_t>(N)));
+    if (times) out.scan.times.push_back(ptime[s]);
+  }
+  return out;
+}
+
+}  // namespace debias::sim

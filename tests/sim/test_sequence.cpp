@@ -1,0 +1,134 @@
+// Whole sequences: procedural world, determinism, KITTI layout round trip.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "debias/io/kitti.hpp"
+#include "debias/sim/simulator.hpp"
+#include "debias/sim/trajectory.hpp"
+#include "test_tmpdir.hpp"
+
+using namespace debias;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every file under `dir`, relative path -> bytes.
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return m;
+}
+
+sim::SimConfig quick_config(std::uint64_t seed) {
+  sim::SimConfig c;
+  c.seed = seed;
+  c.sensor.azimuth_steps = 500;  // a quarter of the HDL-64E columns keeps the test quick
+  c.biases = sim::BiasConfig::all();
+  return c;
+}
+
+}  // namespace
+
+TEST(SimSequence, SameSeedSameBytesOnAnyThreadCountAndOtherSeedDiffers) {
+  sim::PathConfig pc;
+  pc.kind = sim::PathKind::kLoop;
+  pc.length = 120.0;
+  const auto traj = sim::builtin_path(pc);
+  TempDir tmp;
+  auto write = [&](std::uint64_t seed, const std::string& sub, int threads) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      const sim::Simulator s(quick_config(seed), traj.T_w_s, traj.times);
+      sim::WriteOptions o;
+      o.calib = traj.calib;
+      o.first = 3;
+      o.last = 6;
+      sim::write_kitti_sequence(s, tmp.path() / sub, "07", o);
+    });
+    return tree(tmp.path() / sub);
+  };
+  const auto a = write(7, "a", 2), b = write(7, "b", 1), c = write(8, "c", 2);
+  ASSERT_EQ(a.size(), 3u + 3u + 3u);  // 3 scans, 3 time sidecars, calib, times, poses
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.at("sequences/07/velodyne/000000.bin"), c.at("sequences/07/velodyne/000000.bin"));
+}
+
+TEST(SimSequence, RevisitedPlaceLooksTheSame) {
+  // A loop driven twice: frame k and frame k + one lap see the same world from the same pose.
+  sim::PathConfig pc;
+  pc.kind = sim::PathKind::kLoop;
+  pc.length = 100.0;
+  auto traj = sim::builtin_path(pc);
+  const std::size_t lap = traj.T_w_s.size() - 1;  // last pose = first pose
+  auto T = traj.T_w_s;
+  auto t = traj.times;
+  for (std::size_t k = 1; k <= 4; ++k) {
+    T.push_back(traj.T_w_s[k]);
+    t.push_back(t.back() + 0.1);
+  }
+  auto c = quick_config(3);
+  c.biases = sim::BiasConfig::none();
+  c.sensor.range_noise_sigma = 0.0;
+  c.sensor.dropout_probability = 0.0;
+  const sim::Simulator s(c, T, t);
+  const auto f1 = s.frame(2), f2 = s.frame(lap + 2);
+  ASSERT_EQ(f1.size(), f2.size());
+  for (std::size_t i = 0; i < f1.size(); i += 97) {
+    EXPECT_NEAR(f1.points[i].x, f2.points[i].x, 1e-3);
+    EXPECT_NEAR(f1.points[i].z, f2.points[i].z, 1e-3);
+  }
+}
+
+TEST(SimSequence, Kitti04LoadsWithTheKittiReader) {
+  const fs::path poses = fs::path(DEBIAS_DATA_DIR) / "kitti-gt/poses/04.txt";
+  const auto traj = sim::load_kitti_trajectory(poses, std::nullopt, std::nullopt, 4);
+  ASSERT_EQ(traj.T_w_s.size(), 4u);
+  sim::SimConfig c;  // full-resolution HDL-64E, ideal sensor
+  const sim::Simulator s(c, traj.T_w_s, traj.times);
+  TempDir tmp;
+  sim::WriteOptions o;
+  o.calib = traj.calib;
+  sim::write_kitti_sequence(s, tmp.path(), "04", o);
+  const io::KittiSequence seq(tmp.path(), "04");
+  ASSERT_EQ(seq.size(), 4u);
+  ASSERT_TRUE(seq.has_ground_truth());
+  const auto gt = io::read_poses(poses);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_LT((seq.ground_truth_camera()[k] - gt[k]).cwiseAbs().maxCoeff(), 1e-6) << k;
+    EXPECT_NEAR(seq.times()[k], traj.times[k], 1e-6);
+    const auto scan = seq.read_scan(k);
+    EXPECT_GT(scan.size(), 60000u) << "frame " << k;
+    EXPECT_LT(scan.size(), 128001u);
+    EXPECT_FALSE(scan.has_times());
+  }
+}
+
+TEST(SimSequence, RawMotionDistortedOutputHasPointTimes) {
+  sim::PathConfig pc;
+  pc.length = 30.0;
+  const auto traj = sim::builtin_path(pc);
+  auto c = quick_config(1);
+  const sim::Simulator s(c, traj.T_w_s, traj.times);
+  TempDir tmp;
+  sim::WriteOptions o;
+  o.calib = traj.calib;
+  o.last = 2;
+  sim::write_kitti_sequence(s, tmp.path(), "00", o);
+  const io::KittiSequence seq(tmp.path(), "00");
+  const auto scan = seq.read_scan(1);
+  ASSERT_TRUE(scan.has_times());
+  EXPECT_EQ(scan.times.size(), scan.size());
+  for (float t : scan.times) {
+    EXPECT_GE(t, -0.05f);
+    EXPECT_LT(t, 0.05f);
+  }
+}
