@@ -1,12 +1,177 @@
-#include <stdexcept>
+// `debias evaluate`: the KITTI odometry metric of result trajectories against ground truth, for
+// one pair of files or for folders of sequences; table on stdout, metrics.json/md and plots.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <memory>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "debias/eval/kitti_metric.hpp"
+#include "debias/eval/plots.hpp"
+#include "debias/eval/report.hpp"
+#include "debias/io/error.hpp"
+#include "debias/io/kitti.hpp"
 
 namespace debias::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using geometry::Trajectory;
+
+struct EvaluateArgs {
+  std::string gt, result, name, gt_frame = "camera", result_frame = "camera", calib;
+  std::string gt_dir, result_dir, calib_dir, out, label = "result";
+  std::vector<std::string> sequences;
+  bool no_plots = false;
+  bool double_distances = false;
+};
+
+struct Pair {
+  std::string name;
+  fs::path gt, result, calib;  // calib empty when not needed
+};
+
+std::string in_quotes(const fs::path& p) { return "'" + p.string() + "'"; }
+
+bool needs_calib(const EvaluateArgs& a) { return a.gt_frame == "velodyne" || a.result_frame == "velodyne"; }
+
+Trajectory load(const fs::path& file, const std::string& frame, const fs::path& calib) {
+  Trajectory poses = io::read_poses(file);
+  if (poses.empty()) throw InputError("pose file " + in_quotes(file) + " holds no poses");
+  if (frame == "velodyne") poses = io::velodyne_to_camera(poses, io::read_calib(calib).Tr);
+  return poses;
+}
+
+std::vector<Pair> collect_pairs(const EvaluateArgs& a) {
+  std::vector<Pair> pairs;
+  if (!a.gt.empty()) {
+    const std::string name = a.name.empty() ? fs::path(a.result).stem().string() : a.name;
+    pairs.push_back({name, a.gt, a.result, a.calib});
+    return pairs;
+  }
+  if (!fs::is_directory(a.gt_dir)) throw InputError("--gt-dir " + in_quotes(a.gt_dir) + " is not a folder");
+  if (!fs::is_directory(a.result_dir)) throw InputError("--result-dir " + in_quotes(a.result_dir) + " is not a folder");
+  std::vector<std::string> names = a.sequences;
+  if (names.empty()) {
+    for (const auto& e : fs::directory_iterator(a.result_dir))
+      if (e.is_regular_file() && e.path().extension() == ".txt") {
+        if (fs::exists(fs::path(a.gt_dir) / e.path().filename()))
+          names.push_back(e.path().stem().string());
+        else
+          spdlog::warn("evaluate: no ground truth for {} in {}, skipped", e.path().filename().string(), a.gt_dir);
+      }
+    std::sort(names.begin(), names.end());
+    if (names.empty())
+      throw InputError("no result in " + in_quotes(a.result_dir) + " has a ground-truth file of the same name in " +
+                       in_quotes(a.gt_dir));
+  }
+  for (const std::string& n : names) {
+    Pair p{n, fs::path(a.gt_dir) / (n + ".txt"), fs::path(a.result_dir) / (n + ".txt"), {}};
+    for (const fs::path& f : {p.gt, p.result})
+      if (!fs::exists(f)) throw InputError("sequence " + n + ": missing pose file " + in_quotes(f));
+    if (needs_calib(a)) p.calib = a.calib.empty() ? fs::path(a.calib_dir) / n / "calib.txt" : fs::path(a.calib);
+    pairs.push_back(p);
+  }
+  return pairs;
+}
+
+void validate(const EvaluateArgs& a) {
+  const bool single = !a.gt.empty() || !a.result.empty();
+  const bool folder = !a.gt_dir.empty() || !a.result_dir.empty();
+  if (single == folder) throw InputError("evaluate: give either --gt and --result, or --gt-dir and --result-dir");
+  if (single && (a.gt.empty() || a.result.empty())) throw InputError("evaluate: --gt and --result go together");
+  if (folder && (a.gt_dir.empty() || a.result_dir.empty()))
+    throw InputError("evaluate: --gt-dir and --result-dir go together");
+  if (single && !a.sequences.empty()) throw InputError("evaluate: --sequences needs --gt-dir/--result-dir");
+  if (needs_calib(a) && a.calib.empty() && (single || a.calib_dir.empty()))
+    throw InputError("evaluate: velodyne-frame poses need --calib (or --calib-dir in folder mode)");
+}
+
+std::string safe_file_name(std::string s) {
+  for (char& ch : s)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.')) ch = '_';
+  return s;
+}
+
+void run_evaluate(const EvaluateArgs& a) {
+  validate(a);
+  eval::MetricOptions options;
+  options.float_distances = !a.double_distances;
+  std::vector<eval::SequenceMetrics> metrics;
+  std::vector<std::pair<Trajectory, Trajectory>> trajectories;
+  for (const Pair& p : collect_pairs(a)) {
+    Trajectory gt = load(p.gt, a.gt_frame, p.calib);
+    Trajectory result = load(p.result, a.result_frame, p.calib);
+    if (gt.size() != result.size())
+      throw InputError(fmt::format("sequence {}: ground truth {} has {} poses but result {} has {}", p.name,
+                                   in_quotes(p.gt), gt.size(), in_quotes(p.result), result.size()));
+    metrics.push_back(eval::evaluate_sequence(p.name, gt, result, options));
+    spdlog::debug("evaluate: {} ({} frames, {} segments)", p.name, gt.size(), metrics.back().segments.size());
+    if (!a.out.empty() && !a.no_plots) trajectories.emplace_back(std::move(gt), std::move(result));
+  }
+  const eval::Totals totals = eval::pool(metrics, options);
+  std::fputs(eval::format_metrics_table(metrics, totals).c_str(), stdout);
+  if (a.out.empty()) return;
+
+  const fs::path out = a.out;
+  fs::create_directories(out);
+  eval::ReportMeta meta;
+  meta.options = options;
+  meta.notes.emplace_back("ground truth", a.gt.empty() ? a.gt_dir : a.gt);
+  meta.notes.emplace_back("result", a.result.empty() ? a.result_dir : a.result);
+  meta.notes.emplace_back("pose frames", "ground truth " + a.gt_frame + ", result " + a.result_frame +
+                                             " (evaluated in the camera-0 frame)");
+  eval::write_metrics_json(out / "metrics.json", metrics, totals, meta);
+  eval::write_metrics_md(out / "metrics.md", metrics, totals, meta);
+  if (!a.no_plots) {
+    for (std::size_t i = 0; i < metrics.size(); ++i)
+      eval::write_trajectory_svg(out / ("trajectory_" + safe_file_name(metrics[i].name) + ".svg"),
+                                 {{"ground truth", trajectories[i].first}, {a.label, trajectories[i].second}},
+                                 fmt::format("Sequence {}: t_err {:.3f} %, r_err {:.3f} deg/100 m", metrics[i].name,
+                                             metrics[i].metrics.t_err_pct, metrics[i].metrics.r_err_deg_per_100m));
+    std::vector<eval::LabelledLengthErrors> lines;
+    if (metrics.size() > 1) lines.push_back({"all sequences (devkit total)", totals.per_length});
+    for (const auto& m : metrics) lines.push_back({m.name, m.per_length});
+    if (totals.pooled.segments > 0)
+      eval::write_segment_error_svg(out / "segment_errors.svg", lines, "Error against segment length");
+  }
+  spdlog::info("evaluate: wrote metrics.json, metrics.md{} to {}", a.no_plots ? "" : " and plots", out.string());
+}
+
+}  // namespace
 
 void add_evaluate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("evaluate", "evaluate (not built yet)");
-  cmd->callback([] { throw std::runtime_error("stage 'evaluate' is not built yet"); });
+  auto args = std::make_shared<EvaluateArgs>();
+  auto* cmd = app.add_subcommand(
+      "evaluate", "KITTI odometry metric (devkit definition) of result trajectories against ground truth");
+  cmd->add_option("--gt", args->gt, "ground-truth poses (KITTI format)");
+  cmd->add_option("--result", args->result, "result poses (KITTI format, as many as the ground truth)");
+  cmd->add_option("--name", args->name, "sequence name in the report (default: the result's file stem)");
+  cmd->add_option("--gt-dir", args->gt_dir, "folder of ground-truth NN.txt (folder mode)");
+  cmd->add_option("--result-dir", args->result_dir, "folder of result NN.txt (folder mode)");
+  cmd->add_option("--sequences", args->sequences, "sequences to evaluate in folder mode, e.g. 00,01 (default: all)")
+      ->delimiter(',');
+  cmd->add_option("--gt-frame", args->gt_frame, "frame of the ground-truth poses")
+      ->check(CLI::IsMember({"camera", "velodyne"}))
+      ->capture_default_str();
+  cmd->add_option("--result-frame", args->result_frame, "frame of the result poses")
+      ->check(CLI::IsMember({"camera", "velodyne"}))
+      ->capture_default_str();
+  cmd->add_option("--calib", args->calib, "calib.txt with Tr, for velodyne-frame poses");
+  cmd->add_option("--calib-dir", args->calib_dir, "folder with NN/calib.txt (KITTI sequences/), folder mode");
+  cmd->add_option("--out", args->out, "folder for metrics.json, metrics.md and the SVG plots");
+  cmd->add_option("--label", args->label, "name of the result in plots")->capture_default_str();
+  cmd->add_flag("--no-plots", args->no_plots, "write only metrics.json and metrics.md");
+  cmd->add_flag("--double-distances", args->double_distances,
+                "accumulate path length in double precision (the devkit uses float)");
+  cmd->callback([args] { run_evaluate(*args); });
 }
 
 }  // namespace debias::cli

@@ -1,0 +1,172 @@
+// Trajectory and segment-error figures (SVG).
+#include "debias/eval/plots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "svg.hpp"
+
+namespace debias::eval {
+
+namespace {
+
+struct Axes2 {
+  double horizontal, forward, up;
+};
+
+// Top-view and height coordinates of a pose position in the plot's frame convention.
+Axes2 plot_coords(const geometry::Mat4& T, PoseFrame frame) {
+  const double x = T(0, 3), y = T(1, 3), z = T(2, 3);
+  if (frame == PoseFrame::camera) return {x, z, -y};
+  return {-y, x, z};  // velodyne: right = -y, forward = x, up = z
+}
+
+std::string dash_of(std::size_t i) { return i == 0 ? "" : (i % 2 == 0 ? "6 3" : ""); }
+
+void prepare(const fs::path& path) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+}
+
+}  // namespace
+
+void write_trajectory_svg(const fs::path& path, const std::vector<LabelledTrajectory>& trajectories,
+                          const std::string& title, PoseFrame frame) {
+  if (trajectories.empty() || trajectories.front().poses.empty())
+    throw std::invalid_argument("write_trajectory_svg: nothing to plot for " + path.string());
+  // Distance along the first trajectory gives the height profile a shared x axis.
+  const Trajectory& ref = trajectories.front().poses;
+  std::vector<double> dist(ref.size(), 0.0);
+  for (std::size_t k = 1; k < ref.size(); ++k)
+    dist[k] = dist[k - 1] + (ref[k].block<3, 1>(0, 3) - ref[k - 1].block<3, 1>(0, 3)).norm();
+
+  std::vector<std::vector<Axes2>> coords;
+  svg::Range hr, fr, ur;
+  for (const LabelledTrajectory& t : trajectories) {
+    std::vector<Axes2> cs;
+    cs.reserve(t.poses.size());
+    for (const auto& T : t.poses) {
+      cs.push_back(plot_coords(T, frame));
+      hr.include(cs.back().horizontal);
+      fr.include(cs.back().forward);
+      ur.include(cs.back().up);
+    }
+    coords.push_back(std::move(cs));
+  }
+  hr.pad(0.04);
+  fr.pad(0.04);
+  // The top view's height follows the data's aspect ratio (within limits), so a straight drive
+  // does not leave most of the figure empty.
+  const double W = 900, left = 80, right = 30, pw = W - left - right, prof_h = 200;
+  const double top_h = std::clamp(pw * fr.span() / hr.span(), 260.0, 720.0);
+  svg::Canvas c(W, 50 + top_h + 70 + prof_h + 60);
+  c.text(W / 2, 26, title, 17, "middle", 0, "bold");
+  svg::Panel top{left, 60, pw, top_h, hr, fr};
+  svg::Panel prof{left, 60 + top_h + 70, pw, prof_h, {}, ur};
+  auto along = [&](std::size_t i, std::size_t k) {
+    // Trajectories with another frame count fall back to their own path length.
+    if (trajectories[i].poses.size() == ref.size()) return dist[k];
+    double d = 0;
+    for (std::size_t j = 1; j <= k; ++j)
+      d += (trajectories[i].poses[j].block<3, 1>(0, 3) - trajectories[i].poses[j - 1].block<3, 1>(0, 3)).norm();
+    return d;
+  };
+  for (std::size_t i = 0; i < trajectories.size(); ++i) prof.xr.include(along(i, trajectories[i].poses.size() - 1));
+  prof.xr.include(0);
+  top.equal_aspect();
+  prof.xr.pad(0.0);
+  prof.yr.pad(0.08);
+
+  const std::string axis_h = frame == PoseFrame::camera ? "x (m)" : "-y (m)";
+  const std::string axis_f = frame == PoseFrame::camera ? "z (m)" : "x (m)";
+  const std::string axis_u = frame == PoseFrame::camera ? "height −y (m)" : "height z (m)";
+  top.draw_axes(c, axis_h, axis_f, "Top view (equal scale)");
+  prof.draw_axes(c, "distance along " + trajectories.front().label + " (m)", axis_u, "Height profile");
+
+  std::vector<svg::LegendEntry> entries;
+  for (std::size_t i = 0; i < trajectories.size(); ++i) {
+    const auto& cs = coords[i];
+    std::vector<std::pair<double, double>> tp, hp;
+    tp.reserve(cs.size());
+    hp.reserve(cs.size());
+    double d = 0;
+    const bool shared = trajectories[i].poses.size() == ref.size();
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      if (!shared && k > 0)
+        d += (trajectories[i].poses[k].block<3, 1>(0, 3) - trajectories[i].poses[k - 1].block<3, 1>(0, 3)).norm();
+      tp.emplace_back(top.px(cs[k].horizontal), top.py(cs[k].forward));
+      hp.emplace_back(prof.px(shared ? dist[k] : d), prof.py(cs[k].up));
+    }
+    const std::string& col = svg::colour(i);
+    const double width = i == 0 ? 2.0 : 1.6;
+    c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", top.clip_id()));
+    c.polyline(tp, col, width, dash_of(i));
+    c.raw("</g>\n");
+    c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", prof.clip_id()));
+    c.polyline(hp, col, width, dash_of(i));
+    c.raw("</g>\n");
+    entries.push_back({trajectories[i].label, col, dash_of(i), false});
+  }
+  // Start and end of the reference, so the direction of travel is clear.
+  const auto& r0 = coords.front().front();
+  const auto& r1 = coords.front().back();
+  c.circle(top.px(r0.horizontal), top.py(r0.forward), 5, "#2ca02c", "white");
+  c.circle(top.px(r1.horizontal), top.py(r1.forward), 5, "#d62728", "white");
+  entries.push_back({"start", "#2ca02c", "", true});
+  entries.push_back({"end", "#d62728", "", true});
+  svg::legend(c, top.x + 10, top.y + 10, entries);
+  prepare(path);
+  c.save(path.string());
+}
+
+void write_segment_error_svg(const fs::path& path, const std::vector<LabelledLengthErrors>& runs,
+                             const std::string& title) {
+  if (runs.empty()) throw std::invalid_argument("write_segment_error_svg: nothing to plot for " + path.string());
+  const double W = 960, H = 420, pw = 360, ph = 280;
+  svg::Canvas c(W, H);
+  c.text(W / 2, 26, title, 17, "middle", 0, "bold");
+  svg::Panel pt{90, 70, pw, ph, {}, {}};
+  svg::Panel pr{90 + pw + 100, 70, pw, ph, {}, {}};
+  std::vector<double> xt;
+  for (const auto& run : runs)
+    for (const LengthMetrics& l : run.per_length) {
+      pt.xr.include(l.length_m);
+      pr.xr.include(l.length_m);
+      if (l.segments == 0) continue;
+      pt.yr.include(l.t_err_pct);
+      pr.yr.include(l.r_err_deg_per_100m);
+      if (std::find(xt.begin(), xt.end(), l.length_m) == xt.end()) xt.push_back(l.length_m);
+    }
+  std::sort(xt.begin(), xt.end());
+  for (svg::Panel* p : {&pt, &pr}) {
+    p->yr.include(0);  // errors start from zero so that runs compare by height
+    p->xr.pad(0.06);
+    p->yr.pad(0.0);
+    p->yr.hi += 0.08 * p->yr.span();
+  }
+  pt.draw_axes(c, "segment length (m)", "translational error (%)", "Translation", xt);
+  pr.draw_axes(c, "segment length (m)", "rotational error (deg/100 m)", "Rotation", xt);
+  std::vector<svg::LegendEntry> entries;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string& col = svg::colour(i);
+    std::vector<std::pair<double, double>> lt, lr;
+    for (const LengthMetrics& l : runs[i].per_length) {
+      if (l.segments == 0 || !std::isfinite(l.t_err_pct)) continue;
+      lt.emplace_back(pt.px(l.length_m), pt.py(l.t_err_pct));
+      lr.emplace_back(pr.px(l.length_m), pr.py(l.r_err_deg_per_100m));
+    }
+    c.polyline(lt, col, 2, dash_of(i));
+    c.polyline(lr, col, 2, dash_of(i));
+    for (const auto& [x, y] : lt) c.circle(x, y, 3.5, col, "white");
+    for (const auto& [x, y] : lr) c.circle(x, y, 3.5, col, "white");
+    entries.push_back({runs[i].label, col, dash_of(i), true});
+  }
+  // Errors fall with segment length, so the top-right corner of the rotation panel is free.
+  svg::legend(c, pr.x + pr.w - svg::legend_width(entries) - 8, pr.y + 8, entries);
+  prepare(path);
+  c.save(path.string());
+}
+
+}  // namespace debias::eval
