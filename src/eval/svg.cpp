@@ -53,8 +53,10 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
       step = f * mag;
       break;
     }
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step)
-    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  // Integer multiples of the step, so that labels do not drift with repeated addition.
+  const auto first = static_cast<long long>(std::ceil(lo / step - 1e-9));
+  const auto last = static_cast<long long>(std::floor(hi / step + 1e-9));
+  for (long long k = first; k <= last; ++k) ticks.push_back(static_cast<double>(k) * step);
   return ticks;
 }
 
