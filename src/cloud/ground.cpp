@@ -46,7 +46,7 @@ void segment_ground(const io::Scan& scan, const RangeImage& image, const GroundC
     float z_g = -config.sensor_height;
     for (std::uint32_t k = count[static_cast<std::size_t>(c)]; k < count[static_cast<std::size_t>(c) + 1]; ++k) {
       const auto& p = scan.points[order[k]];
-      const float rho = std::hypot(p.x, p.y);
+      const float rho = std::sqrt(p.x * p.x + p.y * p.y);
       const float run = std::max(0.0F, rho - rho_g);
       if (std::fabs(p.z - z_g) <= slope * run + config.step_tolerance) {
         ground[order[k]] = 1;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "debias/io/scan.hpp"
@@ -30,10 +31,13 @@ struct SceneOptions {
   int columns = 2000;
   float max_range = 80.0F;
   float ground_slope = 0.0F;  ///< ground z = -height + ground_slope * x (a ramp ahead)
+  float range_noise = 0.0F;   ///< metres, Gaussian, along the ray (seeded, reproducible)
 };
 
 inline SyntheticScan make_scene(const SceneOptions& o = {}) {
   SyntheticScan s;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
   for (int r = 0; r < o.rings; ++r) {
     const double el = (2.0 - 26.8 * r / (o.rings - 1)) * std::numbers::pi / 180.0;
     for (int c = 0; c < o.columns; ++c) {
@@ -78,7 +82,7 @@ inline SyntheticScan make_scene(const SceneOptions& o = {}) {
         }
       }
       if (best >= o.max_range) continue;
-      const Eigen::Vector3d p = best * d;
+      const Eigen::Vector3d p = (best + static_cast<double>(o.range_noise) * noise(rng)) * d;
       const bool bright = what == Surface::kWall && std::fabs(p.y()) < 0.5;
       s.scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
                                bright ? 0.95F : 0.3F});

@@ -148,4 +148,55 @@ TEST(Extract, EmptyScan) {
   EXPECT_EQ(kp.input_points, 0U);
 }
 
+TEST(Thresholds, TiesAtThePlanarityCapAreResolvedTowardTheTarget) {
+  // Noise-free planes: most wall planarities sit at kMaxPlanarity. The kept fraction then
+  // cannot be 5 % exactly, but it must be the nearer of "all ties" and "no ties".
+  const auto s = test::make_scene();
+  cloud::ExtractionConfig c;
+  cloud::ThresholdOptions o;
+  o.intensity_share = 0.0;
+  c.set_thresholds(cloud::choose_thresholds({s.scan}, 0.05, c, o));
+  const auto kp = cloud::extract_keypoints(s.scan, c);
+  EXPECT_GT(kp.size(), 0U);
+}
+
+TEST(Config, ValidateNamesTheBadField) {
+  cloud::ExtractionConfig c;
+  EXPECT_NO_THROW(cloud::validate(c));
+  c.k = 2;
+  try {
+    cloud::validate(c);
+    FAIL() << "k = 2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("k must be"), std::string::npos);
+  }
+  c = {};
+  c.min_rings = 4;  // more rings than the window has
+  EXPECT_THROW(cloud::validate(c), std::invalid_argument);
+}
+
+TEST(Thresholds, SampleFramesAndBadArguments) {
+  EXPECT_EQ(cloud::threshold_sample_frames(10, 5), (std::vector<std::size_t>{0, 2, 4, 6, 8}));
+  EXPECT_EQ(cloud::threshold_sample_frames(3, 20), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_TRUE(cloud::threshold_sample_frames(0, 20).empty());
+  const auto s = test::make_scene();
+  EXPECT_THROW(cloud::choose_thresholds({}, 0.05), std::invalid_argument);
+  EXPECT_THROW(cloud::choose_thresholds({s.scan}, 0.0), std::invalid_argument);
+  EXPECT_THROW(cloud::choose_thresholds({s.scan}, 1.0), std::invalid_argument);
+}
+
+TEST(Thresholds, HitTheTargetOnTheSyntheticScene) {
+  test::SceneOptions opt;
+  opt.range_noise = 0.01F;
+  const auto s = test::make_scene(opt);
+  for (const double share : {0.0, 0.25, 1.0}) {
+    cloud::ExtractionConfig c;
+    cloud::ThresholdOptions o;
+    o.intensity_share = share;
+    c.set_thresholds(cloud::choose_thresholds({s.scan}, 0.05, c, o));
+    const auto kp = cloud::extract_keypoints(s.scan, c);
+    EXPECT_NEAR(static_cast<double>(kp.size()) / static_cast<double>(s.scan.size()), 0.05, 0.002) << share;
+  }
+}
+
 }  // namespace

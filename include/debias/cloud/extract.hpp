@@ -98,6 +98,14 @@ struct ThresholdOptions {
   double intensity_share = 0.25;
 };
 
+/// Evenly spaced frame indices for choose_thresholds: min(frames, max_samples) of them,
+/// index j * frames / n (always includes frame 0).
+std::vector<std::size_t> threshold_sample_frames(std::size_t frames, std::size_t max_samples = 20);
+
+/// Throws std::invalid_argument naming the first bad field (k < 3, negative windows,
+/// non-positive distances, thresholds NaN, image columns < 16).
+void validate(const ExtractionConfig& config);
+
 /// Automatic thresholds, chosen once per sequence from a sample of its frames so that the kept
 /// fraction over the sample equals target_fraction (paper: about 5 %), up to ties. Throws
 /// std::invalid_argument for a target outside (0, 1) or an empty sample.
