@@ -94,8 +94,7 @@ Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::v
   spdlog::info("sim world: {} triangles, {} cylinders, {} spheres ({:.1f} s)", world_->triangle_count(),
                world_->cylinder_count(), world_->sphere_count(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  table_ = laser_table(config_.sensor);
-  calib_ = draw_calibration(table_.lasers(), config_.biases.calibration, config_.seed);
+  init_beams();
 }
 
 Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::vector<double> times,
@@ -103,8 +102,32 @@ Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::v
     : config_(config), T_w_s_(std::move(T_w_s)), times_(std::move(times)), world_(std::move(world)) {
   check_inputs(T_w_s_, times_);
   if (!world_ || !world_->committed()) throw std::invalid_argument("simulator: world must be committed");
+  init_beams();
+}
+
+void Simulator::init_beams() {
   table_ = laser_table(config_.sensor);
   calib_ = draw_calibration(table_.lasers(), config_.biases.calibration, config_.seed);
+  // Beam directions in the sensor frame are the same every frame: tabulate them once.
+  const std::vector<SubRay> subs = footprint(config_.biases.footprint);
+  const int L = table_.lasers(), N = table_.azimuth_steps;
+  true_dirs_.clear();
+  nominal_dirs_.clear();
+  true_dirs_.reserve(static_cast<std::size_t>(L * N) * subs.size());
+  nominal_dirs_.reserve(static_cast<std::size_t>(L * N));
+  for (int c = 0; c < N; ++c) {
+    const double phi = std::numbers::pi - 2.0 * std::numbers::pi * c / N;
+    for (int l = 0; l < L; ++l) {
+      const auto ul = static_cast<std::size_t>(l);
+      nominal_dirs_.push_back(beam(table_.elevation_rad[ul], phi).cast<float>());
+      const double el = table_.elevation_rad[ul] + calib_.d_elevation_rad[ul];
+      const double az = phi + calib_.d_azimuth_rad[ul];
+      const Eigen::Vector3d d = beam(el, az);
+      const Eigen::Vector3d u(-std::sin(az), std::cos(az), 0.0);
+      const Eigen::Vector3d v = beam(el + std::numbers::pi / 2, az);
+      for (const auto& sr : subs) true_dirs_.push_back((d + sr.a * u + sr.b * v).normalized().cast<float>());
+    }
+  }
 }
 
 Mat4 Simulator::pose_at(double t) const {
@@ -170,29 +193,19 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
       if (motion) T = t < 0 ? geometry::se3_exp((t / dt_prev) * xi_prev) * Tk : geometry::se3_exp((t / dt_next) * xi_next) * Tk;
       Tc[static_cast<std::size_t>(ci)] = T;
       if (deskew) Mc[static_cast<std::size_t>(ci)] = geometry::se3_inverse(Tk) * T;
-      const Eigen::Matrix3d R = T.block<3, 3>(0, 0);
+      const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
       const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
-      const double phi = std::numbers::pi - 2.0 * std::numbers::pi * c / N;
-      for (int l = 0; l < L; ++l) {
-        const auto ul = static_cast<std::size_t>(l);
-        const double el = table_.elevation_rad[ul] + calib_.d_elevation_rad[ul];
-        const double az = phi + calib_.d_azimuth_rad[ul];
-        const Eigen::Vector3d d = beam(el, az);
-        const Eigen::Vector3d u(-std::sin(az), std::cos(az), 0.0);
-        const Eigen::Vector3d v = beam(el + std::numbers::pi / 2, az);
-        for (std::size_t j = 0; j < nsub; ++j) {
-          const Eigen::Vector3d dj = (d + subs[j].a * u + subs[j].b * v).normalized();
-          Ray& ray = rays[(static_cast<std::size_t>(ci * L + l)) * nsub + j];
-          ray.origin = o;
-          ray.dir = (R * dj).cast<float>();
-          ray.tmax = tmax;
-        }
+      const std::size_t first = static_cast<std::size_t>(c) * static_cast<std::size_t>(L) * nsub;
+      for (std::size_t q = 0; q < static_cast<std::size_t>(L) * nsub; ++q) {
+        Ray& ray = rays[static_cast<std::size_t>(ci * L) * nsub + q];
+        ray.origin = o;
+        ray.dir = R * true_dirs_[first + q];
+        ray.tmax = tmax;
       }
     }
     world_->cast(rays, hits);
     for (int ci = 0; ci < nc; ++ci) {
       const int c = c0 + ci;
-      const double phi = std::numbers::pi - 2.0 * std::numbers::pi * c / N;
       for (int l = 0; l < L; ++l) {
         const auto ul = static_cast<std::size_t>(l);
         const std::size_t base = static_cast<std::size_t>(ci * L + l) * nsub;
@@ -224,7 +237,7 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
         range += calib_.d_range[ul] + noise;
         if (B.range_walk.enabled) range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, I), B.range_walk.exponent);
         if (range < S.min_range || range > S.max_range) continue;
-        Eigen::Vector3d p = range * beam(table_.elevation_rad[ul], phi);
+        Eigen::Vector3d p = range * nominal_dirs_[static_cast<std::size_t>(c * L + l)].cast<double>();
         if (deskew) p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p + Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
         const std::size_t slot = ul * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
         const float refl = static_cast<float>(std::round(std::clamp(I, 0.0, 1.0) * 100.0) / 100.0);

@@ -70,6 +70,9 @@ class Simulator {
   LaserTable table_;
   LaserCalibration calib_;
   std::shared_ptr<const World> world_;
+  void init_beams();
+  std::vector<Eigen::Vector3f> true_dirs_;     ///< [column][laser][sub-ray], as the beam leaves
+  std::vector<Eigen::Vector3f> nominal_dirs_;  ///< [column][laser], as the point is reported
 };
 
 struct WriteOptions {
