@@ -1,14 +1,94 @@
-#include <stdexcept>
+// The stage subcommands: each takes a job file and runs one stage (or, for `run`, all of them).
+#include <spdlog/spdlog.h>
+
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "debias/pipeline/job.hpp"
+#include "debias/pipeline/stages.hpp"
 
 namespace debias::cli {
+namespace {
+
+struct PipelineArgs {
+  std::string job;
+  std::vector<std::string> sets;
+  bool force = false;
+  std::string sequence;
+  int threads = -1;
+  std::string stages;
+  std::string model;
+};
+
+pipeline::Job load(const PipelineArgs& a) {
+  auto sets = a.sets;
+  if (a.threads >= 0) sets.push_back("threads=" + std::to_string(a.threads));
+  return pipeline::load_job(a.job, sets);
+}
+
+pipeline::StageOptions options(const PipelineArgs& a) {
+  pipeline::StageOptions o;
+  o.force = a.force;
+  if (!a.sequence.empty()) o.sequence = a.sequence;
+  if (!a.model.empty()) o.model = a.model;
+  return o;
+}
+
+CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& help,
+                    const std::shared_ptr<PipelineArgs>& args) {
+  auto* cmd = app.add_subcommand(name, help);
+  cmd->add_option("job", args->job, "job file (YAML, see schemas/job.schema.json)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--set", args->sets, "override a job value, e.g. --set dataset.root=/data/kitti (repeatable)");
+  cmd->add_flag("--force", args->force, "recompute even when the stage's output is complete for this job");
+  cmd->add_option("--sequence", args->sequence, "only this sequence (per-sequence stages)");
+  cmd->add_option("--threads", args->threads, "threads (overrides the job; 0 = all cores)");
+  return cmd;
+}
+
+}  // namespace
 
 void add_pipeline_commands(CLI::App& app) {
-  for (const char* name : {"extract", "odometry", "errors", "cv", "train", "apply", "correct", "report", "map", "run"}) {
-    auto* cmd = app.add_subcommand(name, std::string(name) + " (not built yet)");
-    cmd->callback([n = std::string(name)] { throw std::runtime_error("stage '" + n + "' is not built yet"); });
+  struct Stage {
+    const char* name;
+    const char* help;
+  };
+  const Stage stages[] = {
+      {"extract", "keypoints and GP features per frame (TBB over frames) -> store/<seq>.h5 /extract"},
+      {"odometry", "lidar odometry per sequence (sequences in parallel) -> /odometry, poses/odometry/<seq>.txt"},
+      {"errors", "kappa-window odometry errors against ground truth -> /errors/xi"},
+      {"cv", "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5"},
+      {"correct", "Algorithm 1 with the cross-validated predictions -> /corrected, poses/corrected/<seq>.txt"},
+      {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
+      {"report", "KITTI metric before and after correction -> report.md, report.json, plots/"},
+      {"map", "OctoMap of a trajectory's points (not built yet)"},
+  };
+  for (const auto& s : stages) {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, s.name, s.help, args);
+    cmd->callback([args, name = std::string(s.name)] {
+      const auto job = load(*args);
+      pipeline::run_job(job, options(*args), {name});
+    });
+  }
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "apply", "correct sequences without ground truth with a trained model -> poses/applied/", args);
+    cmd->add_option("--model", args->model, "model file (default <output>/model.h5)");
+    cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"apply"}); });
+  }
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "run", "every stage in order; complete stages are skipped, a killed run resumes", args);
+    cmd->add_option("--stages", args->stages, "comma-separated subset, e.g. extract,odometry");
+    cmd->callback([args] {
+      std::vector<std::string> list;
+      std::stringstream ss(args->stages);
+      for (std::string s; std::getline(ss, s, ',');)
+        if (!s.empty()) list.push_back(s);
+      pipeline::run_job(load(*args), options(*args), list);
+    });
   }
 }
 

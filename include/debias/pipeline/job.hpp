@@ -1,0 +1,100 @@
+#pragma once
+// A job: what dataset to run on, each stage's parameters, where results go. Loaded from YAML
+// (schemas/job.schema.json documents it) and validated once here; every stage gets plain structs.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "debias/cloud/extract.hpp"
+#include "debias/geometry/se3.hpp"
+#include "debias/gp/model.hpp"
+#include "debias/odometry/config.hpp"
+#include "debias/sim/config.hpp"
+#include "debias/sim/trajectory.hpp"
+
+namespace debias::pipeline {
+
+namespace fs = std::filesystem;
+
+/// One simulated sequence: a trajectory (KITTI pose file or built-in path) driven by the simulator.
+struct SimSequenceSpec {
+  std::string name;
+  std::optional<fs::path> poses;      ///< KITTI camera-0 pose file; else `path` is used
+  std::optional<fs::path> calib;      ///< calib.txt for `poses` (default: beside it, else KITTI 00)
+  sim::PathConfig path;               ///< built-in path when `poses` is not given
+  std::size_t max_frames = 0;         ///< 0 = every pose
+  bool ground_truth = true;           ///< false: treated like a test sequence (no gt used)
+};
+
+struct DatasetSpec {
+  enum class Kind { kKitti, kSim };
+  Kind kind = Kind::kSim;
+  fs::path root;                          ///< kitti: dataset root (sequences/, poses/)
+  std::vector<std::string> sequences;     ///< kitti: sequences to process
+  std::vector<std::string> test_sequences;  ///< kitti: sequences without ground truth (apply flow)
+  std::optional<geometry::Mat4> Tr;       ///< fallback calibration when calib.txt lacks Tr
+  /// KISS-ICP's fix for the KITTI vertical-angle calibration error (degrees; 0 = off, the
+  /// paper's setting; KISS-ICP uses 0.205).
+  double vertical_angle_correction_deg = 0.0;
+  std::size_t max_frames = 0;             ///< kitti: cap frames per sequence (0 = all)
+  sim::SimConfig sim;
+  std::vector<SimSequenceSpec> sim_sequences;
+};
+
+struct ExtractStage {
+  cloud::ExtractionConfig config;
+  bool auto_intensity = true;   ///< eps_I chosen per sequence
+  bool auto_planarity = true;   ///< eps_p chosen per sequence
+  double target_fraction = 0.05;
+  double intensity_share = 0.25;
+  int sample_frames = 10;       ///< frames sampled per sequence for auto thresholds
+  std::size_t batch_frames = 32;  ///< frames processed in parallel between store writes
+};
+
+/// The six DOF of xi_err = [rho; phi] (DESIGN.md): x, y, z, roll, pitch, yaw.
+enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
+Dof dof_from_string(const std::string& s);
+std::string to_string(Dof d);
+
+struct CvStage {
+  std::vector<Dof> dofs = {Dof::kZ, Dof::kRoll, Dof::kPitch};
+  std::map<Dof, std::string> features = {{Dof::kZ, "normals3"}, {Dof::kRoll, "azimuth16"}, {Dof::kPitch, "normals3"}};
+  gp::GpConfig gp;
+  /// Beyond the paper: a prediction whose predictive sd exceeds this multiple of |mean| is
+  /// shrunk toward zero (0 = off, the paper's setting).
+  double variance_gate = 0.0;
+};
+
+struct MapStage {
+  double resolution = 0.2;
+  double max_range = 40.0;
+  std::size_t every_kth_frame = 1;
+  bool keypoints_only = false;
+};
+
+struct Job {
+  std::string name;
+  fs::path source;            ///< the YAML file it came from
+  fs::path output;            ///< results/<job> by default
+  int threads = 0;            ///< 0 = all cores
+  DatasetSpec dataset;
+  ExtractStage extract;
+  odometry::OdometryConfig odometry;
+  int kappa = 10;
+  CvStage cv;
+  MapStage map;
+  /// Hash of everything that determines a stage's output (that stage and those before it).
+  std::map<std::string, std::string> stage_hash;
+
+  [[nodiscard]] fs::path store_dir() const { return output / "store"; }
+  [[nodiscard]] fs::path store_path(const std::string& seq) const { return store_dir() / (seq + ".h5"); }
+  [[nodiscard]] std::string hash(const std::string& stage) const { return stage_hash.at(stage); }
+};
+
+/// Loads and validates a job. `overrides` are "key.path=value" strings (e.g. dataset.root=/data)
+/// applied before validation. Every error is an InputError "<file>:<line>: <yaml.path>: <what>".
+Job load_job(const fs::path& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace debias::pipeline

@@ -1,0 +1,99 @@
+#include "debias/pipeline/dataset.hpp"
+
+#include <Eigen/Geometry>
+
+#include "debias/io/kitti.hpp"
+#include "debias/sim/simulator.hpp"
+#include "debias/sim/trajectory.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+class KittiSource final : public SequenceSource {
+ public:
+  KittiSource(const DatasetSpec& spec, const std::string& name, bool use_ground_truth)
+      : seq_(spec.root, name, spec.Tr), vertical_deg_(spec.vertical_angle_correction_deg) {
+    n_ = spec.max_frames > 0 ? std::min(spec.max_frames, seq_.size()) : seq_.size();
+    times_.assign(seq_.times().begin(), seq_.times().begin() + static_cast<long>(n_));
+    if (use_ground_truth && seq_.has_ground_truth()) {
+      gt_.assign(seq_.ground_truth_velodyne().begin(), seq_.ground_truth_velodyne().begin() + static_cast<long>(n_));
+    }
+  }
+  const std::string& name() const override { return seq_.name(); }
+  std::size_t size() const override { return n_; }
+  io::Scan scan(std::size_t frame) const override {
+    io::Scan s = seq_.read_scan(frame);
+    if (vertical_deg_ != 0.0) correct_vertical_angle(s, vertical_deg_);
+    return s;
+  }
+  const std::vector<double>& times() const override { return times_; }
+  bool has_ground_truth() const override { return !gt_.empty(); }
+  const geometry::Trajectory& ground_truth_velodyne() const override { return gt_; }
+  const geometry::Mat4& Tr() const override { return seq_.calib().Tr; }
+
+ private:
+  io::KittiSequence seq_;
+  double vertical_deg_;
+  std::size_t n_ = 0;
+  std::vector<double> times_;
+  geometry::Trajectory gt_;
+};
+
+class SimSource final : public SequenceSource {
+ public:
+  SimSource(const DatasetSpec& spec, const SimSequenceSpec& seq) : name_(seq.name) {
+    sim::SimTrajectory traj = seq.poses ? sim::load_kitti_trajectory(*seq.poses, seq.calib, std::nullopt, seq.max_frames)
+                                        : sim::builtin_path(seq.path);
+    if (seq.max_frames > 0 && traj.T_w_s.size() > seq.max_frames) {
+      traj.T_w_s.resize(seq.max_frames);
+      traj.times.resize(seq.max_frames);
+    }
+    Tr_ = traj.calib.Tr;
+    times_ = traj.times;
+    if (seq.ground_truth) gt_ = traj.T_w_s;
+    sim_ = std::make_unique<sim::Simulator>(spec.sim, traj.T_w_s, traj.times);
+  }
+  const std::string& name() const override { return name_; }
+  std::size_t size() const override { return sim_->size(); }
+  io::Scan scan(std::size_t frame) const override { return sim_->frame(frame); }
+  const std::vector<double>& times() const override { return times_; }
+  bool has_ground_truth() const override { return !gt_.empty(); }
+  const geometry::Trajectory& ground_truth_velodyne() const override { return gt_; }
+  const geometry::Mat4& Tr() const override { return Tr_; }
+
+ private:
+  std::string name_;
+  std::unique_ptr<sim::Simulator> sim_;
+  geometry::Mat4 Tr_ = geometry::Mat4::Identity();
+  std::vector<double> times_;
+  geometry::Trajectory gt_;
+};
+
+}  // namespace
+
+void correct_vertical_angle(io::Scan& scan, double degrees) {
+  const double angle = degrees * M_PI / 180.0;
+  for (auto& p : scan.points) {
+    const Eigen::Vector3d v(p.x, p.y, p.z);
+    const Eigen::Vector3d axis = v.cross(Eigen::Vector3d::UnitZ());
+    if (axis.norm() < 1e-9) continue;
+    const Eigen::Vector3d r = Eigen::AngleAxisd(angle, axis.normalized()) * v;
+    p.x = static_cast<float>(r.x());
+    p.y = static_cast<float>(r.y());
+    p.z = static_cast<float>(r.z());
+  }
+}
+
+std::vector<std::shared_ptr<SequenceSource>> open_sequences(const Job& job) {
+  std::vector<std::shared_ptr<SequenceSource>> out;
+  const auto& d = job.dataset;
+  if (d.kind == DatasetSpec::Kind::kKitti) {
+    for (const auto& s : d.sequences) out.push_back(std::make_shared<KittiSource>(d, s, true));
+    for (const auto& s : d.test_sequences) out.push_back(std::make_shared<KittiSource>(d, s, false));
+  } else {
+    for (const auto& s : d.sim_sequences) out.push_back(std::make_shared<SimSource>(d, s));
+  }
+  return out;
+}
+
+}  // namespace debias::pipeline

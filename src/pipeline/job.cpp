@@ -1,0 +1,344 @@
+#include "debias/pipeline/job.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "debias/version.hpp"
+#include "yaml_reader.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string dump(const YAML::Node& n) {
+  if (!n) return "~";
+  YAML::Emitter e;
+  e << n;
+  return e.c_str();
+}
+
+void apply_override(YAML::Node& root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set '" + text + "': expected key.path=value");
+  const std::string key = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set '" + text + "': value is not valid YAML: " + e.what());
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  // yaml-cpp nodes are handles: walking with operator[] on copies edits the same tree.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next || next.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    if (!next.IsMap()) throw InputError("--set '" + text + "': '" + parts[i] + "' is not a mapping");
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+}
+
+fs::path resolve(const std::string& p) { return fs::path(p); }
+
+geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
+  const auto n = r.node()[key];
+  r.mark_seen(key);
+  if (!n.IsSequence() || (n.size() != 12 && n.size() != 16)) r.fail(n, key, "expected 12 numbers (3x4 row-major)");
+  geometry::Mat4 T = geometry::Mat4::Identity();
+  for (std::size_t i = 0; i < 12; ++i) T(static_cast<int>(i / 4), static_cast<int>(i % 4)) = n[i].as<double>();
+  return T;
+}
+
+void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
+  auto& s = d.sim;
+  r.optional_int("seed", s.seed, 0);
+  r.optional_bool("deskew", s.deskew);
+  {
+    auto sr = r.child("sensor");
+    std::string model = sim::to_string(s.sensor.model);
+    sr.optional_string("model", model, {"hdl64", "hdl32", "vlp16"});
+    s.sensor.model = sim::parse_sensor_model(model);
+    sr.optional_int("azimuth_steps", s.sensor.azimuth_steps, 0, 100000);
+    sr.optional_double("rate_hz", s.sensor.rate_hz, 0.0, 100.0, true);
+    sr.optional_double("min_range", s.sensor.min_range, 0.0, 100.0);
+    sr.optional_double("max_range", s.sensor.max_range, 1.0, 1000.0);
+    sr.optional_double("range_noise_sigma", s.sensor.range_noise_sigma, 0.0, 1.0);
+    sr.optional_double("dropout_probability", s.sensor.dropout_probability, 0.0, 1.0);
+    sr.finish();
+  }
+  {
+    auto br = r.child("biases");
+    std::string preset;
+    br.optional_string("preset", preset, {"all", "none"});
+    if (preset == "all") s.biases = sim::BiasConfig::all();
+    if (preset == "none") s.biases = sim::BiasConfig::none();
+    auto c = br.child("calibration");
+    c.optional_bool("enabled", s.biases.calibration.enabled);
+    c.optional_double("elevation_sigma_deg", s.biases.calibration.elevation_sigma_deg, 0.0, 5.0);
+    c.optional_double("range_sigma", s.biases.calibration.range_sigma, 0.0, 1.0);
+    c.optional_double("azimuth_sigma_deg", s.biases.calibration.azimuth_sigma_deg, 0.0, 5.0);
+    c.finish();
+    auto f = br.child("footprint");
+    f.optional_bool("enabled", s.biases.footprint.enabled);
+    f.optional_double("divergence_mrad", s.biases.footprint.divergence_mrad, 0.0, 100.0);
+    f.optional_int("rings", s.biases.footprint.rings, 0, 8);
+    f.optional_int("rays_per_ring", s.biases.footprint.rays_per_ring, 1, 64);
+    std::string combine;
+    f.optional_string("combine", combine, {"mean", "first", "strongest"});
+    if (!combine.empty()) s.biases.footprint.combine = sim::parse_footprint_combine(combine);
+    f.finish();
+    auto w = br.child("range_walk");
+    w.optional_bool("enabled", s.biases.range_walk.enabled);
+    w.optional_double("walk_m", s.biases.range_walk.walk_m, 0.0, 1.0);
+    w.optional_double("exponent", s.biases.range_walk.exponent, 0.0, 10.0);
+    w.finish();
+    auto m = br.child("motion_distortion");
+    m.optional_bool("enabled", s.biases.motion.enabled);
+    m.finish();
+    br.finish();
+  }
+  {
+    auto wr = r.child("world");
+    wr.optional_double("density", s.world.density, 0.0, 10.0);
+    wr.optional_double("road_half_width", s.world.road_half_width, 1.0, 50.0);
+    wr.optional_double("district_size", s.world.district_size, 10.0, 10000.0);
+    wr.finish();
+  }
+  if (r.has("sequences")) {
+    r.mark_seen("sequences");
+    const auto seqs = r.node()["sequences"];
+    if (!seqs.IsSequence()) r.fail(seqs, "sequences", "expected a list of sequences");
+    for (std::size_t i = 0; i < seqs.size(); ++i) {
+      SimSequenceSpec spec;
+      YamlReader rr(seqs[i], r.key_path("sequences") + "[" + std::to_string(i) + "]", file);
+      rr.optional_string("name", spec.name);
+      if (spec.name.empty()) r.fail(seqs[i], "sequences", "every simulated sequence needs a name");
+      std::string poses, calib;
+      rr.optional_string("poses", poses);
+      rr.optional_string("calib", calib);
+      if (!poses.empty()) spec.poses = resolve(poses);
+      if (!calib.empty()) spec.calib = resolve(calib);
+      auto pr = rr.child("path");
+      std::string kind = "straight";
+      pr.optional_string("kind", kind, {"straight", "loop", "hills"});
+      spec.path.kind = sim::parse_path_kind(kind);
+      pr.optional_double("length", spec.path.length, 1.0, 1e6);
+      pr.optional_double("speed", spec.path.speed, 0.0, 100.0);
+      pr.optional_double("hill_amplitude", spec.path.hill_amplitude, 0.0, 100.0);
+      pr.optional_double("hill_wavelength", spec.path.hill_wavelength, 1.0, 1e5);
+      pr.finish();
+      rr.optional_int("max_frames", spec.max_frames, 0);
+      rr.optional_bool("ground_truth", spec.ground_truth);
+      rr.finish();
+      d.sim_sequences.push_back(spec);
+    }
+  }
+  r.finish();
+}
+
+}  // namespace
+
+Dof dof_from_string(const std::string& s) {
+  static const std::map<std::string, Dof> names = {{"x", Dof::kX},       {"y", Dof::kY},         {"z", Dof::kZ},
+                                                   {"roll", Dof::kRoll}, {"pitch", Dof::kPitch}, {"yaw", Dof::kYaw}};
+  const auto it = names.find(s);
+  if (it == names.end()) throw InputError("unknown degree of freedom '" + s + "' (x, y, z, roll, pitch, yaw)");
+  return it->second;
+}
+
+std::string to_string(Dof d) {
+  static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  return names[static_cast<int>(d)];
+}
+
+Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  const std::string file = path.string();
+  if (!fs::exists(path)) throw InputError("job file '" + file + "' does not exist");
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(file + ": a job file must be a YAML mapping");
+  for (const auto& o : overrides) apply_override(root, o);
+
+  Job job;
+  job.source = path;
+  YamlReader top(root, "", file);
+  top.optional_string("name", job.name);
+  if (job.name.empty()) job.name = path.stem().string();
+  std::string output;
+  top.optional_string("output", output);
+  job.output = output.empty() ? fs::path("results") / job.name : fs::path(output);
+  top.optional_int("threads", job.threads, 0, 1024);
+  top.optional_int("kappa", job.kappa, 1, 1000);  // also accepted under stages.errors
+
+  // --- dataset ---
+  {
+    auto dr = top.child("dataset");
+    if (!top.has("dataset")) throw InputError(file + ": 'dataset' is required");
+    auto& d = job.dataset;
+    std::string kind;
+    dr.optional_string("kind", kind, {"kitti", "sim"});
+    if (kind.empty()) dr.fail(dr.node(), "'kind' is required (kitti or sim)");
+    d.kind = kind == "kitti" ? DatasetSpec::Kind::kKitti : DatasetSpec::Kind::kSim;
+    std::string root_dir;
+    dr.optional_string("root", root_dir);
+    d.root = root_dir;
+    dr.optional_strings("sequences", d.sequences);
+    dr.optional_strings("test_sequences", d.test_sequences);
+    dr.optional_double("vertical_angle_correction_deg", d.vertical_angle_correction_deg, -5.0, 5.0);
+    dr.optional_int("max_frames", d.max_frames, 0);
+    if (dr.has("Tr")) d.Tr = read_Tr(dr, "Tr");
+    auto sr = dr.child("sim");
+    if (d.kind == DatasetSpec::Kind::kSim) {
+      read_sim(sr, d, file);
+      if (d.sim_sequences.empty()) dr.fail(dr.node(), "a sim dataset needs sim.sequences");
+    } else {
+      if (sr.node() && !sr.node().IsNull()) sr.fail(sr.node(), "only allowed with kind: sim");
+      if (d.root.empty()) dr.fail(dr.node(), "a kitti dataset needs 'root' (e.g. --set dataset.root=/data/kitti)");
+      if (d.sequences.empty() && d.test_sequences.empty()) dr.fail(dr.node(), "list the sequences to run");
+    }
+    dr.finish();
+  }
+
+  // --- stages ---
+  auto stages = top.child("stages");
+  {
+    auto er = stages.child("extract");
+    auto& e = job.extract;
+    er.optional_int("k", e.config.k, 4, 64);
+    e.auto_intensity = er.optional_double_or_auto("eps_intensity", e.config.eps_intensity, 0.0, 1e12, e.auto_intensity);
+    e.auto_planarity = er.optional_double_or_auto("eps_planarity", e.config.eps_planarity, 1.0, 1e12, e.auto_planarity);
+    er.optional_double("target_fraction", e.target_fraction, 0.0, 1.0, true);
+    er.optional_double("intensity_share", e.intensity_share, 0.0, 1.0);
+    er.optional_int("sample_frames", e.sample_frames, 1, 1000);
+    er.optional_int("batch_frames", e.batch_frames, 1, 100000);
+    std::string search = "range_image";
+    er.optional_string("neighbour_search", search, {"range_image", "kdtree"});
+    e.config.search = search == "kdtree" ? cloud::NeighbourSearch::kKdTree : cloud::NeighbourSearch::kRangeImage;
+    er.finish();
+  }
+  {
+    auto orr = stages.child("odometry");
+    auto& o = job.odometry;
+    orr.optional_double("voxel_size", o.voxel_size, 0.01, 100.0, true);
+    orr.optional_int("max_points_per_voxel", o.max_points_per_voxel, 1, 10000);
+    orr.optional_double("max_range", o.max_range, 1.0, 1000.0);
+    orr.optional_double("min_range", o.min_range, 0.0, 100.0);
+    orr.optional_double("initial_threshold", o.initial_threshold, 0.0, 100.0, true);
+    orr.optional_double("fixed_gate", o.fixed_gate, 0.0, 100.0);
+    orr.optional_double("gm_scale", o.gm_scale, -1.0, 1e6);
+    orr.optional_double("plane_sigma", o.plane_sigma, 0.0, 100.0, true);
+    orr.optional_double("point_sigma", o.point_sigma, 0.0, 100.0, true);
+    orr.optional_bool("use_nonplanar", o.use_nonplanar);
+    orr.optional_double("qc_translation", o.qc_translation, 0.0, 1e9, true);
+    orr.optional_double("qc_rotation", o.qc_rotation, 0.0, 1e9, true);
+    orr.optional_bool("use_motion_prior", o.use_motion_prior);
+    orr.optional_bool("continuous_time", o.continuous_time);
+    std::string solver = o.solver == odometry::SolverKind::kCeres ? "ceres" : "gauss_newton";
+    orr.optional_string("solver", solver, {"gauss_newton", "ceres"});
+    o.solver = solver == "ceres" ? odometry::SolverKind::kCeres : odometry::SolverKind::kGaussNewton;
+    std::string normals = o.normal_source == odometry::NormalSource::kMap ? "map" : "keypoint";
+    orr.optional_string("normal_source", normals, {"keypoint", "map"});
+    o.normal_source = normals == "map" ? odometry::NormalSource::kMap : odometry::NormalSource::kKeypoint;
+    orr.optional_int("max_iterations", o.max_iterations, 1, 10000);
+    orr.optional_int("min_matches", o.min_matches, 0);
+    orr.finish();
+  }
+  {
+    auto err = stages.child("errors");
+    err.optional_int("kappa", job.kappa, 1, 1000);
+    err.finish();
+  }
+  {
+    auto cr = stages.child("cv");
+    auto& c = job.cv;
+    std::vector<std::string> dofs;
+    cr.optional_strings("dofs", dofs);
+    if (!dofs.empty()) {
+      c.dofs.clear();
+      for (const auto& s : dofs) {
+        try {
+          c.dofs.push_back(dof_from_string(s));
+        } catch (const InputError& e) {
+          cr.fail(cr.node()["dofs"], "dofs", e.what());
+        }
+      }
+    }
+    auto fr = cr.child("features");
+    for (const char* name : {"x", "y", "z", "roll", "pitch", "yaw"}) {
+      std::string f;
+      fr.optional_string(name, f);
+      if (!f.empty()) c.features[dof_from_string(name)] = f;
+    }
+    fr.finish();
+    for (Dof d : c.dofs) {
+      if (!c.features.count(d)) c.features[d] = "normals3";
+    }
+    auto gr = cr.child("gp");
+    std::string method = gp::to_string(c.gp.method);
+    gr.optional_string("method", method, {"exact", "subset", "vfe"});
+    c.gp.method = gp::method_from_string(method);
+    gr.optional_int("inducing_points", c.gp.inducing_points, 1, 100000);
+    gr.optional_int("subset_size", c.gp.subset_size, 1, 100000);
+    gr.optional_int("restarts", c.gp.restarts, 1, 1000);
+    gr.optional_int("max_iterations", c.gp.max_iterations, 1, 100000);
+    gr.optional_int("seed", c.gp.seed, 0);
+    gr.optional_bool("standardize", c.gp.standardize);
+    gr.finish();
+    cr.optional_double("variance_gate", c.variance_gate, 0.0, 1e6);
+    cr.finish();
+  }
+  {
+    auto mr = stages.child("map");
+    mr.optional_double("resolution", job.map.resolution, 0.01, 10.0);
+    mr.optional_double("max_range", job.map.max_range, 1.0, 1000.0);
+    mr.optional_int("every_kth_frame", job.map.every_kth_frame, 1);
+    mr.optional_bool("keypoints_only", job.map.keypoints_only);
+    mr.finish();
+  }
+  stages.finish();
+  top.finish();
+
+  try {
+    job.odometry.validate();
+    job.cv.gp.validate();
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file + ": " + e.what());
+  }
+
+  const std::string base = std::string(kVersion) + dump(root["dataset"]);
+  const auto st = root["stages"];
+  auto sub = [&](const char* k) { return st ? dump(st[k]) : std::string("~"); };
+  job.stage_hash["extract"] = fnv1a(base + sub("extract"));
+  job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry"));
+  job.stage_hash["errors"] = fnv1a(job.stage_hash["odometry"] + std::to_string(job.kappa));
+  job.stage_hash["cv"] = fnv1a(job.stage_hash["errors"] + sub("cv"));
+  job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
+  return job;
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,44 @@
+#include "stage_common.hpp"
+
+#include <cmath>
+
+namespace debias::pipeline {
+
+void write_prediction(io::H5Store& store, const std::string& group, const Eigen::VectorXd& mean,
+                      const Eigen::VectorXd& var, const gp::GpModel& model, const std::string& feature) {
+  store.write(group + "/mean", std::vector<double>(mean.data(), mean.data() + mean.size()),
+              {"m or rad", "velodyne", "predicted xi_err component, row i is tau = kappa + i"});
+  store.write(group + "/var", std::vector<double>(var.data(), var.data() + var.size()),
+              {"m^2 or rad^2", "velodyne", "predictive variance of the latent f"});
+  const gp::Hyperparameters h = model.hyper();
+  std::vector<double> ls(static_cast<std::size_t>(h.log_length.size()));
+  for (std::size_t i = 0; i < ls.size(); ++i) ls[i] = std::exp(h.log_length(static_cast<Eigen::Index>(i)));
+  store.write(group + "/length_scales", ls, {"feature units", "none", "SE-ARD length scale per input dimension"});
+  store.set_attribute(group, "sigma_f", std::exp(h.log_sf));
+  store.set_attribute(group, "sigma_n", std::exp(h.log_sn));
+  store.set_attribute(group, "objective", model.objective);
+  store.set_attribute(group, "n_train", static_cast<std::int64_t>(model.n_train));
+  store.set_attribute(group, "method", gp::to_string(model.method));
+  store.set_attribute(group, "feature", feature);
+}
+
+std::vector<geometry::Vec6> assemble_xi_star(std::size_t rows, const std::vector<Dof>& dofs,
+                                             const std::vector<Eigen::VectorXd>& means,
+                                             const std::vector<Eigen::VectorXd>& vars, double gate) {
+  std::vector<geometry::Vec6> xi(rows, geometry::Vec6::Zero());
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    const int d = static_cast<int>(dofs[k]);
+    for (std::size_t i = 0; i < rows; ++i) {
+      const double m = means[k](static_cast<Eigen::Index>(i));
+      double w = 1.0;
+      if (gate > 0.0) {
+        const double v = vars[k](static_cast<Eigen::Index>(i));
+        w = m * m / (m * m + gate * v + 1e-300);
+      }
+      xi[i](d) = w * m;
+    }
+  }
+  return xi;
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,27 @@
+#pragma once
+// Helpers shared by the cv, correct, train, apply and report stages.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "debias/geometry/se3.hpp"
+#include "debias/gp/model.hpp"
+#include "debias/io/store.hpp"
+#include "debias/pipeline/job.hpp"
+
+namespace debias::pipeline {
+
+inline fs::path cv_store_path(const Job& job) { return job.store_dir() / "cv.h5"; }
+inline fs::path default_model_path(const Job& job) { return job.output / "model.h5"; }
+
+/// Writes mean, variance and hyperparameters of one prediction under `group`.
+void write_prediction(io::H5Store& store, const std::string& group, const Eigen::VectorXd& mean,
+                      const Eigen::VectorXd& var, const gp::GpModel& model, const std::string& feature);
+
+/// xi* rows (tau = kappa..N-1) from per-DOF predicted means, optionally shrunk where the GP is
+/// unsure: w = m^2 / (m^2 + gate * var) (gate 0 keeps the mean, the paper's setting).
+std::vector<geometry::Vec6> assemble_xi_star(std::size_t rows, const std::vector<Dof>& dofs,
+                                             const std::vector<Eigen::VectorXd>& means,
+                                             const std::vector<Eigen::VectorXd>& vars, double gate);
+
+}  // namespace debias::pipeline

@@ -1,0 +1,142 @@
+// correct: Algorithm 1 with the cross-validated predictions; train / apply: one model fitted on
+// every sequence with ground truth, applied to sequences without (the paper's KITTI 11..21 flow).
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "debias/correction/correction.hpp"
+#include "debias/gp/model_io.hpp"
+#include "debias/io/error.hpp"
+#include "debias/io/kitti.hpp"
+#include "debias/io/store.hpp"
+#include "debias/pipeline/stages.hpp"
+#include "stage_common.hpp"
+#include "store_layout.hpp"
+#include "training_data.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+void write_corrected(const Job& job, const SequenceSource& seq, const std::string& group, const std::string& stage,
+                     const std::string& hash, const geometry::Trajectory& corrected, const std::string& folder) {
+  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
+  store.begin_group(group, stage, hash);
+  store.write(group + "/poses", corrected, {"m", "world<-velodyne", "T_w_s after the correction of Algorithm 1"});
+  store.set_attribute(group, "kappa", static_cast<std::int64_t>(job.kappa));
+  store.commit_group(group);
+  io::write_poses(job.output / "poses" / folder / (seq.name() + ".txt"), io::velodyne_to_camera(corrected, seq.Tr()));
+}
+
+geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
+  io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
+  if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+    throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
+  }
+  return store.read_poses(kOdometry + "/poses");
+}
+
+}  // namespace
+
+void run_correct(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
+  if (!cv.is_complete("cv", job.hash("cv"))) throw InputError("correct: no complete cv stage in " + cv.path().string());
+  for (const auto& seq : ctx.with_ground_truth()) {
+    const auto odom = read_odometry(job, seq->name());
+    std::vector<Eigen::VectorXd> means, vars;
+    for (Dof d : job.cv.dofs) {
+      const std::string g = "cv/" + seq->name() + "/" + to_string(d);
+      const auto m = cv.read_vector(g + "/mean"), v = cv.read_vector(g + "/var");
+      means.emplace_back(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+      vars.emplace_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    }
+    const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
+    const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
+    const auto corrected = correction::apply_correction(odom, xi, job.kappa);
+    write_corrected(job, *seq, kCorrected, "correct", job.hash("cv"), corrected, "corrected");
+    spdlog::info("correct {}: {} frames corrected with kappa {}", seq->name(), odom.size(), job.kappa);
+  }
+}
+
+void run_train(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  const auto gt = ctx.with_ground_truth();
+  if (gt.empty()) throw InputError("train needs at least one sequence with ground truth");
+  std::vector<SequenceData> data;
+  for (const auto& s : gt) data.push_back(load_sequence_data(job, s->name(), true));
+  std::vector<const SequenceData*> all;
+  for (const auto& d : data) all.push_back(&d);
+  std::vector<gp::GpModel> models(job.cv.dofs.size());
+  tbb::parallel_for(std::size_t{0}, job.cv.dofs.size(), [&](std::size_t k) {
+    Eigen::MatrixXd X;
+    Eigen::VectorXd y;
+    stack(all, job.cv.features.at(job.cv.dofs[k]), static_cast<int>(job.cv.dofs[k]), X, y);
+    models[k] = gp::fit_gp(X, y, job.cv.gp);
+  });
+  const fs::path path = default_model_path(job);
+  const fs::path tmp = path.string() + ".partial";
+  fs::create_directories(path.parent_path());
+  fs::remove(tmp);
+  for (std::size_t k = 0; k < models.size(); ++k) gp::save_model(tmp, to_string(job.cv.dofs[k]), models[k]);
+  {
+    io::H5Store store(tmp, io::H5Store::Mode::kReadWrite);
+    std::string dofs, feats;
+    for (Dof d : job.cv.dofs) {
+      // Appended in steps: GCC 12 warns falsely (-Wrestrict) on "," + std::string.
+      if (!dofs.empty()) dofs += ',';
+      dofs += to_string(d);
+      if (!feats.empty()) feats += ',';
+      feats += job.cv.features.at(d);
+    }
+    store.set_attribute("/", "dofs", dofs);
+    store.set_attribute("/", "features", feats);
+    store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
+    store.set_attribute("/", "job_hash", job.hash("cv"));
+    store.set_attribute("/", "stage", std::string("train"));
+  }
+  fs::rename(tmp, path);  // a reader never sees half a model
+  spdlog::info("train: {} models fitted on {} sequences -> {}", models.size(), gt.size(), path.string());
+}
+
+void run_apply(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  const fs::path model_path = ctx.options.model.value_or(default_model_path(job));
+  if (!fs::exists(model_path)) throw InputError("apply: model '" + model_path.string() + "' does not exist; run `debias train`");
+  std::vector<Dof> dofs;
+  std::vector<std::string> feats;
+  int kappa = 0;
+  {
+    io::H5Store meta(model_path, io::H5Store::Mode::kRead);
+    std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
+    for (std::string s; std::getline(ds, s, ',');) dofs.push_back(dof_from_string(s));
+    for (std::string s; std::getline(fs_, s, ',');) feats.push_back(s);
+    kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
+  }
+  if (kappa != job.kappa) {
+    throw InputError("apply: model '" + model_path.string() + "' was trained with kappa " + std::to_string(kappa) +
+                     ", the job uses " + std::to_string(job.kappa));
+  }
+  std::vector<gp::GpModel> models;
+  for (Dof d : dofs) models.push_back(gp::load_model(model_path, to_string(d)));
+  for (const auto& seq : ctx.selected()) {
+    if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
+    const auto t0 = std::chrono::steady_clock::now();
+    const SequenceData data = load_sequence_data(job, seq->name(), false);
+    const auto odom = read_odometry(job, seq->name());
+    std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
+    for (std::size_t k = 0; k < dofs.size(); ++k) models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
+    const auto xi = assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
+    const auto corrected = correction::apply_correction(odom, xi, kappa);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied");
+    io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kReadWrite);
+    store.set_attribute(kApplied, "seconds", secs);
+    double odo_secs = 0;
+    if (store.has_attribute(kOdometry, "seconds")) odo_secs = store.double_attribute(kOdometry, "seconds");
+    spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(), secs,
+                 odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
+  }
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,91 @@
+// cv: leave-one-sequence-out cross-validation. For each sequence with ground truth and each
+// corrected DOF, fit the GP on the other sequences and predict the held-out one. (fold, DOF)
+// pairs run as parallel TBB tasks; the GP's own restarts nest inside.
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "debias/gp/model.hpp"
+#include "debias/io/error.hpp"
+#include "debias/io/store.hpp"
+#include "debias/pipeline/progress.hpp"
+#include "debias/pipeline/stages.hpp"
+#include "stage_common.hpp"
+#include "store_layout.hpp"
+#include "training_data.hpp"
+
+namespace debias::pipeline {
+
+void run_cv(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  const auto gt = ctx.with_ground_truth();
+  if (gt.size() < 2) throw InputError("cv needs at least two sequences with ground truth, the job has " + std::to_string(gt.size()));
+  const fs::path path = cv_store_path(job);
+  const std::string hash = job.hash("cv");
+  {
+    if (!ctx.options.force && fs::exists(path) && io::H5Store(path, io::H5Store::Mode::kRead).is_complete("cv", hash)) {
+      spdlog::info("cv: complete for this job, skipped");
+      return;
+    }
+  }
+  std::vector<SequenceData> data;
+  for (const auto& s : gt) data.push_back(load_sequence_data(job, s->name(), true));
+
+  struct Task {
+    std::size_t fold;
+    Dof dof;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t f = 0; f < data.size(); ++f)
+    for (Dof d : job.cv.dofs) tasks.push_back({f, d});
+  struct Result {
+    Eigen::VectorXd mean, var;
+    gp::GpModel model;
+    double seconds = 0;
+  };
+  std::vector<Result> results(tasks.size());
+  Progress progress("cv", tasks.size(), "fits");
+  tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Task& task = tasks[t];
+    const std::string& feature = job.cv.features.at(task.dof);
+    std::vector<const SequenceData*> train;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (i != task.fold) train.push_back(&data[i]);
+    Eigen::MatrixXd X, Xs;
+    Eigen::VectorXd y, ys;
+    stack(train, feature, static_cast<int>(task.dof), X, y);
+    stack({&data[task.fold]}, feature, static_cast<int>(task.dof), Xs, ys);
+    gp::GpConfig cfg = job.cv.gp;
+    cfg.seed = job.cv.gp.seed + 1000 * task.fold + static_cast<std::uint64_t>(task.dof);
+    Result& r = results[t];
+    r.model = gp::fit_gp(X, y, cfg);
+    r.model.predict(Xs, r.mean, r.var);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.advance();
+  });
+  progress.finish();
+
+  io::H5Store store(path, io::H5Store::Mode::kReadWrite);
+  store.begin_group("cv", "cv", hash);
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const auto& task = tasks[t];
+    const auto& r = results[t];
+    const std::string g = "cv/" + data[task.fold].name + "/" + to_string(task.dof);
+    write_prediction(store, g, r.mean, r.var, r.model, job.cv.features.at(task.dof));
+    store.set_attribute(g, "seconds", r.seconds);
+    const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));
+    const double rmse_before = std::sqrt(ys.squaredNorm() / static_cast<double>(ys.size()));
+    const double rmse_after = std::sqrt((ys - r.mean).squaredNorm() / static_cast<double>(ys.size()));
+    store.set_attribute(g, "rmse_uncorrected", rmse_before);
+    store.set_attribute(g, "rmse_residual", rmse_after);
+    spdlog::info("cv fold {} {}: rmse of xi {:.3e} -> {:.3e} after prediction ({:.1f} s)", data[task.fold].name,
+                 to_string(task.dof), rmse_before, rmse_after, r.seconds);
+  }
+  store.set_attribute("cv", "kappa", static_cast<std::int64_t>(job.kappa));
+  store.set_attribute("cv", "seconds", progress.seconds());
+  store.commit_group("cv");
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,74 @@
+// odometry: keypoints -> poses, one task per sequence (frames in order within it).
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include "debias/io/error.hpp"
+#include "debias/io/kitti.hpp"
+#include "debias/io/store.hpp"
+#include "debias/odometry/lidar_odometry.hpp"
+#include "debias/pipeline/progress.hpp"
+#include "debias/pipeline/stages.hpp"
+#include "store_layout.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
+  const Job& job = ctx.job;
+  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
+  const std::string hash = job.hash("odometry");
+  if (!ctx.options.force && store.is_complete(kOdometry, hash)) {
+    spdlog::info("odometry {}: complete for this job, skipped", seq.name());
+    return;
+  }
+  if (!store.is_complete(kExtract, job.hash("extract"))) {
+    throw InputError("odometry " + seq.name() + ": " + store.path().string() +
+                     " has no complete extract stage for this job; run `debias extract` first");
+  }
+  const std::size_t n = seq.size();
+  odometry::LidarOdometry odom(job.odometry);
+  geometry::Trajectory poses;
+  io::RowMatrixXd velocity(static_cast<Eigen::Index>(n), 6), stats(static_cast<Eigen::Index>(n), 9);
+  std::size_t fallbacks = 0, degenerate = 0;
+  Progress progress("odometry " + seq.name(), n);
+  for (std::size_t f = 0; f < n; ++f) {
+    const std::string kp_path = frame_path(kExtract + "/keypoints", f);
+    cloud::KeypointCloud kp = keypoints_from_matrix(store.read_matrix_f(kp_path));
+    kp.has_times = store.has_attribute(kp_path, "has_times") && store.int_attribute(kp_path, "has_times") == 1;
+    const odometry::FrameResult r = odom.register_frame(kp, seq.times()[f]);
+    if (!r.warning.empty()) spdlog::warn("odometry {} frame {}: {}", seq.name(), f, r.warning);
+    poses.push_back(r.T_w_s);
+    const auto row = static_cast<Eigen::Index>(f);
+    velocity.row(row) = r.velocity.transpose();
+    stats.row(row) << r.iterations, static_cast<double>(r.matches), static_cast<double>(r.keypoints), r.inlier_fraction,
+        r.final_cost, r.seconds, r.min_eigenvalue, r.fallback ? 1.0 : 0.0, r.gate;
+    fallbacks += r.fallback ? 1 : 0;
+    degenerate += r.degenerate ? 1 : 0;
+    progress.advance();
+  }
+  progress.finish();
+  store.begin_group(kOdometry, "odometry", hash);
+  store.write(kOdometry + "/poses", poses, {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
+  store.write(kOdometry + "/velocity", velocity, {"m/s|rad/s", "body", "varpi = [nu; omega] (STEAM)"});
+  store.write(kOdometry + "/stats", stats,
+              {"1|1|1|1|1|s|1|1|m", "none",
+               "columns: iterations, matches, keypoints, inlier_fraction, final_cost, seconds, "
+               "min_information_eigenvalue, fallback, gate"});
+  store.set_attribute(kOdometry, "fallbacks", static_cast<std::int64_t>(fallbacks));
+  store.set_attribute(kOdometry, "degenerate_frames", static_cast<std::int64_t>(degenerate));
+  store.set_attribute(kOdometry, "seconds", progress.seconds());
+  store.commit_group(kOdometry);
+  io::write_poses(job.output / "poses" / "odometry" / (seq.name() + ".txt"), io::velodyne_to_camera(poses, seq.Tr()));
+  spdlog::info("odometry {}: {} frames, {:.1f} frames/s, {} fallbacks, {} degenerate", seq.name(), n, progress.rate(),
+               fallbacks, degenerate);
+}
+
+}  // namespace
+
+void run_odometry(const StageContext& ctx) {
+  const auto seqs = ctx.selected();
+  // Sequences are independent; frames within one are sequential by nature.
+  tbb::parallel_for(std::size_t{0}, seqs.size(), [&](std::size_t i) { odometry_sequence(ctx, *seqs[i]); });
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,150 @@
+// report: the KITTI metric of the odometry and of its correction, as the paper's Table I.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "debias/eval/kitti_metric.hpp"
+#include "debias/eval/plots.hpp"
+#include "debias/eval/report.hpp"
+#include "debias/io/error.hpp"
+#include "debias/io/kitti.hpp"
+#include "debias/io/store.hpp"
+#include "debias/pipeline/stages.hpp"
+#include "stage_common.hpp"
+#include "store_layout.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : "n/a"; }
+
+double relative_change(double before, double after) {
+  return before > 0 && std::isfinite(before) && std::isfinite(after) ? 100.0 * (after - before) / before : NAN;
+}
+
+}  // namespace
+
+void run_report(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  eval::Run odo{"odometry", {}, {}}, cor{"corrected", {}, {}};
+  std::vector<std::size_t> frames;
+  double extract_s = 0, odometry_s = 0, total_frames = 0;
+  const fs::path plots = job.output / "plots";
+  for (const auto& seq : ctx.with_ground_truth()) {
+    io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
+    if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+      throw InputError("report: sequence " + seq->name() + " has no complete odometry in " + store.path().string());
+    }
+    const auto gt_cam = io::velodyne_to_camera(seq->ground_truth_velodyne(), seq->Tr());
+    const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
+    odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
+    std::vector<eval::LabelledTrajectory> traj = {{"ground truth", gt_cam}, {"odometry", odom_cam}};
+    if (store.is_complete(kCorrected, job.hash("cv"))) {
+      const auto cor_cam = io::velodyne_to_camera(store.read_poses(kCorrected + "/poses"), seq->Tr());
+      cor.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, cor_cam));
+      traj.push_back({"corrected", cor_cam});
+    }
+    eval::write_trajectory_svg(plots / ("trajectory_" + seq->name() + ".svg"), traj, "sequence " + seq->name());
+    extract_s += store.read_matrix(kExtract + "/stats").col(5).sum();
+    odometry_s += store.double_attribute(kOdometry, "seconds");
+    total_frames += static_cast<double>(seq->size());
+    frames.push_back(seq->size());
+  }
+  if (odo.sequences.empty()) throw InputError("report: the job has no sequence with ground truth");
+  const bool corrected = cor.sequences.size() == odo.sequences.size();
+  odo.totals = eval::pool(odo.sequences);
+  std::vector<eval::Run> runs = {odo};
+  std::vector<eval::LabelledLengthErrors> lengths = {{"odometry", odo.totals.per_length}};
+  if (corrected) {
+    cor.totals = eval::pool(cor.sequences);
+    runs.push_back(cor);
+    lengths.push_back({"corrected", cor.totals.per_length});
+  }
+  eval::write_segment_error_svg(plots / "segment_errors.svg", lengths, job.name + ": error against segment length");
+
+  eval::ReportMeta meta;
+  meta.title = "debias report: " + job.name;
+  meta.notes.push_back({"kappa", std::to_string(job.kappa)});
+  meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
+  meta.notes.push_back({"dataset", job.dataset.kind == DatasetSpec::Kind::kSim ? "sim" : "kitti"});
+  eval::write_runs_json(job.output / "report.json", runs, meta);
+
+  // report.md: the paper's Table I, then what a reader needs to trust it.
+  std::ofstream md(job.output / "report.md");
+  md << "# " << meta.title << "\n\n";
+  md << "Dataset: " << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
+     << "; kappa = " << job.kappa << "; KITTI vertical-angle correction: "
+     << (job.dataset.vertical_angle_correction_deg != 0.0 ? fmt::format("on ({} deg)", job.dataset.vertical_angle_correction_deg) : "off")
+     << "; corrected DOF:";
+  for (Dof d : job.cv.dofs) md << " " << to_string(d) << " (" << job.cv.features.at(d) << ")";
+  md << "; GP " << gp::to_string(job.cv.gp.method) << ".\n\n";
+  md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the others.\n\n";
+  md << "| Sequence | Frames | Uncorrected t (%) | Corrected t (%) | Uncorrected r (deg/100m) | Corrected r (deg/100m) | "
+        "RPE t (cm) | RPE t corr. (cm) |\n|---|---|---|---|---|---|---|---|\n";
+  int improved = 0;
+  for (std::size_t i = 0; i < odo.sequences.size(); ++i) {
+    const auto& a = odo.sequences[i].metrics;
+    md << "| " << odo.sequences[i].name << " | " << frames[i] << " | " << pct(a.t_err_pct) << " | ";
+    if (corrected) {
+      const auto& b = cor.sequences[i].metrics;
+      md << pct(b.t_err_pct) << " | " << pct(a.r_err_deg_per_100m) << " | " << pct(b.r_err_deg_per_100m) << " | "
+         << pct(a.rpe_t_cm) << " | " << pct(b.rpe_t_cm) << " |\n";
+      improved += (b.t_err_pct < a.t_err_pct) ? 1 : 0;
+    } else {
+      md << "- | " << pct(a.r_err_deg_per_100m) << " | - | " << pct(a.rpe_t_cm) << " | - |\n";
+    }
+  }
+  const auto& ta = odo.totals.pooled;
+  md << "| **Total (all segments)** | " << static_cast<std::size_t>(total_frames) << " | " << pct(ta.t_err_pct) << " | ";
+  if (corrected) {
+    const auto& tb = cor.totals.pooled;
+    md << pct(tb.t_err_pct) << " | " << pct(ta.r_err_deg_per_100m) << " | " << pct(tb.r_err_deg_per_100m) << " | "
+       << pct(ta.rpe_t_cm) << " | " << pct(tb.rpe_t_cm) << " |\n";
+    md << "| Mean of sequences | | " << pct(odo.totals.mean_of_sequences.t_err_pct) << " | "
+       << pct(cor.totals.mean_of_sequences.t_err_pct) << " | " << pct(odo.totals.mean_of_sequences.r_err_deg_per_100m)
+       << " | " << pct(cor.totals.mean_of_sequences.r_err_deg_per_100m) << " | | |\n\n";
+    md << fmt::format(
+        "Relative change of the total translational error: {:+.2f} % ({} of {} sequences improved). "
+        "Rotational: {:+.2f} %.\n\n",
+        relative_change(ta.t_err_pct, tb.t_err_pct), improved, odo.sequences.size(),
+        relative_change(ta.r_err_deg_per_100m, tb.r_err_deg_per_100m));
+  } else {
+    md << "- | " << pct(ta.r_err_deg_per_100m) << " | - | " << pct(ta.rpe_t_cm) << " | - |\n\n";
+  }
+  md << "Totals are the devkit's: the mean over all segments of all sequences (segment-weighted). "
+        "Sequences shorter than 100 m have no segments (n/a); the one-frame RPE still scores them.\n\n";
+
+  // Per-DOF hyperparameters of the cross-validation folds.
+  if (fs::exists(cv_store_path(job))) {
+    io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
+    if (cv.is_complete("cv", job.hash("cv"))) {
+      md << "## GP hyperparameters per fold\n\n| Fold | DOF | feature | sigma_f | sigma_n | length scales | n | fit (s) |\n"
+            "|---|---|---|---|---|---|---|---|\n";
+      for (const auto& s : odo.sequences) {
+        for (Dof d : job.cv.dofs) {
+          const std::string g = "cv/" + s.name + "/" + to_string(d);
+          if (!cv.exists(g)) continue;
+          std::string ls;
+          for (double v : cv.read_vector(g + "/length_scales")) ls += fmt::format("{:.3g} ", v);
+          md << fmt::format("| {} | {} | {} | {:.3e} | {:.3e} | {}| {} | {:.1f} |\n", s.name, to_string(d),
+                            cv.string_attribute(g, "feature"), cv.double_attribute(g, "sigma_f"),
+                            cv.double_attribute(g, "sigma_n"), ls, cv.int_attribute(g, "n_train"),
+                            cv.double_attribute(g, "seconds"));
+        }
+      }
+      md << "\n";
+      md << fmt::format("## Time\n\n| Stage | seconds | frames/s |\n|---|---|---|\n| extract (CPU, summed over frames) | {:.1f} | {:.1f} |\n"
+                        "| odometry (wall, per sequence summed) | {:.1f} | {:.1f} |\n| cv (wall) | {:.1f} | |\n\n",
+                        extract_s, extract_s > 0 ? total_frames / extract_s : 0.0, odometry_s,
+                        odometry_s > 0 ? total_frames / odometry_s : 0.0, cv.double_attribute("cv", "seconds"));
+    }
+  }
+  md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "
+        "`poses/odometry/`, `poses/corrected/`.\n";
+  spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(), pct(ta.t_err_pct),
+               corrected ? pct(cor.totals.pooled.t_err_pct) : "n/a");
+}
+
+}  // namespace debias::pipeline

@@ -1,0 +1,35 @@
+#pragma once
+// Names and shapes in the per-sequence store (documented in schemas/store.md).
+#include <cstdio>
+#include <string>
+
+#include "debias/cloud/keypoint.hpp"
+#include "debias/io/store.hpp"
+
+namespace debias::pipeline {
+
+inline const std::string kExtract = "extract";
+inline const std::string kOdometry = "odometry";
+inline const std::string kErrors = "errors";
+inline const std::string kCorrected = "corrected";
+inline const std::string kApplied = "applied";
+
+/// "<group>/000123": the dataset of one frame.
+inline std::string frame_path(const std::string& group, std::size_t frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06zu", frame);
+  return group + "/" + buf;
+}
+
+/// Keypoint columns: x y z nx ny nz planarity normalized_intensity time flags.
+inline constexpr int kKeypointColumns = 10;
+
+inline io::DatasetMeta keypoint_meta() {
+  return {"m|m|m|1|1|1|1|m^2|s|flags", "sensor",
+          "columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(1 planar, 2 intensity, 4 ground)"};
+}
+
+io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud);
+cloud::KeypointCloud keypoints_from_matrix(const io::RowMatrixXf& m);
+
+}  // namespace debias::pipeline

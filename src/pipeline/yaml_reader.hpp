@@ -1,0 +1,151 @@
+#pragma once
+// Strict reading of a YAML mapping: every key must be known, every value of the right type and
+// range; errors name the file, the line and the YAML path, e.g.
+//   jobs/x.yaml:12: stages.odometry.max_iterations: expected a positive integer, got -3
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "debias/io/error.hpp"
+
+namespace debias::pipeline {
+
+class YamlReader {
+ public:
+  YamlReader(YAML::Node node, std::string path, std::string file)
+      : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) fail(node_, "expected a mapping");
+  }
+
+  [[nodiscard]] bool has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
+  [[nodiscard]] const YAML::Node& node() const { return node_; }
+  [[nodiscard]] std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  /// A nested mapping (empty reader if absent).
+  YamlReader child(const std::string& key) {
+    seen_.insert(key);
+    return YamlReader(has(key) ? node_[key] : YAML::Node(), key_path(key), file_);
+  }
+
+  void optional_string(const std::string& key, std::string& out, const std::vector<std::string>& allowed = {}) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    if (!n.IsScalar()) fail(n, key, "expected a string");
+    const auto v = n.as<std::string>();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) {
+        if (!list.empty()) list += ", ";
+        list += a;
+      }
+      fail(n, key, "expected one of " + list + ", got '" + v + "'");
+    }
+    out = v;
+  }
+
+  void optional_bool(const std::string& key, bool& out) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(n, key, "expected true or false, got " + show(n));
+    out = v;
+  }
+
+  template <typename Int>
+  void optional_int(const std::string& key, Int& out, long long min, long long max = (1LL << 53)) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    long long v = 0;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
+      fail(n, key, std::string("expected ") + int_kind(min) + ", got " + show(n));
+    }
+    if (v < min || v > max) fail(n, key, std::string("expected ") + int_kind(min) + range(min, max) + ", got " + show(n));
+    out = static_cast<Int>(v);
+  }
+
+  void optional_double(const std::string& key, double& out, double min, double max, bool exclusive_min = false) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+      fail(n, key, "expected a number, got " + show(n));
+    }
+    if (v < min || v > max || (exclusive_min && v == min)) {
+      fail(n, key, "expected a number in " + std::string(exclusive_min ? "(" : "[") + fmt_num(min) + ", " +
+                       fmt_num(max) + "], got " + show(n));
+    }
+    out = v;
+  }
+
+  /// A number or the string "auto"; returns true for "auto".
+  bool optional_double_or_auto(const std::string& key, double& out, double min, double max, bool current_auto) {
+    if (!has(key)) return current_auto;
+    if (node_[key].IsScalar() && node_[key].as<std::string>() == "auto") {
+      seen_.insert(key);
+      return true;
+    }
+    optional_double(key, out, min, max);
+    return false;
+  }
+
+  void optional_strings(const std::string& key, std::vector<std::string>& out) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    if (!n.IsSequence()) fail(n, key, "expected a list of strings");
+    out.clear();
+    for (const auto& e : n) {
+      if (!e.IsScalar()) fail(e, key, "expected a list of strings");
+      out.push_back(e.as<std::string>());
+    }
+  }
+
+  /// Rejects keys that were never read.
+  void finish() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const auto key = kv.first.as<std::string>();
+      if (!seen_.count(key)) fail(kv.first, key, "unknown key");
+    }
+  }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
+    throw InputError(file_ + ":" + std::to_string(n.Mark().line + 1) + ": " + key_path(key) + ": " + what);
+  }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
+    throw InputError(file_ + ":" + std::to_string(n.Mark().line + 1) + ": " + (path_.empty() ? "(top level)" : path_) +
+                     ": " + what);
+  }
+  void mark_seen(const std::string& key) { seen_.insert(key); }
+
+ private:
+  bool take(const std::string& key) {
+    seen_.insert(key);
+    return has(key) && !node_[key].IsNull();
+  }
+  static std::string show(const YAML::Node& n) {
+    if (n.IsScalar()) return n.as<std::string>();
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a mapping";
+    return "nothing";
+  }
+  static const char* int_kind(long long min) {
+    return min == 1 ? "a positive integer" : (min == 0 ? "a non-negative integer" : "an integer");
+  }
+  static std::string range(long long min, long long max) {
+    if (max >= (1LL << 53)) return min > 1 ? " >= " + std::to_string(min) : "";
+    return " in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  }
+  static std::string fmt_num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  YAML::Node node_;
+  std::string path_, file_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace debias::pipeline
