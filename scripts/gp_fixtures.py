@@ -6,8 +6,10 @@ Writes tests/gp/fixtures/sklearn_d{3,16}.txt: a sequence of named matrices, each
 + WhiteKernel, normalize_y=False, alpha=0, i.e. exactly the zero-mean SE-ARD GP with
 theta = [log sf^2, log l_1..log l_D, log sn^2] in sklearn's order.
 
-Usage: python3 scripts/gp_fixtures.py [output_dir]
+Usage: scripts/gp_fixtures.py [output_dir]
+       scripts/gp_fixtures.py sklearn-bench data.csv   # times sklearn's exact fit (bench reference)
 """
+import json
 import sys
 import time
 from pathlib import Path
@@ -68,7 +70,26 @@ def fixture(d, seed, outdir):
     ])
 
 
+def sklearn_bench(csv):
+    """One exact fit from MATLAB's default start on the data bench_gp_fit --dump_exact_data wrote."""
+    data = np.loadtxt(csv, delimiter=",")
+    X, y = data[:, :-1], data[:, -1]
+    sy = np.std(y, ddof=1)
+    k = (ConstantKernel(sy ** 2 / 2, constant_value_bounds=(1e-5, 1e5)) *
+         RBF(length_scale=np.std(X, axis=0, ddof=1), length_scale_bounds=(1e-5, 1e5)) +
+         WhiteKernel(sy ** 2 / 2, noise_level_bounds=((1e-2 * sy) ** 2, 1e5)))
+    t0, c0 = time.time(), time.process_time()
+    gp = GaussianProcessRegressor(kernel=k, alpha=0.0, normalize_y=False, n_restarts_optimizer=0).fit(X, y)
+    print(json.dumps({"n": int(X.shape[0]), "D": int(X.shape[1]), "wall_s": time.time() - t0,
+                      "cpu_s": time.process_time() - c0,
+                      "lml": float(gp.log_marginal_likelihood_value_),
+                      "kernel": str(gp.kernel_)}))
+
+
 def main():
+    if len(sys.argv) > 2 and sys.argv[1] == "sklearn-bench":
+        sklearn_bench(sys.argv[2])
+        return
     outdir = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent.parent / "tests/gp/fixtures"
     outdir.mkdir(parents=True, exist_ok=True)
     fixture(3, 3, outdir)

@@ -143,6 +143,8 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
   if (!best.ok) throw std::runtime_error("gp fit: every start failed (kernel matrix never positive definite)");
   model.hyper_std = best.h;
   model.objective = best.lml;
+  model.iterations = best.iterations;
+  model.evaluations = best.evaluations;
 
   const bool full_vfe = config.method == Method::Vfe ||
                         (config.method == Method::SubsetOfData && config.subset_predict == SubsetPredict::FullVfe);
@@ -160,8 +162,9 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
     model.V = std::move(post->Vinv);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("gp: {} fit, n = {}, D = {}, basis {} points, objective {:.4f}, {} iterations, {:.2f} s",
-               to_string(config.method), n, D, model.basis.rows(), best.lml, best.iterations, secs);
+  spdlog::info("gp: {} fit, n = {}, D = {}, basis {} points, objective {:.4f}, {} iterations, {} evaluations, {:.2f} s",
+               to_string(config.method), n, D, model.basis.rows(), best.lml, best.iterations,
+               best.evaluations, secs);
   return model;
 }
 

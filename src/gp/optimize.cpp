@@ -26,6 +26,7 @@ class NegativeObjective final : public ceres::FirstOrderFunction {
  public:
   NegativeObjective(const Objective& obj, int size) : obj_(obj), size_(size) {}
   bool Evaluate(const double* theta, double* cost, double* gradient) const override {
+    ++evaluations_;
     const Hyperparameters h = from_theta(theta, size_, obj_.noise_floor);
     Eigen::VectorXd g;
     const auto lml = obj_.lml(h, gradient != nullptr ? &g : nullptr);
@@ -48,10 +49,12 @@ class NegativeObjective final : public ceres::FirstOrderFunction {
     return true;
   }
   int NumParameters() const override { return size_; }
+  [[nodiscard]] int evaluations() const { return evaluations_; }
 
  private:
   const Objective& obj_;
   int size_;
+  mutable int evaluations_ = 0;  // one object per start, so no sharing between threads
 };
 
 }  // namespace
@@ -66,25 +69,28 @@ OptimResult optimize_from(const Objective& obj, const Hyperparameters& start, in
   ceres::GradientProblemSolver::Options options;
   options.line_search_direction_type = ceres::LBFGS;
   options.max_num_iterations = max_iterations;
-  options.function_tolerance = 1e-10;
-  options.gradient_tolerance = 1e-7;
-  options.parameter_tolerance = 1e-10;
+  // Close to scipy L-BFGS-B's defaults as sklearn uses them (factr 1e7 ~ 2e-9 relative, pgtol 1e-5).
+  options.function_tolerance = 1e-9;
+  options.gradient_tolerance = 1e-5;
+  options.parameter_tolerance = 1e-9;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  ceres::GradientProblem problem(new NegativeObjective(obj, size));
+  auto* function = new NegativeObjective(obj, size);  // owned by the problem
+  ceres::GradientProblem problem(function);
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, theta.data(), &summary);
 
   OptimResult res;
   res.h = from_theta(theta.data(), size, obj.noise_floor);
   res.iterations = static_cast<int>(summary.iterations.size());
+  res.evaluations = function->evaluations();
   res.ok = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
   res.objective = res.ok ? -summary.final_cost : -std::numeric_limits<double>::infinity();
   const auto lml = obj.lml(res.h, nullptr);
   res.lml = lml ? *lml : -std::numeric_limits<double>::infinity();
   if (!lml) res.ok = false;
   spdlog::debug("gp: start done after {} iterations ({} evaluations), J = {:.6f}, {}",
-                res.iterations, summary.num_cost_evaluations, res.objective,
+                res.iterations, res.evaluations, res.objective,
                 summary.message);
   return res;
 }

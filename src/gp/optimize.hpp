@@ -24,6 +24,7 @@ struct OptimResult {
   double lml = 0.0;        ///< lml at h (without the prior)
   double objective = 0.0;  ///< lml + log prior
   int iterations = 0;
+  int evaluations = 0;
   bool ok = false;
 };
 

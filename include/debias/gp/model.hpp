@@ -57,6 +57,8 @@ struct GpModel {
   Eigen::MatrixXd V;              ///< variance matrix (K_y^-1 or K_uu^-1 - Sigma^-1)
   double objective = 0.0;         ///< best LML (or VFE bound) in standardized units, without prior
   long n_train = 0;
+  int iterations = 0;              ///< LBFGS iterations of the winning start (diagnostic)
+  int evaluations = 0;             ///< objective evaluations of the winning start (diagnostic)
 
   /// Hyperparameters in raw units (length scales in x units, sf and sn in y units).
   [[nodiscard]] Hyperparameters hyper() const;
