@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 
@@ -70,13 +71,18 @@ FrameGeometry compute_geometry(const io::Scan& scan, const ExtractionConfig& con
 }
 
 void compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config, FrameGeometry& g) {
-  RangeImage& image = t_image;
+  // Own image, not the thread's: while this thread waits in parallel_for it could otherwise run
+  // another frame's extraction that reuses the same thread-local buffers. isolate() keeps it to
+  // the chunks of this loop.
+  RangeImage image;
   prepare(scan, config, image, g);
   const detail::NeighbourFinder finder(scan, image, config);
   // Every point's result depends only on the (read-only) scan and image, so any split gives
   // the same numbers as the serial loop.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.points.size(), 4096),
-                    [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan, config); });
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.points.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan, config); });
+  });
 }
 
 FrameGeometry compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config) {
@@ -125,8 +131,7 @@ KeypointCloud extract_keypoints(const io::Scan& scan, const ExtractionConfig& co
 }
 
 KeypointCloud extract_keypoints_parallel(const io::Scan& scan, const ExtractionConfig& config) {
-  compute_geometry_parallel(scan, config, t_geometry);
-  return select_keypoints(scan, t_geometry, config.thresholds());
+  return select_keypoints(scan, compute_geometry_parallel(scan, config), config.thresholds());
 }
 
 }  // namespace debias::cloud

@@ -1,7 +1,7 @@
 // Real KITTI frames (../shared/data/kitti-snippets): auto thresholds hit the target fraction,
 // and results do not depend on repetition or on the thread count.
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <cstring>
@@ -81,6 +81,24 @@ TEST(SnippetsDeterminism, RepeatAndThreadCountGiveIdenticalKeypointsAndFeatures)
   EXPECT_EQ(t1.eps_planarity, config.eps_planarity);
   for (const auto& name : features::feature_registry().names()) {
     EXPECT_EQ(features::compute_feature(name, a), features::compute_feature(name, c)) << name;
+  }
+}
+
+TEST(SnippetsDeterminism, NestedParallelFramesMatchSerial) {
+  // One task per frame, each internally parallel: the thread-local workspaces must not be
+  // shared between a waiting frame and one it picks up.
+  const auto scans = read_sequence("02");
+  cloud::ExtractionConfig config;
+  config.set_thresholds(cloud::choose_thresholds({scans[0]}, 0.05, config));
+  std::vector<cloud::KeypointCloud> serial, nested(scans.size()), flat(scans.size());
+  for (const auto& s : scans) serial.push_back(cloud::extract_keypoints(s, config));
+  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t f) {
+    nested[f] = cloud::extract_keypoints_parallel(scans[f], config);
+    flat[f] = cloud::extract_keypoints(scans[f], config);
+  });
+  for (std::size_t f = 0; f < scans.size(); ++f) {
+    expect_same(serial[f], nested[f]);
+    expect_same(serial[f], flat[f]);
   }
 }
 
