@@ -5,7 +5,9 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <string>
 
+#include "debias/io/error.hpp"
 #include "neighbours.hpp"
 
 namespace debias::cloud {
@@ -14,6 +16,10 @@ namespace {
 // Ground flags, I r^2 and the candidate mask: everything before the neighbourhood loop.
 // Writes into `g`, reusing its memory; entries of g.local that are not computed are stale.
 void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& image, FrameGeometry& g) {
+  if (scan.has_times() && scan.times.size() != scan.points.size()) {
+    throw InputError("scan has " + std::to_string(scan.points.size()) + " points but " +
+                     std::to_string(scan.times.size()) + " per-point times");
+  }
   build_range_image(scan, config.image, image);
   const std::size_t n = scan.points.size();
   g.ring_ordered = image.ring_ordered;

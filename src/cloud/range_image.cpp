@@ -43,7 +43,9 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = pts[i];
     image.range[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-    image.valid[i] = image.range[i] >= config.min_range ? 1 : 0;
+    // NaN ranges fail the comparison, so non-finite points are invalid (and get column 0).
+    image.valid[i] = image.range[i] >= config.min_range && std::isfinite(image.range[i]) ? 1 : 0;
+    if (image.valid[i] == 0U) continue;
     const int c = static_cast<int>((std::atan2(p.y, p.x) + std::numbers::pi_v<float>) * col_scale);
     image.column[i] = static_cast<std::uint16_t>(std::clamp(c, 0, config.columns - 1));
   }
@@ -82,6 +84,7 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
     }
     const float scale = hi > lo ? static_cast<float>(image.rows) / (hi - lo) : 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
+      if (image.valid[i] == 0U) continue;
       const int r = static_cast<int>((hi - el[i]) * scale);
       image.row[i] = static_cast<std::uint16_t>(std::clamp(r, 0, image.rows - 1));
     }

@@ -7,6 +7,7 @@
 
 #include "cloud/synthetic_scan.hpp"
 #include "debias/cloud/extract.hpp"
+#include "debias/io/error.hpp"
 
 namespace {
 
@@ -139,6 +140,20 @@ TEST(Extract, TimesAreCarried) {
   const auto kp = cloud::extract_keypoints(s.scan, config(1e9, 50.0));
   ASSERT_TRUE(kp.has_times);
   for (const auto& k : kp.points) EXPECT_EQ(k.time, s.scan.times[k.index]);
+}
+
+TEST(Extract, BadInput) {
+  auto s = test::make_scene();
+  s.scan.times.assign(10, 0.0F);  // not one per point
+  EXPECT_THROW(cloud::extract_keypoints(s.scan, config(1e9, 50.0)), InputError);
+  s.scan.times.clear();
+  // Non-finite and too-close points are never keypoints and do not disturb the others.
+  const auto before = cloud::extract_keypoints(s.scan, config(1e9, 50.0)).size();
+  s.scan.points.push_back({std::numeric_limits<float>::quiet_NaN(), 1.0F, 0.0F, 1.0F});
+  s.scan.points.push_back({0.1F, 0.0F, 0.0F, 1.0F});
+  const auto after = cloud::extract_keypoints(s.scan, config(-1.0, 50.0));
+  for (const auto& k : after.points) EXPECT_LT(k.index, s.scan.size() - 2);
+  EXPECT_GE(after.size(), before);
 }
 
 TEST(Extract, EmptyScan) {
