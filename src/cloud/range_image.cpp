@@ -20,6 +20,21 @@ std::vector<std::size_t> ring_starts(const io::Scan& scan, std::size_t min_lengt
   return starts;
 }
 
+// atan2 to ~1.2e-5 rad (a column is 3e-3 rad wide): Abramowitz & Stegun 4.4.49 for atan on [0, 1] plus
+// octant folding. Hand-written because libm's atan2f was 5 % of extraction, called per point.
+float fast_atan2(float y, float x) {
+  const float ax = std::fabs(x);
+  const float ay = std::fabs(y);
+  const float mx = std::max(ax, ay);
+  if (mx == 0.0F) return 0.0F;
+  const float a = std::min(ax, ay) / mx;
+  const float s = a * a;
+  float r = a * (0.9998660F + s * (-0.3302995F + s * (0.1801410F + s * (-0.0851330F + s * 0.0208351F))));
+  if (ay > ax) r = 1.57079637F - r;
+  if (x < 0.0F) r = 3.14159274F - r;
+  return y < 0.0F ? -r : r;
+}
+
 float elevation(const io::PointXYZI& p) { return std::atan2(p.z, std::hypot(p.x, p.y)); }
 
 }  // namespace
@@ -46,7 +61,7 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
     // NaN ranges fail the comparison, so non-finite points are invalid (and get column 0).
     image.valid[i] = image.range[i] >= config.min_range && std::isfinite(image.range[i]) ? 1 : 0;
     if (image.valid[i] == 0U) continue;
-    const int c = static_cast<int>((std::atan2(p.y, p.x) + std::numbers::pi_v<float>) * col_scale);
+    const int c = static_cast<int>((fast_atan2(p.y, p.x) + std::numbers::pi_v<float>) * col_scale);
     image.column[i] = static_cast<std::uint16_t>(std::clamp(c, 0, config.columns - 1));
   }
 
