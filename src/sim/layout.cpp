@@ -15,9 +15,9 @@ District Layout::district(const Eigen::Vector2d& p) const {
   const auto ix = static_cast<std::int64_t>(std::floor(p.x() / config_.district_size));
   const auto iy = static_cast<std::int64_t>(std::floor(p.y() / config_.district_size));
   const double u = rng::Stream(rng::hash(seed_, 0xD157ULL, rng::cell_key(ix, iy))).uniform();
-  if (u < 0.40) return District::kUrban;
+  if (u < 0.35) return District::kUrban;
   if (u < 0.75) return District::kResidential;
-  if (u < 0.88) return District::kOpen;
+  if (u < 0.87) return District::kOpen;
   return District::kHighway;
 }
 
@@ -98,9 +98,35 @@ Material Layout::material(Surface s, District d) {
   return {};
 }
 
+namespace {
+geometry::Trajectory extend_track(const geometry::Trajectory& T_w_s, double length) {
+  // The road goes on beyond the first and last pose (straight along the heading there), so a
+  // short snippet sees a street to the sensor's range, not a patch of world around a few metres.
+  auto heading = [](const geometry::Mat4& T) {
+    Eigen::Vector3d f = T.block<3, 1>(0, 0);
+    f.z() = 0;
+    return f.norm() > 1e-6 ? Eigen::Vector3d(f.normalized()) : Eigen::Vector3d(Eigen::Vector3d::UnitX());
+  };
+  geometry::Trajectory out;
+  const Eigen::Vector3d h0 = heading(T_w_s.front()), h1 = heading(T_w_s.back());
+  for (double s = length; s > 0; s -= 2.0) {
+    geometry::Mat4 T = T_w_s.front();
+    T.block<3, 1>(0, 3) -= s * h0;
+    out.push_back(T);
+  }
+  out.insert(out.end(), T_w_s.begin(), T_w_s.end());
+  for (double s = 2.0; s <= length; s += 2.0) {
+    geometry::Mat4 T = T_w_s.back();
+    T.block<3, 1>(0, 3) += s * h1;
+    out.push_back(T);
+  }
+  return out;
+}
+}  // namespace
+
 World generate_world(const WorldConfig& config, const geometry::Trajectory& T_w_s, std::uint64_t seed) {
   if (T_w_s.empty()) throw std::invalid_argument("generate_world: empty trajectory");
-  const PathIndex index(T_w_s, 1.0, 16.0);
+  const PathIndex index(extend_track(T_w_s, 130.0), 1.0, 16.0);
   const Layout layout(config, index, seed);
   World world;
   add_ground(world, layout);

@@ -168,23 +168,39 @@ void generate_cell(World& w, const Layout& L, std::int64_t ix, std::int64_t iy) 
   auto s_build = stream(1), s_car = stream(2), s_pole = stream(3), s_tree = stream(4), s_fence = stream(5);
   switch (d) {
     case District::kUrban:
-      if (s_build.chance(0.85 * dens)) building(P, s_build, W + sw + s_build.uniform(0.3, 3.0), s_build.uniform(8, 16), 6, 22, 5.0);
+      if (s_build.chance(0.85 * dens)) {
+        // Locals fix the draw order (argument evaluation order is unspecified).
+        const double setback = s_build.uniform(0.3, 3.0), depth = s_build.uniform(8, 16);
+        building(P, s_build, W + sw + setback, depth, 6, 22, 5.0);
+      }
       if (s_car.chance(0.45 * dens)) parked_car(P, s_car, W);
       if (s_pole.chance(0.35 * dens)) pole(P, s_pole, W + 0.45, s_pole.chance(0.3));
       if (s_tree.chance(0.2 * dens)) tree(P, s_tree, W + sw - 0.7, s_tree.uniform(-3, 3));
       break;
     case District::kResidential:
-      if (s_build.chance(0.6 * dens)) building(P, s_build, W + sw + s_build.uniform(3.0, 9.0), s_build.uniform(7, 12), 4, 9, 6.0);
+      if (s_build.chance(0.6 * dens)) {
+        const double setback = s_build.uniform(3.0, 9.0), depth = s_build.uniform(7, 12);
+        building(P, s_build, W + sw + setback, depth, 4, 9, 6.0);
+      }
       if (s_fence.chance(0.55 * dens)) fence(P, s_fence, W + sw + 0.3, s_fence.chance(0.5));
       if (s_car.chance(0.35 * dens)) parked_car(P, s_car, W);
-      if (s_tree.chance(0.5 * dens)) tree(P, s_tree, W + sw - 0.8 + s_tree.uniform(0, 1.5), s_tree.uniform(-3, 3));
+      if (s_tree.chance(0.5 * dens)) {
+        const double off = W + sw - 0.8 + s_tree.uniform(0, 1.5), shift = s_tree.uniform(-3, 3);
+        tree(P, s_tree, off, shift);
+      }
       if (s_pole.chance(0.2 * dens)) pole(P, s_pole, W + 0.45, s_pole.chance(0.4));
       break;
     case District::kOpen:
-      if (s_tree.chance(0.2 * dens)) tree(P, s_tree, W + s_tree.uniform(3.0, 40.0), s_tree.uniform(-3, 3));
+      if (s_tree.chance(0.2 * dens)) {
+        const double off = W + s_tree.uniform(3.0, 40.0), shift = s_tree.uniform(-3, 3);
+        tree(P, s_tree, off, shift);
+      }
       if (s_fence.chance(0.3 * dens)) fence(P, s_fence, W + 2.0, false);
       if (s_pole.chance(0.1 * dens)) pole(P, s_pole, W + 1.0, s_pole.chance(0.5));
-      if (s_build.chance(0.04 * dens)) building(P, s_build, W + s_build.uniform(20, 40), s_build.uniform(8, 14), 4, 8, 6.0);
+      if (s_build.chance(0.04 * dens)) {
+        const double setback = s_build.uniform(20, 40), depth = s_build.uniform(8, 14);
+        building(P, s_build, W + setback, depth, 4, 8, 6.0);
+      }
       break;
     case District::kHighway:
       // Guard rail on posts, continuous along the road.

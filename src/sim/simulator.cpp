@@ -240,7 +240,7 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
         Eigen::Vector3d p = range * nominal_dirs_[static_cast<std::size_t>(c * L + l)].cast<double>();
         if (deskew) p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p + Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
         const std::size_t slot = ul * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
-        const float refl = static_cast<float>(std::round(std::clamp(I, 0.0, 1.0) * 100.0) / 100.0);
+        const float refl = static_cast<float>(std::round(std::clamp(S.reflectance_gain * I, 0.0, 1.0) * 100.0) / 100.0);
         pts[slot] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), refl};
         ptime[slot] = static_cast<float>(tau[static_cast<std::size_t>(ci)]);
         ok[slot] = 1;

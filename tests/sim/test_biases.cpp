@@ -70,6 +70,7 @@ TEST(SimBias, RangeWalkGrowsWithDarkness) {
   w->add_plane({-10, 0, 0}, {1, 0, 0}, 50.0, {0.9f, false});   // bright wall behind
   w->commit();
   auto c = simtest::ideal();
+  c.sensor.reflectance_gain = 1.0;  // written reflectance = received intensity
   const auto ideal = by_slot(simtest::single_pose(c, w).frame_detailed(0));
   c.biases.range_walk.enabled = true;
   const auto walked = by_slot(simtest::single_pose(c, w).frame_detailed(0));

@@ -30,10 +30,13 @@ struct SensorConfig {
   /// A return whose received intensity (see reflectance model) is below this is lost, which is
   /// why dark surfaces far away and grazing hits thin out as on the real sensor.
   double min_intensity = 0.004;
-  /// Reflectance as written: albedo * (cos_weight * cos(incidence) + 1 - cos_weight) *
-  /// exp(-range / range_attenuation), retro-reflective materials ignore incidence; clamped to
-  /// [0, 1] and quantized to 1/100 like the KITTI release.
-  double cos_weight = 0.7;
+  /// Received intensity I = albedo * (cos_weight * cos(incidence) + 1 - cos_weight) *
+  /// exp(-range / range_attenuation) (retro-reflective materials ignore incidence). Reflectance
+  /// as written = reflectance_gain * I, clamped to [0, 1] and quantized to 1/100 like the KITTI
+  /// release; the gain maps physical albedo onto the HDL-64E's calibrated intensity scale
+  /// (chosen so the median matches the KITTI snippets, see results/sim-vs-real.md).
+  double cos_weight = 0.6;
+  double reflectance_gain = 2.4;
   double range_attenuation = 150.0;  ///< [m]
 };
 

@@ -10,6 +10,7 @@
 //   combine   r = sum e_j r_j / sum e_j (mean), min r_j (first) or argmax e_j (strongest),
 //             e_j = g_j I_j with Gaussian footprint weights g_j; I = sum e_j / sum g_j
 //   range     r_meas = r + dr_l + walk (1 - I)^p + n,  n ~ N(0, sigma^2)
+//   reflect.  clamp(gain I, 0, 1), quantized to 0.01
 //   point     p = r_meas d(theta_l, phi_c)  in the sensor frame at tau_c (raw), or
 //             T(t_k)^-1 T(t_k + tau_c) p (deskewed, like the KITTI release, with the true motion)
 // Returns with I < min_intensity, r outside [min_range, max_range] or a random dropout are lost.
