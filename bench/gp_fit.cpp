@@ -180,7 +180,7 @@ void BM_Tradeoff(benchmark::State& state) {
   const int D = static_cast<int>(state.range(0));
   const Dataset ds = make_dataset(D, kSequences, kFramesPerSequence, 100 + static_cast<std::uint64_t>(D));
   const gp::GpConfig cfg = config_from(state, method);
-  const std::vector<std::pair<int, int>> pairs = {{0, 0}, {5, 1}, {10, 2}};
+  const std::vector<std::pair<int, int>> pairs = {{0, 0}, {5, 1}};  // (test sequence, output)
   std::vector<Score> scores(pairs.size());
   for (auto _ : state) {
     for (std::size_t i = 0; i < pairs.size(); ++i) scores[i] = evaluate(fold(ds, pairs[i].first, pairs[i].second), cfg);
@@ -188,7 +188,7 @@ void BM_Tradeoff(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::Vfe)
-    ->ArgsProduct({{3, 16}, {32, 64, 128, 256}, {0, 4000}})->Unit(benchmark::kSecond)->Iterations(1)
+    ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}})->Unit(benchmark::kSecond)->Iterations(1)
     ->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::SubsetOfData)
     ->ArgsProduct({{3, 16}, {2000}})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Runs the gp benchmarks (bench/gp_fit.cpp) and writes results/gp/:
-#   bench_gp_fit.json   Google Benchmark output (real time, process CPU time, counters)
-#   summary.md          the same as a markdown table
+# Runs the gp benchmarks (bench/gp_fit.cpp) group by group and writes results/gp/:
+#   bench_<group>.json      Google Benchmark output (real time, process CPU time, counters)
+#   summary.md              all groups as one markdown table
 #   sklearn_exact_fit.json  (only with SKLEARN=1) sklearn's exact fit on BM_ExactFit's data
-# Usage: scripts/bench_gp.sh [build_dir]   (FILTER=<regex> to run a subset; default all, ~15 min
-# on an idle 2-core machine)
+# Usage: scripts/bench_gp.sh [build_dir]
+#   GROUPS="cv3 tradeoff3 cv16 tradeoff16 exact" (default: all, in that order; ~15 min idle 2 cores)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-gp}
@@ -13,8 +13,16 @@ mkdir -p "$out"
 ninja -C "$build" bench_gp_fit >/dev/null
 bench=$build/bench/bench_gp_fit
 
-"$bench" --benchmark_filter="${FILTER:-.}" --benchmark_out="$out/bench_gp_fit.json" \
-  --benchmark_out_format=json
+declare -A filter=(
+  [cv3]='BM_CvWorkload/3/'
+  [cv16]='BM_CvWorkload/16/'
+  [tradeoff3]='BM_Tradeoff<.*>/3/(64/4000|128/4000|256/4000|128/0|2000)'
+  [tradeoff16]='BM_Tradeoff<.*>/16/(64/4000|128/4000|256/4000|128/0|2000)'
+  [exact]='BM_ExactFit'
+)
+for g in ${GROUPS:-cv3 tradeoff3 cv16 tradeoff16 exact}; do
+  "$bench" --benchmark_filter="${filter[$g]}" --benchmark_out="$out/bench_$g.json" --benchmark_out_format=json
+done
 
 if [[ "${SKLEARN:-0}" == 1 ]]; then
   tmp=$(mktemp -d)
@@ -27,20 +35,20 @@ fi
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys, pathlib
 out = pathlib.Path(sys.argv[1])
-runs = json.loads((out / "bench_gp_fit.json").read_text())
-ctx = runs["context"]
 lines = ["# gp benchmarks", "",
-         f"Host: {ctx.get('host_name','?')}, {ctx.get('num_cpus','?')} CPUs, load average "
-         f"{ctx.get('load_avg','?')} at start, {ctx.get('date','')}.", "",
-         "Times in seconds: wall (real) and process CPU (all threads). Each row is one run "
-         "(Iterations(1)), so the median is the value itself.", "",
-         "| benchmark | wall s | CPU s | fits | fit_s (wall, mean) | evals | rmse | nlpd | lml |",
-         "|---|---|---|---|---|---|---|---|---|"]
-for b in runs["benchmarks"]:
-    name = b["name"].replace("/iterations:1", "").replace("/process_time", "").replace("/real_time", "")
-    f = lambda k, fmt="{:.4g}": fmt.format(b[k]) if k in b else ""
-    lines.append(f"| {name} | {b['real_time']:.1f} | {b['cpu_time']:.1f} | {f('fits','{:.0f}')} | "
-                 f"{f('fit_s','{:.2f}')} | {f('evals','{:.0f}')} | {f('rmse')} | {f('nlpd')} | {f('lml','{:.3f}')} |")
+         "Times in seconds: wall (real) and process CPU (all threads). Every row is a single run",
+         "(Iterations(1)), so its value is the median. fit_s is the mean wall time of one fit.", "",
+         "| group | benchmark | wall s | CPU s | fits | fit_s | evals | rmse | nlpd | lml | load avg |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
+for path in sorted(out.glob("bench_*.json")):
+    runs = json.loads(path.read_text())
+    load = "/".join(f"{x:.1f}" for x in runs["context"].get("load_avg", []))
+    for b in runs["benchmarks"]:
+        name = b["name"].replace("/iterations:1", "").replace("/process_time", "").replace("/real_time", "")
+        f = lambda k, fmt="{:.4g}": fmt.format(b[k]) if k in b else ""
+        lines.append(f"| {path.stem[6:]} | {name} | {b['real_time']:.1f} | {b['cpu_time']:.1f} | {f('fits','{:.0f}')} | "
+                     f"{f('fit_s','{:.2f}')} | {f('evals','{:.0f}')} | {f('rmse')} | {f('nlpd')} | "
+                     f"{f('lml','{:.3f}')} | {load} |")
 sk = out / "sklearn_exact_fit.json"
 if sk.exists():
     s = json.loads(sk.read_text())

@@ -7,6 +7,7 @@ Writes tests/gp/fixtures/sklearn_d{3,16}.txt: a sequence of named matrices, each
 theta = [log sf^2, log l_1..log l_D, log sn^2] in sklearn's order.
 
 Usage: scripts/gp_fixtures.py [output_dir]
+       scripts/gp_fixtures.py --fixed-only output_dir   # skip the optimized fits (used by a test)
        scripts/gp_fixtures.py sklearn-bench data.csv   # times sklearn's exact fit (bench reference)
 """
 import json
@@ -44,7 +45,7 @@ def write(path, blocks):
                 f.write(" ".join(repr(float(v)) for v in row) + "\n")
 
 
-def fixture(d, seed, outdir):
+def fixture(d, seed, outdir, optimize=True):
     rng = np.random.default_rng(seed)
     X, y, Xs = make_data(d, 200, 50, rng)
     lengths = np.linspace(0.8, 4.0, d)
@@ -54,6 +55,11 @@ def fixture(d, seed, outdir):
     lml, grad = gp.log_marginal_likelihood(theta, eval_gradient=True, clone_kernel=False)
     mean, std = gp.predict(Xs, return_std=True)
 
+    if not optimize:
+        write(outdir / f"sklearn_d{d}.txt", [
+            ("X", X), ("y", y), ("Xstar", Xs), ("theta_fixed", theta), ("lml_fixed", [lml]),
+            ("grad_fixed", grad), ("mean_fixed", mean), ("std_fixed", std)])
+        return
     # MATLAB fitrgp's default start: l_d = std(x_d), sf = sn = std(y)/sqrt(2) (sample std).
     sy = np.std(y, ddof=1)
     start = kernel(sy ** 2 / 2, np.std(X, axis=0, ddof=1), sy ** 2 / 2)
@@ -90,10 +96,12 @@ def main():
     if len(sys.argv) > 2 and sys.argv[1] == "sklearn-bench":
         sklearn_bench(sys.argv[2])
         return
-    outdir = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent.parent / "tests/gp/fixtures"
+    args = [a for a in sys.argv[1:] if a != "--fixed-only"]
+    optimize = "--fixed-only" not in sys.argv
+    outdir = Path(args[0]) if args else Path(__file__).resolve().parent.parent / "tests/gp/fixtures"
     outdir.mkdir(parents=True, exist_ok=True)
-    fixture(3, 3, outdir)
-    fixture(16, 16, outdir)
+    fixture(3, 3, outdir, optimize)
+    fixture(16, 16, outdir, optimize)
 
 
 if __name__ == "__main__":

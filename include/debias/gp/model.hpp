@@ -23,12 +23,14 @@ enum class SubsetPredict { Subset, FullVfe };
 /// All fitting options. Defaults are the ones chosen by bench/gp_fit.cpp (results/gp/).
 struct GpConfig {
   Method method = Method::Vfe;
-  int inducing_points = 256;   ///< m for Vfe (and for SubsetPredict::FullVfe)
+  /// m for Vfe (and for SubsetPredict::FullVfe). The inducing inputs are picked from the data by
+  /// k-means++ and stay fixed; only the kernel hyperparameters and the noise are optimized.
+  int inducing_points = 128;
   int subset_size = 2000;      ///< SubsetOfData subset size (MATLAB's ActiveSetSize)
   SubsetPredict subset_predict = SubsetPredict::Subset;
   /// Vfe only: if > 0 and < n, the hyperparameters maximize the bound on this many random points
   /// (same inducing inputs); the posterior then uses all n points. 0 = all points.
-  int hyper_subset = 0;
+  int hyper_subset = 4000;
   int restarts = 3;            ///< number of starts: MATLAB's default start + (restarts-1) random
   int max_iterations = 300;    ///< LBFGS iterations per start
   std::uint64_t seed = 1;      ///< subset, inducing-point and random-start RNG seed
