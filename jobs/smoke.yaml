@@ -29,6 +29,7 @@ stages:
     eps_intensity: auto
     eps_planarity: auto
     target_fraction: 0.05
+    range_image_columns: 1024   # matches the reduced azimuth resolution
   odometry:
     max_iterations: 30
   cv:
