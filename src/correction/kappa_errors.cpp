@@ -30,4 +30,15 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
   return xi;
 }
 
+std::vector<Vec6> select_dofs(const std::vector<Vec6>& xi, const std::vector<Dof>& keep) {
+  Vec6 mask = Vec6::Zero();
+  for (Dof d : keep) {
+    if (d < kX || d > kYaw) throw InputError("select_dofs: degree of freedom " + std::to_string(d) + " is not in 0..5");
+    mask(d) = 1.0;
+  }
+  std::vector<Vec6> out(xi.size());
+  for (std::size_t i = 0; i < xi.size(); ++i) out[i] = xi[i].cwiseProduct(mask);
+  return out;
+}
+
 }  // namespace debias::correction

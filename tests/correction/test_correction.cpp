@@ -150,6 +150,35 @@ TEST_P(OracleCorrection, ReducesKittiErrorByALargeMargin) {
 
 INSTANTIATE_TEST_SUITE_P(Kappas, OracleCorrection, ::testing::Values(2, 5, 10, 20));
 
+TEST(Algorithm1, SelectDofsKeepsOnlyTheChosenOnes) {
+  Vec6 a;
+  a << 1, 2, 3, 4, 5, 6;
+  const auto out = debias::correction::select_dofs({a, 2 * a}, {debias::correction::kZ, debias::correction::kPitch});
+  Vec6 e;
+  e << 0, 0, 3, 0, 5, 0;
+  EXPECT_EQ(out[0], e);
+  EXPECT_EQ(out[1], 2 * e);
+  EXPECT_THROW(debias::correction::select_dofs({a}, {static_cast<debias::correction::Dof>(6)}), debias::InputError);
+}
+
+// The paper's setting on a z/pitch bias: correcting z, roll, pitch with oracle errors removes
+// most of the drift even though x, y and yaw are left alone.
+TEST(Algorithm1, PaperDofsOnAVerticalBias) {
+  const Fixture& f = fixture();
+  Vec6 b = Vec6::Zero();
+  b(2) = 0.01;
+  b(4) = 0.0003;
+  Trajectory odom{f.gt[0]};
+  for (std::size_t k = 1; k < f.gt.size(); ++k)
+    odom.push_back(odom.back() * f.gt[k - 1].inverse() * f.gt[k] * se3_exp(-b));
+  using debias::correction::Dof;
+  const int kappa = 10;
+  const auto xi = debias::correction::select_dofs(kappa_window_errors(f.gt, odom, kappa),
+                                                  {Dof::kZ, Dof::kRoll, Dof::kPitch});
+  const double before = kitti_t_err(f, odom), after = kitti_t_err(f, apply_correction(odom, xi, kappa));
+  EXPECT_LT(after, 0.2 * before) << before << " % -> " << after << " %";
+}
+
 TEST(Algorithm1, SizeMismatchIsInputError) {
   const Fixture& f = fixture();
   EXPECT_THROW(apply_correction(f.odom, std::vector<Vec6>(3), 5), debias::InputError);

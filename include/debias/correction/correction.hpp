@@ -32,4 +32,11 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
 /// Returns the corrected trajectory as T_w_s. Throws InputError on a size mismatch.
 Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6>& xi_star, int kappa);
 
+/// Degrees of freedom of xi = [rho; phi] by index: x, y, z, roll, pitch, yaw.
+enum Dof : int { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
+
+/// Keeps the chosen DOF of every row and zeroes the others, e.g. {kZ, kRoll, kPitch} for the
+/// paper's setting (Sec. IV: only z, roll and pitch are corrected).
+std::vector<Vec6> select_dofs(const std::vector<Vec6>& xi, const std::vector<Dof>& keep);
+
 }  // namespace debias::correction
