@@ -64,8 +64,9 @@ SimTrajectory load_kitti_trajectory(const fs::path& poses, const std::optional<f
   } else {
     for (std::size_t k = 0; k < cam.size(); ++k) out.times.push_back(0.1 * static_cast<double>(k));
   }
+  // Not re-orthonormalized: the written poses must round-trip to the ground truth bit-closely
+  // (the devkit's acos amplifies 1e-7 rotation changes), and rays do not mind 1e-7.
   out.T_w_s = io::camera_to_velodyne(cam, out.calib.Tr);
-  for (auto& T : out.T_w_s) T = geometry::orthonormalize(T);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "debias/eval/kitti_metric.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
@@ -131,4 +132,24 @@ TEST(SimSequence, RawMotionDistortedOutputHasPointTimes) {
     EXPECT_GE(t, -0.05f);
     EXPECT_LT(t, 0.05f);
   }
+}
+
+TEST(SimSequence, WholeKitti04GroundTruthScoresZeroAgainstItself) {
+  // All 271 frames at a coarse azimuth resolution: the written poses, read back through the
+  // KITTI reader, evaluate to zero error against the original ground truth.
+  const fs::path poses = fs::path(DEBIAS_DATA_DIR) / "kitti-gt/poses/04.txt";
+  const auto traj = sim::load_kitti_trajectory(poses);
+  sim::SimConfig c;
+  c.sensor.azimuth_steps = 8;
+  const sim::Simulator s(c, traj.T_w_s, traj.times);
+  TempDir tmp;
+  sim::WriteOptions o;
+  o.calib = traj.calib;
+  sim::write_kitti_sequence(s, tmp.path(), "04", o);
+  const io::KittiSequence seq(tmp.path(), "04");
+  ASSERT_EQ(seq.size(), 271u);
+  const auto m = eval::evaluate_sequence("04", io::read_poses(poses), seq.ground_truth_camera());
+  EXPECT_GT(m.metrics.segments, 40u);
+  EXPECT_LT(m.metrics.t_err_pct, 1e-6);
+  EXPECT_LT(m.metrics.r_err_deg_per_100m, 1e-6);
 }
