@@ -38,6 +38,8 @@ void run_report(const StageContext& ctx) {
       throw InputError("report: sequence " + seq->name() + " has no complete odometry in " + store.path().string());
     }
     const auto gt_cam = io::velodyne_to_camera(seq->ground_truth_velodyne(), seq->Tr());
+    // The ground truth beside the results, so `debias evaluate` can rescore them alone.
+    io::write_poses(job.output / "poses" / "ground_truth" / (seq->name() + ".txt"), gt_cam);
     const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
     odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
     std::vector<eval::LabelledTrajectory> traj = {{"ground truth", gt_cam}, {"odometry", odom_cam}};

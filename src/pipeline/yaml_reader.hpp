@@ -61,7 +61,11 @@ class YamlReader {
     if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
       fail(n, key, std::string("expected ") + int_kind(min) + ", got " + show(n));
     }
-    if (v < min || v > max) fail(n, key, std::string("expected ") + int_kind(min) + range(min, max) + ", got " + show(n));
+    if (v < min || v > max) {
+      // The kind alone when the bound that was crossed is the kind's own ("a positive integer, got -3").
+      const std::string bound = (v < min && (min == 0 || min == 1)) ? "" : range(min, max);
+      fail(n, key, std::string("expected ") + int_kind(min) + bound + ", got " + show(n));
+    }
     out = static_cast<Int>(v);
   }
 
@@ -135,6 +139,7 @@ class YamlReader {
   }
   static std::string range(long long min, long long max) {
     if (max >= (1LL << 53)) return min > 1 ? " >= " + std::to_string(min) : "";
+    if (min == 0 || min == 1) return " (at most " + std::to_string(max) + ")";
     return " in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   }
   static std::string fmt_num(double v) {

@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "debias/io/error.hpp"
+#include "debias/pipeline/job.hpp"
+#include "test_tmpdir.hpp"
+
+using namespace debias;
+using namespace debias::pipeline;
+
+namespace {
+fs::path write_job(const TempDir& tmp, const std::string& text) {
+  const fs::path p = tmp.path() / "job.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string error_of(const fs::path& p, const std::vector<std::string>& sets = {}) {
+  try {
+    load_job(p, sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kGood = R"(name: t
+dataset:
+  kind: sim
+  sim:
+    seed: 3
+    sequences:
+      - name: a
+        path: {kind: loop, length: 100}
+      - name: b
+        poses: some/poses.txt
+stages:
+  odometry:
+    max_iterations: 12
+  cv:
+    dofs: [z, pitch]
+    features: {z: normals3, pitch: information6}
+)";
+}  // namespace
+
+TEST(Job, EveryCommittedJobLoads) {
+  for (const auto& e : fs::directory_iterator(fs::path(DEBIAS_SOURCE_DIR) / "jobs")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_job(e.path())) << e.path();
+  }
+}
+
+TEST(Job, GoodJobFillsTheStructs) {
+  TempDir tmp;
+  const Job job = load_job(write_job(tmp, kGood));
+  EXPECT_EQ(job.name, "t");
+  EXPECT_EQ(job.dataset.kind, DatasetSpec::Kind::kSim);
+  ASSERT_EQ(job.dataset.sim_sequences.size(), 2U);
+  EXPECT_EQ(job.dataset.sim_sequences[0].path.kind, sim::PathKind::kLoop);
+  EXPECT_EQ(job.dataset.sim_sequences[1].poses->string(), "some/poses.txt");
+  EXPECT_EQ(job.odometry.max_iterations, 12);
+  EXPECT_EQ(job.cv.dofs.size(), 2U);
+  EXPECT_EQ(job.cv.features.at(Dof::kPitch), "information6");
+  EXPECT_EQ(job.output, fs::path("results") / "t");
+}
+
+TEST(Job, ErrorsNameFileLineAndPath) {
+  TempDir tmp;
+  std::string text = kGood;
+  text.replace(text.find("max_iterations: 12"), 18, "max_iterations: -3");
+  const auto p = write_job(tmp, text);
+  const std::string e = error_of(p);
+  EXPECT_NE(e.find("job.yaml:13: stages.odometry.max_iterations: expected a positive integer, got -3"), std::string::npos)
+      << e;
+}
+
+TEST(Job, UnknownKeysWrongTypesAndBadEnumsAreRejected) {
+  TempDir tmp;
+  std::string unknown = kGood;
+  unknown += "  extract:\n    colour: red\n";
+  EXPECT_NE(error_of(write_job(tmp, unknown)).find("stages.extract.colour: unknown key"), std::string::npos);
+  std::string type = kGood;
+  type.replace(type.find("seed: 3"), 7, "seed: [1]");
+  EXPECT_NE(error_of(write_job(tmp, type)).find("dataset.sim.seed: expected a non-negative integer, got a list"),
+            std::string::npos);
+  std::string dof = kGood;
+  dof.replace(dof.find("[z, pitch]"), 10, "[z, wobble]");
+  EXPECT_NE(error_of(write_job(tmp, dof)).find("unknown degree of freedom 'wobble'"), std::string::npos);
+  std::string kind = kGood;
+  kind.replace(kind.find("kind: sim"), 9, "kind: lidar");
+  EXPECT_NE(error_of(write_job(tmp, kind)).find("dataset.kind: expected one of kitti, sim, got 'lidar'"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_job(tmp, "dataset: {kind: kitti}\n")).find("needs 'root'"), std::string::npos);
+  EXPECT_NE(error_of(write_job(tmp, "a: [1,\n")).find("not valid YAML"), std::string::npos);
+  EXPECT_NE(error_of(tmp.path() / "missing.yaml").find("does not exist"), std::string::npos);
+}
+
+TEST(Job, OverridesApplyBeforeValidationAndChangeTheHash) {
+  TempDir tmp;
+  const auto p = write_job(tmp, kGood);
+  const Job a = load_job(p);
+  const Job b = load_job(p, {"stages.odometry.max_iterations=20", "output=/x/y"});
+  EXPECT_EQ(b.odometry.max_iterations, 20);
+  EXPECT_EQ(b.output, fs::path("/x/y"));
+  EXPECT_EQ(a.hash("extract"), b.hash("extract"));   // extraction does not depend on odometry
+  EXPECT_NE(a.hash("odometry"), b.hash("odometry"));
+  EXPECT_NE(a.hash("cv"), b.hash("cv"));
+  const Job c = load_job(p, {"threads=1"});
+  EXPECT_EQ(a.hash("cv"), c.hash("cv"));  // the thread count does not change results
+  EXPECT_NE(error_of(p, {"stages.odometry.max_iterations=0"}).find("expected a positive integer"), std::string::npos);
+  EXPECT_NE(error_of(p, {"novalue"}).find("expected key.path=value"), std::string::npos);
+}
