@@ -79,8 +79,11 @@ void run_simulate(const SimulateArgs& a) {
     opt.first = a.first;
     opt.last = last;
     const auto t0 = std::chrono::steady_clock::now();
+    double last_print = -1.0;
     opt.progress = [&](std::size_t done, std::size_t total) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (done != total && el - last_print < 0.5) return;  // a few updates a second is enough
+      last_print = el;
       const double fps = done / std::max(el, 1e-9);
       std::fprintf(stderr, "\rsimulate %s: %zu/%zu frames, %.1f frames/s, %.0f s left   ", a.sequence.c_str(), done,
                    total, fps, (total - done) / std::max(fps, 1e-9));

@@ -2,7 +2,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <mutex>
 
 #include "debias/sim/simulator.hpp"
@@ -31,7 +30,7 @@ void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& roo
   io::write_times(dir / "times.txt", stamps);
   io::write_poses(root / "poses" / (name + ".txt"), io::velodyne_to_camera(velo, options.calib.Tr));
 
-  std::atomic<std::size_t> done{0};
+  std::size_t done = 0;
   std::mutex progress_mutex;
   // One frame per task; each frame is itself parallel over firing columns.
   tbb::parallel_for(first, last, [&](std::size_t k) {
@@ -39,10 +38,10 @@ void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& roo
     const auto file = fmt::format("{:06d}.bin", k - first);
     io::write_velodyne_bin(dir / "velodyne" / file, scan);
     if (times) io::write_point_times(dir / "velodyne_times" / file, scan.times);
-    const std::size_t n = ++done;
     if (options.progress) {
+      // Count under the lock so the callback sees 1, 2, ..., total in order.
       const std::lock_guard lock(progress_mutex);
-      options.progress(n, last - first);
+      options.progress(++done, last - first);
     }
   });
 }
