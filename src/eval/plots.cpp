@@ -149,10 +149,13 @@ void write_segment_error_svg(const fs::path& path, const std::vector<LabelledLen
   pt.draw_axes(c, "segment length (m)", "translational error (%)", "Translation", xt);
   pr.draw_axes(c, "segment length (m)", "rotational error (deg/100 m)", "Rotation", xt);
   std::vector<svg::LegendEntry> entries;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
+  for (std::size_t run = 0; run < runs.size(); ++run) {
+    // Colour 0 (black) is the ground truth's in the trajectory plot; runs start at colour 1 so
+    // that "odometry" and "corrected" look the same in both figures.
+    const std::size_t i = run + 1;
     const std::string& col = svg::colour(i);
     std::vector<std::pair<double, double>> lt, lr;
-    for (const LengthMetrics& l : runs[i].per_length) {
+    for (const LengthMetrics& l : runs[run].per_length) {
       if (l.segments == 0 || !std::isfinite(l.t_err_pct)) continue;
       lt.emplace_back(pt.px(l.length_m), pt.py(l.t_err_pct));
       lr.emplace_back(pr.px(l.length_m), pr.py(l.r_err_deg_per_100m));
@@ -161,7 +164,7 @@ void write_segment_error_svg(const fs::path& path, const std::vector<LabelledLen
     c.polyline(lr, col, 2, dash_of(i));
     for (const auto& [x, y] : lt) c.circle(x, y, 3.5, col, "white");
     for (const auto& [x, y] : lr) c.circle(x, y, 3.5, col, "white");
-    entries.push_back({runs[i].label, col, dash_of(i), true});
+    entries.push_back({runs[run].label, col, dash_of(i), true});
   }
   // Errors fall with segment length, so the top-right corner of the rotation panel is free.
   svg::legend(c, pr.x + pr.w - svg::legend_width(entries) - 8, pr.y + 8, entries);

@@ -40,11 +40,12 @@ std::string md_preamble(const ReportMeta& meta) {
   std::string s = fmt::format("# {}\n\n", meta.title);
   s += fmt::format(
       "KITTI odometry metric as the official devkit: segments of {} m starting every {} frames, path length "
-      "from the ground truth accumulated in {} precision, t_err in %, r_err in deg/100 m. *total* is the devkit's "
+      "from the ground truth {}, t_err in %, r_err in deg/100 m. *total* is the devkit's "
       "(mean over all segments of all sequences); *mean of sequences* is the unweighted mean of the rows "
       "above. RPE₁: mean one-frame relative pose error. Written by debias {}.\n\n",
       fmt::join(meta.options.lengths, ", "), meta.options.step_size,
-      meta.options.float_distances ? "single (as the devkit)" : "double", kVersion);
+      meta.options.float_distances ? "accumulated in single precision as the devkit does"
+                                    : "accumulated in double precision (not the devkit's float)", kVersion);
   for (const auto& [k, v] : meta.notes) s += fmt::format("- {}: {}\n", k, v);
   if (!meta.notes.empty()) s += "\n";
   return s;

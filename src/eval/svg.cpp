@@ -158,8 +158,14 @@ void Panel::draw_axes(Canvas& c, const std::string& xlabel, const std::string& y
                     clip_id(), x, y, w, h));
   c.rect(x, y, w, h, "#fbfbfb", "none");
   const int nx = std::max(2, static_cast<int>(w / 90)), ny = std::max(2, static_cast<int>(h / 60));
-  const std::vector<double> xt = xticks_given.empty() ? nice_ticks(xr.lo, xr.hi, nx) : xticks_given;
-  const std::vector<double> yt = nice_ticks(yr.lo, yr.hi, ny);
+  // A coarse step can leave a single tick inside a short axis; ask for more until there are three.
+  auto ticks = [](double lo, double hi, int n) {
+    std::vector<double> t = nice_ticks(lo, hi, n);
+    for (int k = 2 * n; t.size() < 3 && k <= 64; k *= 2) t = nice_ticks(lo, hi, k);
+    return t;
+  };
+  const std::vector<double> xt = xticks_given.empty() ? ticks(xr.lo, xr.hi, nx) : xticks_given;
+  const std::vector<double> yt = ticks(yr.lo, yr.hi, ny);
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
   for (double v : xt) {
     if (v < xr.lo || v > xr.hi) continue;
