@@ -4,17 +4,31 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 namespace debias::cloud {
 namespace {
 
-// Ring starts by scan order: a ring ends where the azimuth passes from quadrant IV into I.
-// A minimum ring length guards against jitter around azimuth 0 inside one ring.
-std::vector<std::size_t> ring_starts(const io::Scan& scan, std::size_t min_length) {
+// Ring starts by scan order, KITTI layout: each ring starts at the front and turns
+// counter-clockwise, so it ends where the azimuth passes from quadrant IV into I. A minimum
+// ring length guards against jitter around azimuth 0 inside one ring.
+std::vector<std::size_t> ring_starts_front(const io::Scan& scan, std::size_t min_length) {
   std::vector<std::size_t> starts{0};
   const auto& p = scan.points;
   for (std::size_t i = 1; i < p.size(); ++i) {
     const bool crosses = p[i - 1].x > 0.0F && p[i - 1].y < 0.0F && p[i].x > 0.0F && p[i].y >= 0.0F;
+    if (crosses && i - starts.back() >= min_length) starts.push_back(i);
+  }
+  return starts;
+}
+
+// Rings that start and end behind the sensor (either turning direction, as the simulator
+// writes them): the ring ends where the azimuth wraps across +-pi between x < 0 returns.
+std::vector<std::size_t> ring_starts_back(const io::Scan& scan, std::size_t min_length) {
+  std::vector<std::size_t> starts{0};
+  const auto& p = scan.points;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const bool crosses = p[i - 1].x < 0.0F && p[i].x < 0.0F && ((p[i - 1].y < 0.0F) != (p[i].y < 0.0F));
     if (crosses && i - starts.back() >= min_length) starts.push_back(i);
   }
   return starts;
@@ -65,7 +79,20 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
     image.column[i] = static_cast<std::uint16_t>(std::clamp(c, 0, config.columns - 1));
   }
 
-  const auto starts = n == 0 ? std::vector<std::size_t>{} : ring_starts(scan, static_cast<std::size_t>(config.columns / 8));
+  const auto min_length = static_cast<std::size_t>(config.columns / 8);
+  auto plausible = [&](const std::vector<std::size_t>& s) {
+    return static_cast<int>(s.size()) >= config.min_rings && static_cast<int>(s.size()) <= config.max_rings;
+  };
+  std::vector<std::size_t> starts;
+  if (n > 0) {
+    // KITTI splits at the front; but the back split also cuts a KITTI sweep into about as many
+    // pieces (mid-ring, at +-pi), and a sweep split at the back can show a few front
+    // "boundaries" on rings that only see things ahead. So the front split wins unless the
+    // back split finds clearly more rings.
+    starts = ring_starts_front(scan, min_length);
+    auto back = ring_starts_back(scan, min_length);
+    if (plausible(back) && (!plausible(starts) || 2 * back.size() > 3 * starts.size())) starts = std::move(back);
+  }
   const int rings = static_cast<int>(starts.size());
   if (rings >= config.min_rings && rings <= config.max_rings) {
     image.ring_ordered = true;

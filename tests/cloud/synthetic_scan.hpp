@@ -32,6 +32,8 @@ struct SceneOptions {
   float max_range = 80.0F;
   float ground_slope = 0.0F;  ///< ground z = -height + ground_slope * x (a ramp ahead)
   float range_noise = 0.0F;   ///< metres, Gaussian, along the ray (seeded, reproducible)
+  float back_wall_x = 0.0F;  ///< < 0: a second wall behind, x = back_wall_x, |y| < 30 m
+  bool clockwise_from_back = false;  ///< rings start behind and turn clockwise (the simulator's order)
 };
 
 inline SyntheticScan make_scene(const SceneOptions& o = {}) {
@@ -41,7 +43,8 @@ inline SyntheticScan make_scene(const SceneOptions& o = {}) {
   for (int r = 0; r < o.rings; ++r) {
     const double el = (2.0 - 26.8 * r / (o.rings - 1)) * std::numbers::pi / 180.0;
     for (int c = 0; c < o.columns; ++c) {
-      const double az = 2.0 * std::numbers::pi * (c + 0.25) / o.columns;
+      const double az = o.clockwise_from_back ? std::numbers::pi - 2.0 * std::numbers::pi * (c + 0.25) / o.columns
+                                              : 2.0 * std::numbers::pi * (c + 0.25) / o.columns;
       const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       double best = o.max_range;
       Surface what = Surface::kGround;
@@ -62,6 +65,14 @@ inline SyntheticScan make_scene(const SceneOptions& o = {}) {
           best = t;
           what = Surface::kWall;
           n = -Eigen::Vector3d::UnitX();
+        }
+      }
+      if (o.back_wall_x < 0.0F && d.x() < 0.0) {
+        const double t = o.back_wall_x / d.x();
+        if (t < best && std::fabs(t * d.y()) < 30.0) {
+          best = t;
+          what = Surface::kWall;
+          n = Eigen::Vector3d::UnitX();
         }
       }
       {  // pole: |(t d - c)_xy| = R

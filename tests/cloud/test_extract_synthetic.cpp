@@ -24,6 +24,18 @@ TEST(RangeImage, FindsTheRingsOfAKittiOrderedScan) {
   EXPECT_EQ(image.row.back(), 63);
 }
 
+TEST(RangeImage, FindsRingsThatStartBehindAndTurnClockwise) {
+  test::SceneOptions o;
+  o.clockwise_from_back = true;
+  o.back_wall_x = -15.0F;  // rings above the horizon need returns behind to show their wrap
+  const auto s = test::make_scene(o);
+  const auto image = cloud::build_range_image(s.scan);
+  EXPECT_TRUE(image.ring_ordered);
+  EXPECT_EQ(image.rows, 64);
+  EXPECT_EQ(image.row.front(), 0);
+  EXPECT_EQ(image.row.back(), 63);
+}
+
 TEST(RangeImage, FallsBackToElevationBinsWhenShuffled) {
   auto s = test::make_scene();
   std::mt19937 rng(3);

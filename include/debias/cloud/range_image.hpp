@@ -22,8 +22,10 @@ struct RangeImageConfig {
 ///
 /// Rows: KITTI .bin stores the 64 rings one after another, each in increasing azimuth starting
 /// at the front (azimuth 0, x axis); a ring ends where the azimuth crosses from quadrant IV
-/// (x > 0, y < 0) into quadrant I. When this finds an implausible number of rings (the points
-/// were shuffled, or come from another sensor layout), rows are elevation bins instead. Rows are
+/// (x > 0, y < 0) into quadrant I. If that finds an implausible number of rings, rings that
+/// start behind the sensor are tried (a wrap across +-pi between two x < 0 returns; the
+/// simulator's layout). If neither fits (shuffled points, another layout), rows are elevation
+/// bins instead. Rings must be stored in elevation order (top to bottom or bottom to top). Rows are
 /// numbered from the top (largest elevation) down in both cases.
 /// Columns: col = floor((atan2(y, x) + pi) / 2 pi * columns).
 /// Several points may fall into one pixel; the image keeps the first (scan order), the others
