@@ -20,6 +20,7 @@ struct PipelineArgs {
   int threads = -1;
   std::string stages;
   std::string model;
+  std::vector<std::string> trajectories;
 };
 
 pipeline::Job load(const PipelineArgs& a) {
@@ -62,7 +63,6 @@ void add_pipeline_commands(CLI::App& app) {
       {"correct", "Algorithm 1 with the cross-validated predictions -> /corrected, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
       {"report", "KITTI metric before and after correction -> report.md, report.json, plots/"},
-      {"map", "OctoMap of a trajectory's points (not built yet)"},
   };
   for (const auto& s : stages) {
     auto args = std::make_shared<PipelineArgs>();
@@ -77,6 +77,17 @@ void add_pipeline_commands(CLI::App& app) {
     auto* cmd = add_stage(app, "apply", "correct sequences without ground truth with a trained model -> poses/applied/", args);
     cmd->add_option("--model", args->model, "model file (default <output>/model.h5)");
     cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"apply"}); });
+  }
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "map", "OctoMap (.bt) of the scans along a trajectory, map entropy, top-down pictures", args);
+    cmd->add_option("--trajectory", args->trajectories, "odometry, corrected or gt (repeatable; default: all available)")
+        ->check(CLI::IsMember({"odometry", "corrected", "gt"}));
+    cmd->callback([args] {
+      auto o = options(*args);
+      o.trajectories = args->trajectories;
+      pipeline::run_job(load(*args), o, {"map"});
+    });
   }
   {
     auto args = std::make_shared<PipelineArgs>();

@@ -30,8 +30,6 @@ const std::vector<std::string>& stage_order() {
   return order;
 }
 
-void run_map(const StageContext&) { throw std::runtime_error("stage 'map' is not built yet"); }
-
 void run_stage(const std::string& name, const StageContext& ctx) {
   static const std::map<std::string, std::function<void(const StageContext&)>> stages = {
       {"extract", run_extract}, {"odometry", run_odometry}, {"errors", run_errors}, {"cv", run_cv},
