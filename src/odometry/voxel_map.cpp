@@ -44,20 +44,34 @@ VoxelMap::Neighbour VoxelMap::nearest(const Eigen::Vector3d& q, double max_dista
   // Only the 27 voxels around q are searched (as KISS-ICP): a gate wider than one voxel is
   // effectively cut to between one and two voxels, which keeps the query O(27 * N).
   constexpr int reach = 1;
-  // Search order is fixed (x, y, z loops, points in stored order) and only strictly closer points
-  // replace the best, so the result never depends on hash-map iteration order.
+  // Search order is fixed (the centre voxel first, then x, y, z loops; points in stored order)
+  // and only strictly closer points replace the best, so the result never depends on hash-map
+  // iteration order. A neighbour voxel whose box lies farther than the best so far (or the
+  // gate) is skipped: with a gate below a voxel most of the 26 neighbours are, which makes the
+  // query several times cheaper than KISS-ICP's full 27-voxel scan.
+  const auto scan_voxel = [&](const Eigen::Vector3i& v) {
+    const auto it = voxels_.find(v);
+    if (it == voxels_.end()) return;
+    for (const MapPoint& mp : it->second) {
+      const double d2 = (mp.position - q).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best.point = &mp;
+      }
+    }
+  };
+  scan_voxel(c);
+  const Eigen::Vector3d local = q / voxel_size_ - c.cast<double>();  // in [0, 1)^3
   for (int dx = -reach; dx <= reach; ++dx) {
     for (int dy = -reach; dy <= reach; ++dy) {
       for (int dz = -reach; dz <= reach; ++dz) {
-        const auto it = voxels_.find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
-        if (it == voxels_.end()) continue;
-        for (const MapPoint& mp : it->second) {
-          const double d2 = (mp.position - q).squaredNorm();
-          if (d2 < best_d2) {
-            best_d2 = d2;
-            best.point = &mp;
-          }
-        }
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        // Squared distance from q to the neighbour voxel's box, in voxel units.
+        const auto gap = [](int d, double u) { return d < 0 ? u : (d > 0 ? 1.0 - u : 0.0); };
+        const double gx = gap(dx, local.x()), gy = gap(dy, local.y()), gz = gap(dz, local.z());
+        const double box_d2 = (gx * gx + gy * gy + gz * gz) * voxel_size_ * voxel_size_;
+        if (box_d2 >= best_d2) continue;
+        scan_voxel(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
       }
     }
   }

@@ -96,6 +96,10 @@ TEST(Registration, ThreadCountDoesNotChangeTheResult) {
 void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r) {
   OdometryConfig c;
   c.continuous_time = continuous;
+  // Exact synthetic data: converge tightly so the check measures the estimator, not the stopping
+  // rule (the default 1 mm stopping step leaves ~2 mm per frame here).
+  c.convergence_translation = 1e-4;
+  c.convergence_rotation = 1e-5;
   LidarOdometry odo(c);
   Vec6 w = Vec6::Zero();
   w(0) = -10.0;  // STEAM body velocity for 10 m/s forward

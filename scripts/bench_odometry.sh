@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Runs the odometry benchmarks and writes results/odometry/{odometry_kitti.json,summary.md}.
+# Usage: scripts/bench_odometry.sh [build-dir]   (default: build)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$root/build}"
+out="$root/results/odometry"
+mkdir -p "$out"
+ninja -C "$build" bench_odometry_kitti >/dev/null
+"$build/bench/bench_odometry_kitti" --benchmark_repetitions=3 \
+  --benchmark_out="$out/odometry_kitti.json" --benchmark_out_format=json >/dev/null
+python3 - "$out/odometry_kitti.json" "$out/summary.md" <<'PY'
+import json, sys
+data = json.load(open(sys.argv[1]))
+rows = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
+ctx = data["context"]
+with open(sys.argv[2], "w") as f:
+    f.write("# Odometry on the KITTI snippets 00..05 (10 frames each)\n\n")
+    f.write(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, load average "
+            f"{ctx.get('load_avg')}; written by scripts/bench_odometry.sh on {ctx.get('date')}.\n\n")
+    f.write("Keypoints: cloud::extract_keypoints, 5 % of the points (thresholds per sequence). "
+            "Per-frame relative error vs ground truth (kappa = 1), mean over frames 1..9. "
+            "One thread. frames/s on wall time and on the registering thread's CPU time "
+            "(the machine is shared; CPU time is the fair figure). Medians of 3 repetitions.\n\n")
+    f.write("| benchmark | trans err (cm) | rot err (deg) | frames/s (CPU) | frames/s (wall) | iterations | keypoints | fallbacks |\n")
+    f.write("|---|---|---|---|---|---|---|---|\n")
+    for b in rows:
+        name = b["run_name"].replace("/iterations:3", "")
+        f.write(f"| {name} | {b['trans_err_cm']:.2f} | {b['rot_err_deg']:.3f} | "
+                f"{b['frames_per_cpu_s']:.1f} | {b['frames_per_s']:.1f} | {b['iterations']:.1f} | "
+                f"{b['keypoints']:.0f} | {b['fallbacks']:.0f} |\n")
+    f.write("\nTargets: <= 3 cm, <= 0.1 deg, >= 40 frames/s on one thread. ceres:0 is the "
+            "hand-written Gauss-Newton, ceres:1 the Ceres solver on the same cost.\n")
+PY
+cat "$out/summary.md"
