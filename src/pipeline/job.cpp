@@ -234,7 +234,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     er.optional_double("intensity_share", e.intensity_share, 0.0, 1.0);
     er.optional_int("sample_frames", e.sample_frames, 1, 1000);
     er.optional_int("batch_frames", e.batch_frames, 1, 100000);
-    er.optional_int("range_image_columns", e.config.image.columns, 64, 100000);
+    er.optional_int("range_image_columns", e.config.image.columns, 64, 65535);
     er.optional_int("column_window", e.config.column_window, 1, 100);
     std::string search = "range_image";
     er.optional_string("neighbour_search", search, {"range_image", "kdtree"});
@@ -324,6 +324,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   top.finish();
 
   try {
+    cloud::validate(job.extract.config);
     job.odometry.validate();
     job.cv.gp.validate();
   } catch (const InputError& e) {
