@@ -1,6 +1,7 @@
 #include "debias/pipeline/dataset.hpp"
 
 #include <Eigen/Geometry>
+#include <mutex>
 
 #include "debias/io/kitti.hpp"
 #include "debias/sim/simulator.hpp"
@@ -51,19 +52,30 @@ class SimSource final : public SequenceSource {
     Tr_ = traj.calib.Tr;
     times_ = traj.times;
     if (seq.ground_truth) gt_ = traj.T_w_s;
-    sim_ = std::make_unique<sim::Simulator>(spec.sim, traj.T_w_s, traj.times);
+    config_ = spec.sim;
+    poses_ = std::move(traj.T_w_s);
   }
   const std::string& name() const override { return name_; }
-  std::size_t size() const override { return sim_->size(); }
-  io::Scan scan(std::size_t frame) const override { return sim_->frame(frame); }
+  std::size_t size() const override { return poses_.size(); }
+  io::Scan scan(std::size_t frame) const override { return simulator().frame(frame); }
   const std::vector<double>& times() const override { return times_; }
   bool has_ground_truth() const override { return !gt_.empty(); }
   const geometry::Trajectory& ground_truth_velodyne() const override { return gt_; }
   const geometry::Mat4& Tr() const override { return Tr_; }
 
  private:
+  // The world is built on the first scan asked for: stages that only read the store
+  // (odometry, cv, report) never pay for it.
+  const sim::Simulator& simulator() const {
+    std::call_once(built_, [&] { sim_ = std::make_unique<sim::Simulator>(config_, poses_, times_); });
+    return *sim_;
+  }
+
   std::string name_;
-  std::unique_ptr<sim::Simulator> sim_;
+  sim::SimConfig config_;
+  geometry::Trajectory poses_;
+  mutable std::once_flag built_;
+  mutable std::unique_ptr<sim::Simulator> sim_;
   geometry::Mat4 Tr_ = geometry::Mat4::Identity();
   std::vector<double> times_;
   geometry::Trajectory gt_;
