@@ -23,7 +23,7 @@ enum class SolverKind {
 struct OdometryConfig {
   // --- local map (voxel hash, as KISS-ICP) ---
   double voxel_size = 1.0;            ///< metres, edge of a map voxel
-  int max_points_per_voxel = 10;      ///< points kept per voxel (first come; 10 is as accurate as 20 on KITTI, 1.4x faster)
+  int max_points_per_voxel = 20;      ///< points kept per voxel (first come; 10 is 1.3x faster, as accurate on KITTI, worse on the synthetic drive)
   double min_point_distance = 0.1;    ///< metres; a new map point this close to one in its voxel is skipped
   double max_range = 100.0;           ///< metres; keypoints beyond are ignored, map voxels beyond are dropped
   double min_range = 1.0;             ///< metres; keypoints closer (the ego vehicle) are ignored
