@@ -4,7 +4,7 @@
 #   summary.md              all groups as one markdown table
 #   sklearn_exact_fit.json  (only with SKLEARN=1) sklearn's exact fit on BM_ExactFit's data
 # Usage: scripts/bench_gp.sh [build_dir]
-#   GROUPS="cv3 tradeoff3 cv16 tradeoff16 exact" (default: all, in that order; ~15 min idle 2 cores)
+#   GP_GROUPS="cv3 tradeoff3 cv16 tradeoff16 exact" (default: all, in that order; ~15 min idle 2 cores)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-gp}
@@ -20,7 +20,7 @@ declare -A filter=(
   [tradeoff16]='BM_Tradeoff<.*>/16/(64/4000|128/4000|256/4000|128/0|2000)'
   [exact]='BM_ExactFit'
 )
-for g in ${GROUPS:-cv3 tradeoff3 cv16 tradeoff16 exact}; do
+for g in ${GP_GROUPS:-cv3 tradeoff3 cv16 tradeoff16 exact}; do
   "$bench" --benchmark_filter="${filter[$g]}" --benchmark_out="$out/bench_$g.json" --benchmark_out_format=json
 done
 
