@@ -26,7 +26,7 @@ debias_test(gp debias::gp TBB::tbb)
 debias_test(correction debias::correction debias::eval)
 debias_test(eval debias::eval debias::correction)
 debias_test(sim debias::sim debias::eval)
-debias_test(map debias::map debias::sim)
+debias_test(map debias::map debias::sim ${DEBIAS_OCTOMAP} TBB::tbb)
 debias_test(pipeline debias::pipeline)
 
 # Integration tests that drive the `debias` command end to end (scripts in tests/integration).

@@ -1,2 +1,0 @@
-// Placeholder so the module library is never empty; remove once the module has sources.
-namespace debias::map { [[maybe_unused]] static int module_anchor = 0; }
