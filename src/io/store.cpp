@@ -51,7 +51,63 @@ struct H5Store::Impl {
   std::filesystem::path path;
   H5::H5File file;
   Mode mode;
+  bool is_open = false;
   std::vector<std::string> open_groups;  // groups begun and not yet committed
+
+  // Writers work on a private copy that replaces the file only when a group is committed, so
+  // a process killed at any moment leaves the last committed file intact (HDF5 itself gives no
+  // such guarantee: a file being written when the process dies is usually unreadable).
+  [[nodiscard]] std::filesystem::path working_path() const { return path.string() + ".writing"; }
+
+  H5::H5File& f() {
+    if (!is_open) open();
+    return file;
+  }
+  const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
+
+  void open() {
+    try {
+      if (mode == Mode::kRead) {
+        file = H5::H5File(path.string(), H5F_ACC_RDONLY);
+      } else {
+        std::filesystem::remove(working_path());
+        if (std::filesystem::exists(path)) {
+          std::filesystem::copy_file(path, working_path());
+          file = H5::H5File(working_path().string(), H5F_ACC_RDWR);
+        } else {
+          file = H5::H5File(working_path().string(), H5F_ACC_EXCL);
+        }
+      }
+    } catch (const H5::Exception& e) {
+      throw InputError("HDF5 store '" + path.string() +
+                       "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
+                       "or rerun with --force) [" + e.getDetailMsg() + "]");
+    }
+    is_open = true;
+  }
+
+  /// Publishes the working copy as the store file (atomic rename).
+  void publish() {
+    if (mode == Mode::kRead || !is_open) return;
+    file.flush(H5F_SCOPE_GLOBAL);
+    file.close();
+    is_open = false;
+    std::filesystem::rename(working_path(), path);
+  }
+
+  /// Drops the working copy without publishing it.
+  void discard() {
+    if (!is_open) return;
+    try {
+      file.close();
+    } catch (...) {
+    }
+    is_open = false;
+    if (mode != Mode::kRead) {
+      std::error_code ec;
+      std::filesystem::remove(working_path(), ec);
+    }
+  }
 
   [[nodiscard]] std::string resolve(const std::string& p) const {
     auto parts = split_path(p);
@@ -71,9 +127,9 @@ struct H5Store::Impl {
     std::string cur;
     for (const auto& part : split_path(abs)) {
       cur += "/" + part;
-      if (!link_exists(file.getId(), cur)) file.createGroup(cur);
+      if (!link_exists(f().getId(), cur)) f().createGroup(cur);
     }
-    return abs == "/" || abs.empty() ? file.openGroup("/") : file.openGroup(cur);
+    return abs == "/" || abs.empty() ? f().openGroup("/") : f().openGroup(cur);
   }
 
   std::string parent_of(const std::string& abs) const {
@@ -94,11 +150,11 @@ struct H5Store::Impl {
   };
   Object open_object(const std::string& abs) const {
     Object o;
-    if (abs != "/" && file.childObjType(abs) == H5O_TYPE_DATASET) {
-      o.dataset = file.openDataSet(abs);
+    if (abs != "/" && f().childObjType(abs) == H5O_TYPE_DATASET) {
+      o.dataset = f().openDataSet(abs);
       o.is_dataset = true;
     } else {
-      o.group = file.openGroup(abs);
+      o.group = f().openGroup(abs);
     }
     return o;
   }
@@ -122,7 +178,7 @@ struct H5Store::Impl {
     const std::string abs = resolve(p);
     try {
       ensure_group(parent_of(abs));
-      if (link_exists(file.getId(), abs)) H5Ldelete(file.getId(), abs.c_str(), H5P_DEFAULT);
+      if (link_exists(f().getId(), abs)) H5Ldelete(f().getId(), abs.c_str(), H5P_DEFAULT);
       H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
       H5::DSetCreatPropList props;
       hsize_t total = 1;
@@ -136,7 +192,7 @@ struct H5Store::Impl {
         props.setShuffle();
         props.setDeflate(4);
       }
-      H5::DataSet ds = file.createDataSet(abs, type, space, props);
+      H5::DataSet ds = f().createDataSet(abs, type, space, props);
       if (total > 0) ds.write(data, type);
       write_meta(ds, meta);
     } catch (const H5::Exception& e) {
@@ -146,11 +202,11 @@ struct H5Store::Impl {
 
   H5::DataSet open_dataset(const std::string& p, std::vector<hsize_t>& dims) const {
     const std::string abs = resolve(p);
-    if (!link_exists(file.getId(), abs)) {
+    if (!link_exists(f().getId(), abs)) {
       throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
     }
     try {
-      H5::DataSet ds = file.openDataSet(abs);
+      H5::DataSet ds = f().openDataSet(abs);
       H5::DataSpace space = ds.getSpace();
       dims.resize(static_cast<std::size_t>(space.getSimpleExtentNdims()));
       space.getSimpleExtentDims(dims.data());
@@ -166,32 +222,35 @@ H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make
   H5::Exception::dontPrint();
   impl_->path = path;
   impl_->mode = mode;
-  try {
-    if (mode == Mode::kRead) {
-      if (!std::filesystem::exists(path)) throw InputError("HDF5 store '" + path.string() + "' does not exist");
-      impl_->file = H5::H5File(path.string(), H5F_ACC_RDONLY);
-    } else if (std::filesystem::exists(path)) {
-      impl_->file = H5::H5File(path.string(), H5F_ACC_RDWR);
-    } else {
-      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-      impl_->file = H5::H5File(path.string(), H5F_ACC_EXCL);
+  if (mode == Mode::kRead) {
+    if (!std::filesystem::exists(path)) throw InputError("HDF5 store '" + path.string() + "' does not exist");
+    impl_->open();
+  } else {
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    const bool fresh = !std::filesystem::exists(path);
+    if (!fresh) {
+      // Fail now, naming the file, rather than at the first write.
+      try {
+        H5::H5File probe(path.string(), H5F_ACC_RDONLY);
+      } catch (const H5::Exception& e) {
+        throw InputError("HDF5 store '" + path.string() +
+                         "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
+                         "or rerun with --force) [" + e.getDetailMsg() + "]");
+      }
+    }
+    impl_->open();
+    if (fresh) {
       set_attribute("/", "software_version", std::string(kVersion));
       set_attribute("/", "software", std::string("debias"));
     }
-  } catch (const H5::Exception& e) {
-    throw InputError("HDF5 store '" + path.string() +
-                     "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
-                     "or rerun with --force) [" + e.getDetailMsg() + "]");
   }
 }
 
 H5Store::~H5Store() {
   if (!impl_) return;
   std::lock_guard lock(hdf5_mutex());
-  try {
-    impl_->file.close();
-  } catch (...) {
-  }
+  // What was not committed is dropped: the file on disk keeps its last committed state.
+  impl_->discard();
 }
 H5Store::H5Store(H5Store&&) noexcept = default;
 H5Store& H5Store::operator=(H5Store&&) noexcept = default;
@@ -203,15 +262,15 @@ bool H5Store::begin_group(const std::string& name, const std::string& stage, con
   std::lock_guard lock(hdf5_mutex());
   const std::string partial = "/" + name + kPartialSuffix;
   bool kept = false;
-  if (link_exists(impl_->file.getId(), partial)) {
+  if (link_exists(impl_->f().getId(), partial)) {
     const bool same_job = has_attribute(partial, "job_hash") && string_attribute(partial, "job_hash") == job_hash;
     if (resume && same_job) {
       kept = true;
     } else {
-      H5Ldelete(impl_->file.getId(), partial.c_str(), H5P_DEFAULT);
+      H5Ldelete(impl_->f().getId(), partial.c_str(), H5P_DEFAULT);
     }
   }
-  if (!kept) impl_->file.createGroup(partial);
+  if (!kept) impl_->f().createGroup(partial);
   impl_->open_groups.push_back(name);
   set_attribute(partial, "stage", stage);
   set_attribute(partial, "job_hash", job_hash);
@@ -224,24 +283,24 @@ void H5Store::commit_group(const std::string& name) {
   std::lock_guard lock(hdf5_mutex());
   const std::string partial = "/" + name + kPartialSuffix;
   const std::string final_name = "/" + name;
-  if (!link_exists(impl_->file.getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
-  if (link_exists(impl_->file.getId(), final_name)) H5Ldelete(impl_->file.getId(), final_name.c_str(), H5P_DEFAULT);
-  if (H5Lmove(impl_->file.getId(), partial.c_str(), impl_->file.getId(), final_name.c_str(), H5P_DEFAULT,
+  if (!link_exists(impl_->f().getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
+  impl_->f().flush(H5F_SCOPE_GLOBAL);
+  if (link_exists(impl_->f().getId(), final_name)) H5Ldelete(impl_->f().getId(), final_name.c_str(), H5P_DEFAULT);
+  if (H5Lmove(impl_->f().getId(), partial.c_str(), impl_->f().getId(), final_name.c_str(), H5P_DEFAULT,
               H5P_DEFAULT) < 0) {
     throw std::runtime_error("cannot publish group " + name + " in " + impl_->path.string());
   }
   std::erase(impl_->open_groups, name);
   set_attribute(final_name, "complete", std::int64_t{1});
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  impl_->publish();
 }
 
 bool H5Store::is_complete(const std::string& name, const std::string& job_hash) const {
   std::lock_guard lock(hdf5_mutex());
   // Looks at the published group itself, even while a newer partial one is being written.
   const std::string g = "/" + name;
-  if (!link_exists(impl_->file.getId(), g)) return false;
-  H5::Group group = impl_->file.openGroup(g);
+  if (!link_exists(impl_->f().getId(), g)) return false;
+  H5::Group group = impl_->f().openGroup(g);
   if (!group.attrExists("complete")) return false;
   std::int64_t complete = 0;
   group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
@@ -257,20 +316,20 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
   const std::string abs = impl_->resolve(p);
-  if (link_exists(impl_->file.getId(), abs)) H5Ldelete(impl_->file.getId(), abs.c_str(), H5P_DEFAULT);
+  if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
 }
 
 bool H5Store::exists(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
-  return link_exists(impl_->file.getId(), impl_->resolve(p));
+  return link_exists(impl_->f().getId(), impl_->resolve(p));
 }
 
 std::vector<std::string> H5Store::list(const std::string& group) const {
   std::lock_guard lock(hdf5_mutex());
   std::vector<std::string> names;
   const std::string abs = impl_->resolve(group);
-  if (abs != "/" && !link_exists(impl_->file.getId(), abs)) return names;
-  H5::Group g = impl_->file.openGroup(abs);
+  if (abs != "/" && !link_exists(impl_->f().getId(), abs)) return names;
+  H5::Group g = impl_->f().openGroup(abs);
   const hsize_t n = g.getNumObjs();
   for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
   return names;
@@ -432,7 +491,7 @@ std::int64_t H5Store::int_attribute(const std::string& p, const std::string& nam
 bool H5Store::has_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
   const std::string abs = impl_->resolve(p);
-  if (abs != "/" && !link_exists(impl_->file.getId(), abs)) return false;
+  if (abs != "/" && !link_exists(impl_->f().getId(), abs)) return false;
   return impl_->open_object(abs)->attrExists(name);
 }
 
@@ -447,7 +506,12 @@ std::vector<std::string> H5Store::attribute_names(const std::string& p) const {
 
 void H5Store::flush() {
   std::lock_guard lock(hdf5_mutex());
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  if (impl_->is_open) impl_->file.flush(H5F_SCOPE_GLOBAL);
+}
+
+void H5Store::commit_file() {
+  std::lock_guard lock(hdf5_mutex());
+  impl_->publish();
 }
 
 namespace {

@@ -2,11 +2,14 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
+#include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
@@ -59,34 +62,87 @@ FrameOutput process_frame(const SequenceSource& seq, std::size_t frame, const cl
   return out;
 }
 
+// Progress of an unfinished extraction lives beside the store in <seq>.extract.partial/: the
+// thresholds (meta.h5) and one small file per batch of frames, each written under a temporary
+// name and renamed, so a killed run loses at most the batch it was writing. The sequence store
+// itself is only touched once, when the complete group is published.
+struct PartialExtraction {
+  fs::path dir;
+  explicit PartialExtraction(fs::path d) : dir(std::move(d)) {}
+  [[nodiscard]] fs::path meta() const { return dir / "meta.h5"; }
+  [[nodiscard]] fs::path batch(std::size_t first) const {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "batch_%06zu.h5", first);
+    return dir / buf;
+  }
+  [[nodiscard]] std::vector<fs::path> batches() const {
+    std::vector<fs::path> out;
+    if (!fs::exists(dir)) return out;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const auto name = e.path().filename().string();
+      if (name.rfind("batch_", 0) == 0 && e.path().extension() == ".h5") out.push_back(e.path());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+void write_atomically(const fs::path& path, const std::function<void(io::H5Store&)>& fill) {
+  const fs::path tmp = path.string() + ".tmp";
+  fs::remove(tmp);
+  fs::remove(tmp.string() + ".writing");
+  {
+    io::H5Store s(tmp, io::H5Store::Mode::kReadWrite);
+    fill(s);
+    s.commit_file();
+  }
+  fs::rename(tmp, path);
+}
+
 void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const auto& stage = job.extract;
-  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
+  const fs::path store_path = job.store_path(seq.name());
   const std::string hash = job.hash("extract");
-  if (!ctx.options.force && store.is_complete(kExtract, hash)) {
+  if (!ctx.options.force && fs::exists(store_path) &&
+      io::H5Store(store_path, io::H5Store::Mode::kRead).is_complete(kExtract, hash)) {
     spdlog::info("extract {}: complete for this job, skipped", seq.name());
     return;
   }
-  const bool resumed = store.begin_group(kExtract, "extract", hash, /*resume=*/!ctx.options.force);
+  fs::create_directories(job.store_dir());
+  PartialExtraction partial(job.store_dir() / (seq.name() + ".extract.partial"));
+  bool resumed = false;
+  if (!ctx.options.force && fs::exists(partial.meta())) {
+    try {
+      resumed = io::H5Store(partial.meta(), io::H5Store::Mode::kRead).string_attribute("/", "job_hash") == hash;
+    } catch (const InputError&) {
+      resumed = false;  // an unreadable leftover is recomputed, not trusted
+    }
+  }
+  if (!resumed) fs::remove_all(partial.dir);
+  fs::create_directories(partial.dir);
 
   cloud::ExtractionConfig config = stage.config;
-  if (resumed && store.has_attribute(kExtract, "eps_intensity")) {
-    config.eps_intensity = store.double_attribute(kExtract, "eps_intensity");
-    config.eps_planarity = store.double_attribute(kExtract, "eps_planarity");
-  } else if (stage.auto_intensity || stage.auto_planarity) {
-    std::vector<io::Scan> sample;
-    for (std::size_t f : sample_frames(seq.size(), stage.sample_frames)) sample.push_back(seq.scan(f));
-    cloud::ThresholdOptions topt;
-    topt.intensity_share = stage.intensity_share;
-    const cloud::Thresholds t = cloud::choose_thresholds(sample, stage.target_fraction, config, topt);
-    if (stage.auto_intensity) config.eps_intensity = t.eps_intensity;
-    if (stage.auto_planarity) config.eps_planarity = t.eps_planarity;
+  if (resumed) {
+    io::H5Store meta(partial.meta(), io::H5Store::Mode::kRead);
+    config.eps_intensity = meta.double_attribute("/", "eps_intensity");
+    config.eps_planarity = meta.double_attribute("/", "eps_planarity");
+  } else {
+    if (stage.auto_intensity || stage.auto_planarity) {
+      std::vector<io::Scan> sample;
+      for (std::size_t f : sample_frames(seq.size(), stage.sample_frames)) sample.push_back(seq.scan(f));
+      cloud::ThresholdOptions topt;
+      topt.intensity_share = stage.intensity_share;
+      const cloud::Thresholds t = cloud::choose_thresholds(sample, stage.target_fraction, config, topt);
+      if (stage.auto_intensity) config.eps_intensity = t.eps_intensity;
+      if (stage.auto_planarity) config.eps_planarity = t.eps_planarity;
+    }
+    write_atomically(partial.meta(), [&](io::H5Store& m) {
+      m.set_attribute("/", "job_hash", hash);
+      m.set_attribute("/", "eps_intensity", config.eps_intensity);
+      m.set_attribute("/", "eps_planarity", config.eps_planarity);
+    });
   }
-  store.set_attribute(kExtract, "eps_intensity", config.eps_intensity);
-  store.set_attribute(kExtract, "eps_planarity", config.eps_planarity);
-  store.set_attribute(kExtract, "target_fraction", stage.target_fraction);
-  store.set_attribute(kExtract, "vertical_angle_correction_deg", job.dataset.vertical_angle_correction_deg);
   spdlog::info("extract {}: {} frames, eps_I = {:.4g}, eps_p = {:.4g}{}", seq.name(), seq.size(), config.eps_intensity,
                config.eps_planarity, resumed ? " (resuming)" : "");
 
@@ -94,10 +150,14 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const std::vector<std::string> names = registry.names();
 
   // Frames already stored by an interrupted run are not recomputed.
-  std::vector<std::size_t> todo;
-  for (std::size_t f = 0; f < seq.size(); ++f) {
-    if (!(resumed && store.exists(frame_path(kExtract + "/frame_features", f)))) todo.push_back(f);
+  std::vector<bool> done(seq.size(), false);
+  for (const auto& b : partial.batches()) {
+    io::H5Store s(b, io::H5Store::Mode::kRead);
+    for (const auto& f : s.list("frame_features")) done[std::stoul(f)] = true;
   }
+  std::vector<std::size_t> todo;
+  for (std::size_t f = 0; f < seq.size(); ++f)
+    if (!done[f]) todo.push_back(f);
   Progress progress("extract " + seq.name(), seq.size());
   progress.advance(seq.size() - todo.size());
   // Batches bound memory: only batch_frames scans and their keypoints are alive at once.
@@ -109,31 +169,40 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
       outs[i - b] = process_frame(seq, todo[i], config, names);
       progress.advance();
     });
-    for (std::size_t i = b; i < e; ++i) {
-      const std::size_t f = todo[i];
-      auto& o = outs[i - b];
-      store.write(frame_path(kExtract + "/keypoints", f), o.keypoints, keypoint_meta());
-      store.set_attribute(frame_path(kExtract + "/keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
-      store.write(frame_path(kExtract + "/frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
-      // Written last: its presence marks the frame as done for a resumed run.
-      store.write(frame_path(kExtract + "/frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
-    }
-    store.flush();
+    write_atomically(partial.batch(todo[b]), [&](io::H5Store& s) {
+      for (std::size_t i = b; i < e; ++i) {
+        const std::size_t f = todo[i];
+        auto& o = outs[i - b];
+        s.write(frame_path("keypoints", f), o.keypoints, keypoint_meta());
+        s.set_attribute(frame_path("keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
+        s.write(frame_path("frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
+        s.write(frame_path("frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
+      }
+    });
   }
   progress.finish();
 
-  // Assemble [N x D] per feature set and [N x 6] stats, then publish the group.
+  // Publish: keypoints, [N x D] per feature set and [N x 6] stats, in one group of the store.
   io::RowMatrixXd stats(static_cast<Eigen::Index>(seq.size()), 6);
   std::vector<io::RowMatrixXd> feats;
   for (const auto& n : names) feats.emplace_back(static_cast<Eigen::Index>(seq.size()), registry.at(n).dimension);
-  for (std::size_t f = 0; f < seq.size(); ++f) {
-    const auto row = store.read_matrix(frame_path(kExtract + "/frame_features", f));
-    stats.row(static_cast<Eigen::Index>(f)) = store.read_matrix(frame_path(kExtract + "/frame_stats", f)).row(0);
-    Eigen::Index at = 0;
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const Eigen::Index d = feats[k].cols();
-      feats[k].row(static_cast<Eigen::Index>(f)) = row.block(0, at, 1, d);
-      at += d;
+  io::H5Store store(store_path, io::H5Store::Mode::kReadWrite);
+  store.begin_group(kExtract, "extract", hash);
+  for (const auto& b : partial.batches()) {
+    io::H5Store s(b, io::H5Store::Mode::kRead);
+    for (const auto& name : s.list("frame_features")) {
+      const std::size_t f = std::stoul(name);
+      const std::string kp = frame_path("keypoints", f);
+      store.write(kExtract + "/" + kp, s.read_matrix_f(kp), keypoint_meta());
+      store.set_attribute(kExtract + "/" + kp, "has_times", s.int_attribute(kp, "has_times"));
+      const auto row = s.read_matrix(frame_path("frame_features", f));
+      stats.row(static_cast<Eigen::Index>(f)) = s.read_matrix(frame_path("frame_stats", f)).row(0);
+      Eigen::Index at = 0;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const Eigen::Index d = feats[k].cols();
+        feats[k].row(static_cast<Eigen::Index>(f)) = row.block(0, at, 1, d);
+        at += d;
+      }
     }
   }
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -142,10 +211,13 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   store.write(kExtract + "/stats", stats,
               {"points|keypoints|planar|ground|dropped_nonfinite|seconds", "none",
                "columns: input points, keypoints, planar keypoints, ground points, non-finite dropped, seconds"});
-  store.remove(kExtract + "/frame_features");
-  store.remove(kExtract + "/frame_stats");
+  store.set_attribute(kExtract, "eps_intensity", config.eps_intensity);
+  store.set_attribute(kExtract, "eps_planarity", config.eps_planarity);
+  store.set_attribute(kExtract, "target_fraction", stage.target_fraction);
+  store.set_attribute(kExtract, "vertical_angle_correction_deg", job.dataset.vertical_angle_correction_deg);
   store.set_attribute(kExtract, "frames", static_cast<std::int64_t>(seq.size()));
   store.commit_group(kExtract);
+  fs::remove_all(partial.dir);
   const double kept = stats.col(1).sum() / std::max(1.0, stats.col(0).sum());
   const std::size_t dropped = static_cast<std::size_t>(stats.col(4).sum());
   if (dropped > 0) spdlog::warn("extract {}: {} non-finite points dropped over the sequence", seq.name(), dropped);

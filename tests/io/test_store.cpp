@@ -8,6 +8,7 @@
 
 using namespace debias;
 using namespace debias::io;
+namespace fs = std::filesystem;
 
 TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
   TempDir tmp;
@@ -43,34 +44,44 @@ TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
   EXPECT_NE(describe_store(file).find("xi  [300 x 6]"), std::string::npos);
 }
 
-TEST(Store, InterruptedWriteIsNeverReadAsComplete) {
+TEST(Store, InterruptedWriteIsNeverReadAsCompleteAndLosesNothingCommitted) {
   TempDir tmp;
   const auto file = tmp.path() / "01.h5";
   {
     H5Store s(file, H5Store::Mode::kReadWrite);
     s.begin_group("odometry", "odometry", "h1");
     s.write("odometry/t", std::vector<double>{1, 2, 3}, {});
-    s.flush();
-    // Destroyed without commit_group: what a killed run leaves behind.
+    s.commit_group("odometry");
   }
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("odometry", "odometry", "h2");
+    s.write("odometry/t", std::vector<double>{4, 5}, {});
+    s.begin_group("errors", "errors", "h2");
+    s.write("errors/xi", std::vector<double>{9}, {});
+    s.flush();
+    // Destroyed without commit_group: what a failed or killed run leaves behind.
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "01.h5.writing"));
   {
     H5Store s(file, H5Store::Mode::kRead);
-    EXPECT_FALSE(s.is_complete("odometry"));
-    EXPECT_FALSE(s.exists("odometry/t"));
-    EXPECT_TRUE(s.exists("odometry.partial/t"));
+    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+    EXPECT_FALSE(s.is_complete("odometry", "h2"));
+    EXPECT_FALSE(s.is_complete("errors"));
+    EXPECT_FALSE(s.exists("odometry.partial"));
+    EXPECT_EQ(s.read_vector("odometry/t"), (std::vector<double>{1, 2, 3}));
   }
+  // A stale working copy from a killed process (here: garbage) does not stop the next writer.
+  std::ofstream(tmp.path() / "01.h5.writing") << "half a file";
   {
-    // Resuming with the same job keeps the partial data; another job discards it.
     H5Store s(file, H5Store::Mode::kReadWrite);
-    EXPECT_TRUE(s.begin_group("odometry", "odometry", "h1", /*resume=*/true));
-    EXPECT_TRUE(s.exists("odometry/t"));
-    s.commit_group("odometry");
-    EXPECT_TRUE(s.is_complete("odometry", "h1"));
-    EXPECT_FALSE(s.begin_group("odometry", "odometry", "h2", /*resume=*/true));
-    EXPECT_FALSE(s.exists("odometry/t"));
-    // The older complete group stays readable until the new one is committed.
-    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+    s.begin_group("errors", "errors", "h3");
+    s.write("errors/xi", std::vector<double>{7}, {});
+    s.commit_group("errors");
   }
+  H5Store s(file, H5Store::Mode::kRead);
+  EXPECT_TRUE(s.is_complete("errors", "h3"));
+  EXPECT_TRUE(s.is_complete("odometry", "h1"));
 }
 
 TEST(Store, CorruptOrMissingFileGivesOneClearError) {

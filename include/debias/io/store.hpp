@@ -4,10 +4,13 @@
 // attributes; every committed group carries the stage that wrote it, the job hash and the
 // software version.
 //
-// Crash safety: a stage writes into "<group>.partial" and publishes it with commit_group(),
-// which renames it to "<group>" and stamps complete = 1 after a flush. A run that is killed
-// leaves at most a ".partial" group, which readers never take for a result; a stage that
-// supports resuming (extract) continues filling its partial group on the next run.
+// Crash safety, two layers:
+// - A writer never modifies the file in place: it works on a private copy ("<file>.writing")
+//   that atomically replaces the file at commit_group() (or commit_file()). A process killed at
+//   any moment leaves the last committed file intact; what was not committed is dropped.
+// - Inside the file a stage writes "<group>.partial" and commit_group() renames it to "<group>"
+//   and stamps complete = 1, so a reader never takes unfinished work for a result.
+// Resumable work (extraction) keeps its progress in separate small files (see the extract stage).
 #include <Eigen/Core>
 #include <filesystem>
 #include <memory>
@@ -43,9 +46,9 @@ class H5Store {
 
   [[nodiscard]] const std::filesystem::path& path() const;
 
-  /// Starts (or, with resume, continues) writing group `name` as "<name>.partial".
-  /// Without resume any stale partial group is discarded. Returns true if an existing
-  /// partial group was kept.
+  /// Starts writing group `name` as "<name>.partial" (any stale partial group is discarded
+  /// unless resume is set and it was written for the same job hash). Returns true if an
+  /// existing partial group was kept.
   bool begin_group(const std::string& name, const std::string& stage, const std::string& job_hash, bool resume = false);
   /// Publishes "<name>.partial" as "<name>" (replacing an older complete group) and marks it complete.
   void commit_group(const std::string& name);
@@ -85,8 +88,10 @@ class H5Store {
   [[nodiscard]] bool has_attribute(const std::string& path, const std::string& name) const;
   [[nodiscard]] std::vector<std::string> attribute_names(const std::string& path) const;
 
-  /// Flushes HDF5's buffers to disk (the stage calls it after each batch it wants kept).
+  /// Flushes HDF5's buffers of the working copy.
   void flush();
+  /// Publishes the working copy without committing a group (attributes-only updates).
+  void commit_file();
 
  private:
   struct Impl;
