@@ -17,5 +17,5 @@ stages:
     dofs: [z, roll, pitch]
     gp:
       method: vfe
-      inducing_points: 256
+      inducing_points: 128
       restarts: 3

@@ -33,5 +33,5 @@ stages:
     features: {z: normals3, roll: azimuth16, pitch: normals3}
     gp:
       method: vfe
-      inducing_points: 256
+      inducing_points: 128
       restarts: 3
