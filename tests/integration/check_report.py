@@ -9,8 +9,12 @@ import pathlib
 import subprocess
 import sys
 
+import jsonschema
+
 debias, out = sys.argv[1], pathlib.Path(sys.argv[2])
 report = json.loads((out / "report.json").read_text())
+schema_path = pathlib.Path(__file__).resolve().parents[2] / "schemas" / "report.schema.json"
+jsonschema.validate(report, json.loads(schema_path.read_text()))
 FIELDS = ["frames", "segments", "t_err_pct", "r_err_deg_per_100m", "rpe_t_cm", "rpe_r_deg"]
 
 
@@ -44,6 +48,7 @@ for s in report["sequences"]:
         subprocess.run([debias, "evaluate", "--gt", str(gt), "--result", str(traj), "--out", str(ev)],
                        check=True, capture_output=True)
         m = json.loads((ev / "metrics.json").read_text())
+        jsonschema.validate(m, json.loads(schema_path.read_text()))
         again = m["sequences"][0]
         for f in ("t_err_pct", "r_err_deg_per_100m", "rpe_t_cm"):
             a, b = again[f], s[run][f]
