@@ -2,8 +2,12 @@
 
 #include <octomap/OcTree.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <tuple>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -16,6 +20,9 @@ namespace {
 // Fixed blocks, not TBB's automatic partitioning: each block fills its own slot and the slots
 // are merged in block order, so nothing depends on how many threads ran.
 constexpr std::size_t kBlock = 2048;
+constexpr double kMaxBitmapBytes = 96e6;
+// Scans between inner-node updates and pruning: memory of unpruned free space vs. traversals.
+constexpr std::size_t kTidyEvery = 8;
 
 std::size_t blocks_of(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 
@@ -58,12 +65,54 @@ struct OccupancyMap::Impl {
   // Frames that hit each voxel (one count per frame, however many returns fell into it).
   std::unordered_map<octomap::OcTreeKey, std::uint32_t, octomap::OcTreeKey::KeyHash> hits;
   std::size_t frames = 0, points = 0;
+  // "Already listed in this scan" bits of the cube of voxels within max_range of the sensor.
+  // OctoMap's KeySet (a node-allocating hash set) took a third of the insertion time; a bitmap
+  // of the local cube dedupes the ray voxels of a scan with one atomic OR per voxel, in parallel.
+  // Empty when the cube would be too large (fine resolution, long range): KeySet path then.
+  std::unique_ptr<std::atomic<std::uint64_t>[]> bits;
+  int half = 0, side = 0;
+  // Inner nodes are updated lazily (OctoMap's lazy_eval) and the tree is pruned every few scans
+  // and before it is read: per-update pruning (getMaxChildLogOdds, pruneNode) was the other third.
+  bool dirty = false;
+  std::size_t since_tidy = 0;
 
   explicit Impl(const MapConfig& c) : config(c), tree(c.resolution) {
     tree.setProbHit(c.prob_hit);
     tree.setProbMiss(c.prob_miss);
     tree.setClampingThresMin(c.clamp_min);
     tree.setClampingThresMax(c.clamp_max);
+    half = static_cast<int>(std::ceil(c.max_range / c.resolution)) + 2;
+    side = 2 * half + 1;
+    const double words = std::pow(static_cast<double>(side), 3) / 64.0 + 1.0;
+    if (words * 8.0 <= kMaxBitmapBytes) bits.reset(new std::atomic<std::uint64_t>[static_cast<std::size_t>(words)]());
+  }
+
+  void tidy() {
+    if (!dirty) return;
+    tree.updateInnerOccupancy();
+    tree.prune();
+    dirty = false;
+    since_tidy = 0;
+  }
+
+  // Index of `k` in the cube centred on `o`, or -1 outside it.
+  [[nodiscard]] std::int64_t cell(const octomap::OcTreeKey& k, const octomap::OcTreeKey& o) const {
+    std::int64_t idx = 0;
+    for (int i = 0; i < 3; ++i) {
+      const int d = static_cast<int>(k[static_cast<unsigned>(i)]) - static_cast<int>(o[static_cast<unsigned>(i)]) + half;
+      if (d < 0 || d >= side) return -1;
+      idx = idx * side + d;
+    }
+    return idx;
+  }
+  // Sets the bit of `k`; true when it was not set before.
+  bool claim(std::int64_t idx) {
+    if (idx < 0) return false;
+    const auto bit = std::uint64_t{1} << static_cast<unsigned>(idx & 63);
+    return (bits[static_cast<std::size_t>(idx >> 6)].fetch_or(bit, std::memory_order_relaxed) & bit) == 0;
+  }
+  void release(std::int64_t idx) {
+    if (idx >= 0) bits[static_cast<std::size_t>(idx >> 6)].store(0, std::memory_order_relaxed);
   }
 };
 
@@ -78,17 +127,19 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 const MapConfig& OccupancyMap::config() const { return impl_->config; }
 
 void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geometry::Mat4& T_w_s) {
-  octomap::OcTree& tree = impl_->tree;
-  const MapConfig& c = impl_->config;
+  Impl& im = *impl_;
+  octomap::OcTree& tree = im.tree;
+  const MapConfig& c = im.config;
   const Eigen::Matrix3d R = T_w_s.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = T_w_s.topRightCorner<3, 1>();
   const octomap::point3d origin(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z()));
+  octomap::OcTreeKey origin_key;
+  if (!tree.coordToKeyChecked(origin, origin_key)) throw std::invalid_argument("map: sensor origin outside the octree");
   const double min2 = c.min_range * c.min_range;
 
   // 1. End voxels (OctoMap's discretize = true): one ray per voxel a return fell into.
   const std::size_t nb = blocks_of(points.size());
   std::vector<std::vector<octomap::OcTreeKey>> block_ends(nb);
-  std::vector<std::size_t> block_points(nb, 0);
   tbb::parallel_for(std::size_t{0}, nb, [&](std::size_t b) {
     const std::size_t end = std::min(points.size(), (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
@@ -96,54 +147,85 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
       if (!p.allFinite() || p.squaredNorm() < min2) continue;
       const Eigen::Vector3d w = R * p + t;
       octomap::OcTreeKey key;
-      if (!tree.coordToKeyChecked(w.x(), w.y(), w.z(), key)) continue;
-      block_ends[b].push_back(key);
-      ++block_points[b];
+      if (tree.coordToKeyChecked(w.x(), w.y(), w.z(), key)) block_ends[b].push_back(key);
     }
   });
   octomap::KeySet end_set;
   std::vector<octomap::OcTreeKey> ends;
   for (std::size_t b = 0; b < nb; ++b) {
-    impl_->points += block_points[b];
+    im.points += block_ends[b].size();
     for (const auto& k : block_ends[b])
       if (end_set.insert(k).second) ends.push_back(k);
   }
+  std::vector<char> within(ends.size());
+  std::vector<octomap::OcTreeKey> occupied;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    within[i] = (tree.keyToCoord(ends[i]) - origin).norm() <= c.max_range ? 1 : 0;
+    if (within[i] != 0) occupied.push_back(ends[i]);
+  }
 
   // 2. Rays from the sensor to each end voxel's centre; ends beyond max_range are cut there and
-  //    mark nothing occupied.
+  //    mark nothing occupied. A voxel that is an end of this scan is never also free (occupied
+  //    wins, as in OctoMap's computeUpdate).
+  std::vector<octomap::OcTreeKey> free_cells;
   const std::size_t ne = blocks_of(ends.size());
-  std::vector<octomap::KeySet> block_free(ne);
-  std::vector<std::vector<octomap::OcTreeKey>> block_occ(ne);
-  tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t b) {
-    octomap::KeyRay ray;
-    const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
-      octomap::point3d target = tree.keyToCoord(ends[i]);
-      const double range = (target - origin).norm();
-      const bool within = range <= c.max_range;
-      if (!within) target = origin + (target - origin) * static_cast<float>(c.max_range / range);
-      if (tree.computeRayKeys(origin, target, ray)) block_free[b].insert(ray.begin(), ray.end());
-      if (within) block_occ[b].push_back(ends[i]);
-    }
-  });
-  octomap::KeySet occupied, free_cells;
-  for (std::size_t b = 0; b < ne; ++b) {
-    occupied.insert(block_occ[b].begin(), block_occ[b].end());
-    free_cells.insert(block_free[b].begin(), block_free[b].end());
+  if (im.bits) {
+    for (const auto& k : occupied) im.claim(im.cell(k, origin_key));
+    std::vector<std::vector<octomap::OcTreeKey>> block_free(ne);
+    tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t b) {
+      octomap::KeyRay ray;
+      const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < end; ++i) {
+        octomap::point3d target = tree.keyToCoord(ends[i]);
+        if (within[i] == 0) target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
+        if (!tree.computeRayKeys(origin, target, ray)) continue;
+        for (const auto& k : ray) {
+          const std::int64_t idx = im.cell(k, origin_key);
+          if (im.claim(idx)) block_free[b].push_back(k);
+        }
+      }
+    });
+    // Which block listed a voxel first depends on the threads; the sorted union does not.
+    for (const auto& v : block_free) free_cells.insert(free_cells.end(), v.begin(), v.end());
+    for (const auto& k : free_cells) im.release(im.cell(k, origin_key));
+    for (const auto& k : occupied) im.release(im.cell(k, origin_key));
+  } else {
+    std::vector<octomap::KeySet> block_free(ne);
+    tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t b) {
+      octomap::KeyRay ray;
+      const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < end; ++i) {
+        octomap::point3d target = tree.keyToCoord(ends[i]);
+        if (within[i] == 0) target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
+        if (tree.computeRayKeys(origin, target, ray)) block_free[b].insert(ray.begin(), ray.end());
+      }
+    });
+    octomap::KeySet all;
+    for (const auto& s : block_free) all.insert(s.begin(), s.end());
+    const octomap::KeySet occ(occupied.begin(), occupied.end());
+    for (const auto& k : all)
+      if (occ.find(k) == occ.end()) free_cells.push_back(k);
   }
+  // A fixed update order (x, y, z major) also walks the tree with some locality.
+  const auto less = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+    return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);
+  };
+  tbb::parallel_sort(free_cells.begin(), free_cells.end(), less);
+  std::sort(occupied.begin(), occupied.end(), less);
 
-  // 3. Updates: each voxel once per scan, occupied winning over free. Per-key log-odds sums do
-  //    not depend on the order of the keys, so set iteration order does not matter.
-  for (const auto& k : free_cells)
-    if (occupied.find(k) == occupied.end()) tree.updateNode(k, false);
+  // 3. Updates: each voxel once per scan. Per-voxel log-odds sums do not depend on the order.
+  for (const auto& k : free_cells) tree.updateNode(k, false, /*lazy_eval=*/true);
   for (const auto& k : occupied) {
-    tree.updateNode(k, true);
-    ++impl_->hits[k];
+    tree.updateNode(k, true, /*lazy_eval=*/true);
+    ++im.hits[k];
   }
-  ++impl_->frames;
+  im.dirty = true;
+  ++im.frames;
+  if (++im.since_tidy >= kTidyEvery) im.tidy();
 }
 
 MapStats OccupancyMap::stats() const {
+  impl_->tidy();
   const octomap::OcTree& tree = impl_->tree;
   MapStats s;
   s.frames = impl_->frames;
@@ -162,10 +244,14 @@ MapStats OccupancyMap::stats() const {
   return s;
 }
 
-std::vector<Voxel> OccupancyMap::occupied() const { return occupied_leaves(impl_->tree); }
+std::vector<Voxel> OccupancyMap::occupied() const {
+  impl_->tidy();
+  return occupied_leaves(impl_->tree);
+}
 
 void OccupancyMap::write_bt(const std::filesystem::path& path) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  impl_->tidy();
   if (!impl_->tree.writeBinary(path.string())) throw InputError("map: cannot write " + path.string());
 }
 

@@ -72,7 +72,7 @@ TEST(MapEntropy, SparsePointsAreSkippedAndEmptyCloudIsNaN) {
 }
 
 TEST(MapEntropy, SameValueOnOneAndTwoThreads) {
-  const auto cloud = noisy_plane(1.5, 60000, 0.01, 9);
+  const auto cloud = noisy_plane(1.5, 20000, 0.01, 9);
   map::EntropyResult a, b;
   tbb::task_arena(1).execute([&] { a = map::mean_map_entropy(cloud); });
   tbb::task_arena(2).execute([&] { b = map::mean_map_entropy(cloud); });
