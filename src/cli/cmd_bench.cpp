@@ -7,7 +7,8 @@ namespace debias::cli {
 
 void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "bench", "throughput of extraction and odometry on a job's sequence -> results/bench/<job>/bench_<seq>.{json,md}");
+      "bench",
+      "throughput of extraction and odometry on a job's sequence -> results/bench/<job>/bench_<seq>.{json,md}");
   struct Args {
     std::string job;
     std::vector<std::string> sets;

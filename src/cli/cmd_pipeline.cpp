@@ -40,7 +40,9 @@ pipeline::StageOptions options(const PipelineArgs& a) {
 CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& help,
                     const std::shared_ptr<PipelineArgs>& args) {
   auto* cmd = app.add_subcommand(name, help);
-  cmd->add_option("job", args->job, "job file (YAML, see schemas/job.schema.json)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("job", args->job, "job file (YAML, see schemas/job.schema.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--set", args->sets, "override a job value, e.g. --set dataset.root=/data/kitti (repeatable)");
   cmd->add_flag("--force", args->force, "recompute even when the stage's output is complete for this job");
   cmd->add_option("--sequence", args->sequence, "only this sequence (per-sequence stages)");
@@ -74,14 +76,17 @@ void add_pipeline_commands(CLI::App& app) {
   }
   {
     auto args = std::make_shared<PipelineArgs>();
-    auto* cmd = add_stage(app, "apply", "correct sequences without ground truth with a trained model -> poses/applied/", args);
+    auto* cmd =
+        add_stage(app, "apply", "correct sequences without ground truth with a trained model -> poses/applied/", args);
     cmd->add_option("--model", args->model, "model file (default <output>/model.h5)");
     cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"apply"}); });
   }
   {
     auto args = std::make_shared<PipelineArgs>();
-    auto* cmd = add_stage(app, "map", "OctoMap (.bt) of the scans along a trajectory, map entropy, top-down pictures", args);
-    cmd->add_option("--trajectory", args->trajectories, "odometry, corrected or gt (repeatable; default: all available)")
+    auto* cmd =
+        add_stage(app, "map", "OctoMap (.bt) of the scans along a trajectory, map entropy, top-down pictures", args);
+    cmd->add_option("--trajectory", args->trajectories,
+                    "odometry, corrected or gt (repeatable; default: all available)")
         ->check(CLI::IsMember({"odometry", "corrected", "gt"}));
     cmd->callback([args] {
       auto o = options(*args);

@@ -150,7 +150,8 @@ Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback
     if (is_blank(line)) continue;
     const auto colon = line.find(':');
     if (colon == std::string::npos) {
-      throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) + ": expected 'NAME: values'");
+      throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) +
+                       ": expected 'NAME: values'");
     }
     const std::string key = line.substr(0, colon);
     if (!parse_numbers(line.substr(colon + 1), v) || v.size() != 12) {
@@ -208,9 +209,8 @@ std::vector<double> read_times(const fs::path& path) {
                        ": expected one number, got '" + line + "'");
     }
     if (!times.empty() && v[0] <= times.back()) {
-      throw InputError("times file " + quoted(path) + " line " + std::to_string(line_no) +
-                       ": time " + std::to_string(v[0]) + " does not increase (previous " +
-                       std::to_string(times.back()) + ")");
+      throw InputError("times file " + quoted(path) + " line " + std::to_string(line_no) + ": time " +
+                       std::to_string(v[0]) + " does not increase (previous " + std::to_string(times.back()) + ")");
     }
     times.push_back(v[0]);
   }
@@ -248,7 +248,8 @@ KittiSequence::KittiSequence(const fs::path& root, const std::string& name, cons
   if (!fs::is_directory(dir_)) throw InputError("sequence folder " + quoted(dir_) + " does not exist");
   const fs::path calib_path = dir_ / "calib.txt";
   if (!fs::exists(calib_path)) {
-    if (!fallback_Tr) throw InputError("sequence " + name + " has no calibration: " + quoted(calib_path) + " is missing");
+    if (!fallback_Tr)
+      throw InputError("sequence " + name + " has no calibration: " + quoted(calib_path) + " is missing");
     calib_.Tr = *fallback_Tr;
     calib_.has_Tr = true;
   } else {
@@ -265,8 +266,8 @@ KittiSequence::KittiSequence(const fs::path& root, const std::string& name, cons
   if (fs::exists(times_path)) {
     times_ = read_times(times_path);
     if (times_.size() != scan_paths_.size()) {
-      throw InputError("times file " + quoted(times_path) + " has " + std::to_string(times_.size()) +
-                       " lines for " + std::to_string(scan_paths_.size()) + " scans");
+      throw InputError("times file " + quoted(times_path) + " has " + std::to_string(times_.size()) + " lines for " +
+                       std::to_string(scan_paths_.size()) + " scans");
     }
   } else {
     spdlog::warn("sequence {}: no times.txt, assuming 10 Hz", name);
@@ -276,8 +277,8 @@ KittiSequence::KittiSequence(const fs::path& root, const std::string& name, cons
   if (fs::exists(gt_path)) {
     gt_camera_ = read_poses(gt_path);
     if (gt_camera_.size() != scan_paths_.size()) {
-      throw InputError("pose file " + quoted(gt_path) + " has " + std::to_string(gt_camera_.size()) +
-                       " poses for " + std::to_string(scan_paths_.size()) + " scans in " + quoted(velo) +
+      throw InputError("pose file " + quoted(gt_path) + " has " + std::to_string(gt_camera_.size()) + " poses for " +
+                       std::to_string(scan_paths_.size()) + " scans in " + quoted(velo) +
                        (gt_camera_.size() < scan_paths_.size() ? " (missing pose lines)" : " (extra pose lines)"));
     }
     gt_velodyne_ = camera_to_velodyne(gt_camera_, calib_.Tr);
@@ -289,7 +290,8 @@ Scan KittiSequence::read_scan(std::size_t frame) const {
   const fs::path tpath = dir_ / "velodyne_times" / scan_paths_[frame].filename();
   if (fs::exists(tpath)) {
     if (scan.dropped_nonfinite != 0) {
-      throw InputError("scan " + quoted(scan_paths_[frame]) + " has non-finite points and a per-point time sidecar;"
+      throw InputError("scan " + quoted(scan_paths_[frame]) +
+                       " has non-finite points and a per-point time sidecar;"
                        " cannot align them");
     }
     scan.times = read_point_times(tpath, scan.points.size());

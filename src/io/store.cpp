@@ -81,7 +81,8 @@ struct H5Store::Impl {
     } catch (const H5::Exception& e) {
       throw InputError("HDF5 store '" + path.string() +
                        "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
-                       "or rerun with --force) [" + e.getDetailMsg() + "]");
+                       "or rerun with --force) [" +
+                       e.getDetailMsg() + "]");
     }
     is_open = true;
   }
@@ -235,7 +236,8 @@ H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make
       } catch (const H5::Exception& e) {
         throw InputError("HDF5 store '" + path.string() +
                          "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
-                         "or rerun with --force) [" + e.getDetailMsg() + "]");
+                         "or rerun with --force) [" +
+                         e.getDetailMsg() + "]");
       }
     }
     impl_->open();
@@ -257,8 +259,7 @@ H5Store& H5Store::operator=(H5Store&&) noexcept = default;
 
 const std::filesystem::path& H5Store::path() const { return impl_->path; }
 
-bool H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash,
-                          bool resume) {
+bool H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash, bool resume) {
   std::lock_guard lock(hdf5_mutex());
   const std::string partial = "/" + name + kPartialSuffix;
   bool kept = false;
@@ -286,8 +287,8 @@ void H5Store::commit_group(const std::string& name) {
   if (!link_exists(impl_->f().getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
   impl_->f().flush(H5F_SCOPE_GLOBAL);
   if (link_exists(impl_->f().getId(), final_name)) H5Ldelete(impl_->f().getId(), final_name.c_str(), H5P_DEFAULT);
-  if (H5Lmove(impl_->f().getId(), partial.c_str(), impl_->f().getId(), final_name.c_str(), H5P_DEFAULT,
-              H5P_DEFAULT) < 0) {
+  if (H5Lmove(impl_->f().getId(), partial.c_str(), impl_->f().getId(), final_name.c_str(), H5P_DEFAULT, H5P_DEFAULT) <
+      0) {
     throw std::runtime_error("cannot publish group " + name + " in " + impl_->path.string());
   }
   std::erase(impl_->open_groups, name);
@@ -361,8 +362,8 @@ void H5Store::write(const std::string& p, const geometry::Trajectory& poses, con
 namespace {
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_2d(const H5::DataSet& ds,
-                                                                                 const std::vector<hsize_t>& dims,
-                                                                                 const H5::PredType& type) {
+                                                                               const std::vector<hsize_t>& dims,
+                                                                               const H5::PredType& type) {
   const Eigen::Index rows = dims.empty() ? 0 : static_cast<Eigen::Index>(dims[0]);
   Eigen::Index cols = 1;
   for (std::size_t i = 1; i < dims.size(); ++i) cols *= static_cast<Eigen::Index>(dims[i]);
@@ -466,7 +467,8 @@ void H5Store::set_attribute(const std::string& p, const std::string& name, std::
 std::string H5Store::string_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
   auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  if (!obj->attrExists(name))
+    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
   auto a = obj->openAttribute(name);
   std::string v;
   a.read(a.getStrType(), v);
@@ -475,7 +477,8 @@ std::string H5Store::string_attribute(const std::string& p, const std::string& n
 double H5Store::double_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
   auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  if (!obj->attrExists(name))
+    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
   double v = 0;
   obj->openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
   return v;
@@ -483,7 +486,8 @@ double H5Store::double_attribute(const std::string& p, const std::string& name) 
 std::int64_t H5Store::int_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
   auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name)) throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
+  if (!obj->attrExists(name))
+    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
   std::int64_t v = 0;
   obj->openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
   return v;

@@ -109,7 +109,8 @@ std::string run_bench(const Job& job, const BenchOptions& options) {
                       {"extract_runs_s", extract_runs},
                       {"odometry_runs_s", odometry_runs}};
   const std::string md = fmt::format(
-      "# debias bench: {} / {}\n\n{} frames, {:.0f} points and {:.0f} keypoints a frame, {} threads, median of {} runs.\n\n"
+      "# debias bench: {} / {}\n\n{} frames, {:.0f} points and {:.0f} keypoints a frame, {} threads, median of {} "
+      "runs.\n\n"
       "| What | seconds | frames/s |\n|---|---|---|\n"
       "| scans from the dataset ({}) | {:.2f} | {:.1f} |\n"
       "| keypoints + all features ({} threads, one task per frame) | {:.2f} | {:.1f} |\n"

@@ -43,8 +43,9 @@ class KittiSource final : public SequenceSource {
 class SimSource final : public SequenceSource {
  public:
   SimSource(const DatasetSpec& spec, const SimSequenceSpec& seq) : name_(seq.name) {
-    sim::SimTrajectory traj = seq.poses ? sim::load_kitti_trajectory(*seq.poses, seq.calib, std::nullopt, seq.max_frames)
-                                        : sim::builtin_path(seq.path);
+    sim::SimTrajectory traj = seq.poses
+                                  ? sim::load_kitti_trajectory(*seq.poses, seq.calib, std::nullopt, seq.max_frames)
+                                  : sim::builtin_path(seq.path);
     if (seq.max_frames > 0 && traj.T_w_s.size() > seq.max_frames) {
       traj.T_w_s.resize(seq.max_frames);
       traj.times.resize(seq.max_frames);

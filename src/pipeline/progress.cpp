@@ -7,8 +7,12 @@
 namespace debias::pipeline {
 
 Progress::Progress(std::string label, std::size_t total, std::string unit)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), start_(std::chrono::steady_clock::now()),
-      last_draw_(start_), tty_(isatty(STDERR_FILENO) != 0) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_),
+      tty_(isatty(STDERR_FILENO) != 0) {}
 
 Progress::~Progress() { finish(); }
 
@@ -47,8 +51,9 @@ void Progress::draw(bool final_line) {
   const double left = r > 0 && total_ > done ? static_cast<double>(total_ - done) / r : 0.0;
   const int mins = static_cast<int>(left) / 60, secs = static_cast<int>(left) % 60;
   std::fprintf(stderr, "%s%s: %zu/%zu %s, %.1f %s/s, %s %dm%02ds%s", tty_ ? "\r" : "", label_.c_str(), done, total_,
-               unit_.c_str(), r, unit_.c_str(), final_line ? "took" : "left", final_line ? static_cast<int>(s) / 60 : mins,
-               final_line ? static_cast<int>(s) % 60 : secs, (final_line || !tty_) ? "\n" : "   ");
+               unit_.c_str(), r, unit_.c_str(), final_line ? "took" : "left",
+               final_line ? static_cast<int>(s) / 60 : mins, final_line ? static_cast<int>(s) % 60 : secs,
+               (final_line || !tty_) ? "\n" : "   ");
   std::fflush(stderr);
 }
 

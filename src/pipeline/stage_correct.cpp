@@ -102,7 +102,8 @@ void run_train(const StageContext& ctx) {
 void run_apply(const StageContext& ctx) {
   const Job& job = ctx.job;
   const fs::path model_path = ctx.options.model.value_or(default_model_path(job));
-  if (!fs::exists(model_path)) throw InputError("apply: model '" + model_path.string() + "' does not exist; run `debias train`");
+  if (!fs::exists(model_path))
+    throw InputError("apply: model '" + model_path.string() + "' does not exist; run `debias train`");
   std::vector<Dof> dofs;
   std::vector<std::string> feats;
   int kappa = 0;
@@ -126,7 +127,8 @@ void run_apply(const StageContext& ctx) {
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
-    const auto xi = assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
+    const auto xi =
+        assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied");
@@ -134,8 +136,8 @@ void run_apply(const StageContext& ctx) {
     store.set_attribute(kApplied, "seconds", secs);
     double odo_secs = 0;
     if (store.has_attribute(kOdometry, "seconds")) odo_secs = store.double_attribute(kOdometry, "seconds");
-    spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(), secs,
-                 odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
+    spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(),
+                 secs, odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
   }
 }
 

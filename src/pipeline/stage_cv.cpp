@@ -20,7 +20,8 @@ namespace debias::pipeline {
 void run_cv(const StageContext& ctx) {
   const Job& job = ctx.job;
   const auto gt = ctx.with_ground_truth();
-  if (gt.size() < 2) throw InputError("cv needs at least two sequences with ground truth, the job has " + std::to_string(gt.size()));
+  if (gt.size() < 2)
+    throw InputError("cv needs at least two sequences with ground truth, the job has " + std::to_string(gt.size()));
   const fs::path path = cv_store_path(job);
   const std::string hash = job.hash("cv");
   {

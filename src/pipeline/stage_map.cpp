@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "debias/io/error.hpp"
@@ -31,8 +31,9 @@ const std::vector<std::string> kTrajectories = {"odometry", "corrected", "gt"};
 constexpr double kMinRange = 2.0;
 
 // Figures stored per trajectory, in report order.
-const std::vector<std::string> kIntFigures = {"frames", "points", "occupied_voxels", "leaves", "memory_bytes",
-                                              "entropy_queries", "entropy_used", "cloud_points", "cloud_stride"};
+const std::vector<std::string> kIntFigures = {"frames",       "points",       "occupied_voxels",
+                                              "leaves",       "memory_bytes", "entropy_queries",
+                                              "entropy_used", "cloud_points", "cloud_stride"};
 const std::vector<std::string> kDoubleFigures = {"multi_view_fraction", "mean_map_entropy", "mean_neighbours",
                                                  "insert_seconds", "entropy_seconds"};
 
@@ -67,8 +68,9 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq, 
                        (name == "gt" ? " (the sequence has no ground truth)" : "; run its stage first"));
     }
     if (!out.empty() && out.back().name == name && out.back().T_w_s.size() != seq.size()) {
-      throw InputError("map " + seq.name() + ": the " + name + " trajectory has " + std::to_string(out.back().T_w_s.size()) +
-                       " poses for " + std::to_string(seq.size()) + " frames (" + store.path().string() + ")");
+      throw InputError("map " + seq.name() + ": the " + name + " trajectory has " +
+                       std::to_string(out.back().T_w_s.size()) + " poses for " + std::to_string(seq.size()) +
+                       " frames (" + store.path().string() + ")");
     }
   }
   return out;
@@ -77,7 +79,8 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq, 
 map::FrameLoader loader(const Job& job, const SequenceSource& seq, const io::H5Store& store) {
   if (job.map.keypoints_only) {
     if (!store.is_complete(kExtract, job.hash("extract"))) {
-      throw InputError("map " + seq.name() + ": keypoints_only needs a complete extract stage in " + store.path().string());
+      throw InputError("map " + seq.name() + ": keypoints_only needs a complete extract stage in " +
+                       store.path().string());
     }
     return [&store](std::size_t f) {
       const io::RowMatrixXf m = store.read_matrix_f(frame_path(kExtract + "/keypoints", f));
@@ -98,9 +101,9 @@ map::FrameLoader loader(const Job& job, const SequenceSource& seq, const io::H5S
 void write_figures(io::H5Store& store, const std::string& t, const map::MapQuality& q, const std::string& poses_hash,
                    const std::string& bt) {
   const auto i64 = [](std::size_t v) { return static_cast<std::int64_t>(v); };
-  const std::vector<std::int64_t> ints = {i64(q.stats.frames),   i64(q.stats.points),    i64(q.stats.occupied_voxels),
-                                          i64(q.stats.leaves),   i64(q.stats.memory_bytes), i64(q.entropy.queries),
-                                          i64(q.entropy.used),   i64(q.cloud_points),    i64(q.cloud_stride)};
+  const std::vector<std::int64_t> ints = {i64(q.stats.frames), i64(q.stats.points),       i64(q.stats.occupied_voxels),
+                                          i64(q.stats.leaves), i64(q.stats.memory_bytes), i64(q.entropy.queries),
+                                          i64(q.entropy.used), i64(q.cloud_points),       i64(q.cloud_stride)};
   const std::vector<double> doubles = {q.stats.multi_view_fraction, q.entropy.mean_entropy, q.entropy.mean_neighbours,
                                        q.insert_seconds, q.entropy_seconds};
   for (std::size_t i = 0; i < ints.size(); ++i) store.set_attribute(kMap, t + "_" + kIntFigures[i], ints[i]);
@@ -188,9 +191,11 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
     const fs::path bt = bt_path(job, seq.name(), todo[i].name);
     built[i].map.write_bt(bt);
     write_figures(store, todo[i].name, q, todo[i].poses_hash, fs::relative(bt, job.output).string());
-    spdlog::info("map {} {}: {} occupied voxels, multi-view {:.3f}, mean map entropy {:.4f} ({} of {} queries), {:.1f} MB tree -> {}",
-                 seq.name(), todo[i].name, q.stats.occupied_voxels, q.stats.multi_view_fraction, q.entropy.mean_entropy,
-                 q.entropy.used, q.entropy.queries, static_cast<double>(q.stats.memory_bytes) / 1e6, bt.string());
+    spdlog::info(
+        "map {} {}: {} occupied voxels, multi-view {:.3f}, mean map entropy {:.4f} ({} of {} queries), {:.1f} MB tree "
+        "-> {}",
+        seq.name(), todo[i].name, q.stats.occupied_voxels, q.stats.multi_view_fraction, q.entropy.mean_entropy,
+        q.entropy.used, q.entropy.queries, static_cast<double>(q.stats.memory_bytes) / 1e6, bt.string());
   }
   for (const auto& [t, fig] : kept) {
     for (const auto& f : kIntFigures) store.set_attribute(kMap, t + "_" + f, fig.first.at(f).get<std::int64_t>());
@@ -243,8 +248,10 @@ void write_report(const StageContext& ctx) {
     if (s.contains("gt")) {
       for (auto& [t, f] : s.items()) {
         if (t == "gt" || f.at("mean_map_entropy").is_null() || s["gt"].at("mean_map_entropy").is_null()) continue;
-        f["mean_map_entropy_minus_gt"] = f.at("mean_map_entropy").get<double>() - s["gt"].at("mean_map_entropy").get<double>();
-        f["multi_view_fraction_minus_gt"] = f.at("multi_view_fraction").get<double>() - s["gt"].at("multi_view_fraction").get<double>();
+        f["mean_map_entropy_minus_gt"] =
+            f.at("mean_map_entropy").get<double>() - s["gt"].at("mean_map_entropy").get<double>();
+        f["multi_view_fraction_minus_gt"] =
+            f.at("multi_view_fraction").get<double>() - s["gt"].at("multi_view_fraction").get<double>();
       }
     }
     if (fs::exists(job.output / "maps" / (seq->name() + "_topdown.png"))) s["picture"] = seq->name() + "_topdown.png";
@@ -257,7 +264,8 @@ void write_report(const StageContext& ctx) {
   std::ofstream md(dir / "map_quality.md");
   md << "# Map quality: " << job.name << "\n\n";
   md << fmt::format(
-      "OctoMap occupancy maps (resolution {} m; returns within {} - {} m; every {} frame(s); {}) of each sequence along "
+      "OctoMap occupancy maps (resolution {} m; returns within {} - {} m; every {} frame(s); {}) of each sequence "
+      "along "
       "each trajectory, written as `<seq>_<trajectory>.bt`.\n\n",
       job.map.resolution, kMinRange, job.map.max_range, job.map.every_kth_frame,
       job.map.keypoints_only ? "keypoints only" : "all points");
@@ -268,16 +276,18 @@ void write_report(const StageContext& ctx) {
         "trajectory). Nats; lower is sharper. Only differences between maps of the same scans mean something.\n"
         "- **Multi-view**: fraction of occupied voxels hit from more than one frame; higher means the scans agree.\n"
         "- **dMME vs gt**: MME minus the ground-truth map's MME (0 = as sharp as the ground truth).\n\n";
-  md << "| Sequence | Trajectory | Frames | Occupied voxels | Multi-view | MME (nats) | dMME vs gt | Entropy points used | "
+  md << "| Sequence | Trajectory | Frames | Occupied voxels | Multi-view | MME (nats) | dMME vs gt | Entropy points "
+        "used | "
         "Tree memory (MB) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (auto& [name, s] : report["sequences"].items()) {
     for (const auto& t : kTrajectories) {
       if (!s.contains(t)) continue;
       const auto& f = s[t];
-      md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} / {} | {:.1f} |\n", name, t, f.at("frames").get<std::int64_t>(),
-                        f.at("occupied_voxels").get<std::int64_t>(), num(f, "multi_view_fraction", "{:.3f}"),
-                        num(f, "mean_map_entropy", "{:.4f}"), num(f, "mean_map_entropy_minus_gt", "{:+.4f}"),
-                        f.at("entropy_used").get<std::int64_t>(), f.at("entropy_queries").get<std::int64_t>(),
+      md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} / {} | {:.1f} |\n", name, t,
+                        f.at("frames").get<std::int64_t>(), f.at("occupied_voxels").get<std::int64_t>(),
+                        num(f, "multi_view_fraction", "{:.3f}"), num(f, "mean_map_entropy", "{:.4f}"),
+                        num(f, "mean_map_entropy_minus_gt", "{:+.4f}"), f.at("entropy_used").get<std::int64_t>(),
+                        f.at("entropy_queries").get<std::int64_t>(),
                         static_cast<double>(f.at("memory_bytes").get<std::int64_t>()) / 1e6);
     }
   }

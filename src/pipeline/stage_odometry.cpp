@@ -48,7 +48,8 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   }
   progress.finish();
   store.begin_group(kOdometry, "odometry", hash);
-  store.write(kOdometry + "/poses", poses, {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
+  store.write(kOdometry + "/poses", poses,
+              {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
   store.write(kOdometry + "/velocity", velocity, {"m/s|rad/s", "body", "varpi = [nu; omega] (STEAM)"});
   store.write(kOdometry + "/stats", stats,
               {"1|1|1|1|1|s|1|1|m", "none",

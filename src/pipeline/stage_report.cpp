@@ -76,14 +76,19 @@ void run_report(const StageContext& ctx) {
   // report.md: the paper's Table I, then what a reader needs to trust it.
   std::ofstream md(job.output / "report.md");
   md << "# " << meta.title << "\n\n";
-  md << "Dataset: " << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
+  md << "Dataset: "
+     << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
      << "; kappa = " << job.kappa << "; KITTI vertical-angle correction: "
-     << (job.dataset.vertical_angle_correction_deg != 0.0 ? fmt::format("on ({} deg)", job.dataset.vertical_angle_correction_deg) : "off")
+     << (job.dataset.vertical_angle_correction_deg != 0.0
+             ? fmt::format("on ({} deg)", job.dataset.vertical_angle_correction_deg)
+             : "off")
      << "; corrected DOF:";
   for (Dof d : job.cv.dofs) md << " " << to_string(d) << " (" << job.cv.features.at(d) << ")";
   md << "; GP " << gp::to_string(job.cv.gp.method) << ".\n\n";
-  md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the others.\n\n";
-  md << "| Sequence | Frames | Uncorrected t (%) | Corrected t (%) | Uncorrected r (deg/100m) | Corrected r (deg/100m) | "
+  md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
+        "others.\n\n";
+  md << "| Sequence | Frames | Uncorrected t (%) | Corrected t (%) | Uncorrected r (deg/100m) | Corrected r (deg/100m) "
+        "| "
         "RPE t (cm) | RPE t corr. (cm) |\n|---|---|---|---|---|---|---|---|\n";
   int improved = 0;
   for (std::size_t i = 0; i < odo.sequences.size(); ++i) {
@@ -99,7 +104,8 @@ void run_report(const StageContext& ctx) {
     }
   }
   const auto& ta = odo.totals.pooled;
-  md << "| **Total (all segments)** | " << static_cast<std::size_t>(total_frames) << " | " << pct(ta.t_err_pct) << " | ";
+  md << "| **Total (all segments)** | " << static_cast<std::size_t>(total_frames) << " | " << pct(ta.t_err_pct)
+     << " | ";
   if (corrected) {
     const auto& tb = cor.totals.pooled;
     md << pct(tb.t_err_pct) << " | " << pct(ta.r_err_deg_per_100m) << " | " << pct(tb.r_err_deg_per_100m) << " | "
@@ -122,7 +128,8 @@ void run_report(const StageContext& ctx) {
   if (fs::exists(cv_store_path(job))) {
     io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
     if (cv.is_complete("cv", job.hash("cv"))) {
-      md << "## GP hyperparameters per fold\n\n| Fold | DOF | feature | sigma_f | sigma_n | length scales | n | fit (s) |\n"
+      md << "## GP hyperparameters per fold\n\n| Fold | DOF | feature | sigma_f | sigma_n | length scales | n | fit "
+            "(s) |\n"
             "|---|---|---|---|---|---|---|---|\n";
       for (const auto& s : odo.sequences) {
         for (Dof d : job.cv.dofs) {
@@ -137,10 +144,12 @@ void run_report(const StageContext& ctx) {
         }
       }
       md << "\n";
-      md << fmt::format("## Time\n\n| Stage | seconds | frames/s |\n|---|---|---|\n| extract (CPU, summed over frames) | {:.1f} | {:.1f} |\n"
-                        "| odometry (wall, per sequence summed) | {:.1f} | {:.1f} |\n| cv (wall) | {:.1f} | |\n\n",
-                        extract_s, extract_s > 0 ? total_frames / extract_s : 0.0, odometry_s,
-                        odometry_s > 0 ? total_frames / odometry_s : 0.0, cv.double_attribute("cv", "seconds"));
+      md << fmt::format(
+          "## Time\n\n| Stage | seconds | frames/s |\n|---|---|---|\n| extract (CPU, summed over frames) | {:.1f} | "
+          "{:.1f} |\n"
+          "| odometry (wall, per sequence summed) | {:.1f} | {:.1f} |\n| cv (wall) | {:.1f} | |\n\n",
+          extract_s, extract_s > 0 ? total_frames / extract_s : 0.0, odometry_s,
+          odometry_s > 0 ? total_frames / odometry_s : 0.0, cv.double_attribute("cv", "seconds"));
     }
   }
   md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "

@@ -26,8 +26,8 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
     const io::RowMatrixXd all = store.read_matrix(path);
     d.frames = static_cast<std::size_t>(all.rows());
     if (all.rows() <= kappa) {
-      throw InputError("sequence " + seq + ": " + std::to_string(all.rows()) + " frames, fewer than kappa + 1 = " +
-                       std::to_string(kappa + 1));
+      throw InputError("sequence " + seq + ": " + std::to_string(all.rows()) +
+                       " frames, fewer than kappa + 1 = " + std::to_string(kappa + 1));
     }
     d.inputs[f] = all.bottomRows(all.rows() - kappa);
   }

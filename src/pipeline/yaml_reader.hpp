@@ -77,8 +77,9 @@ class YamlReader {
       fail(n, key, "expected a number, got " + show(n));
     }
     if (v < min || v > max || (exclusive_min && v == min)) {
-      fail(n, key, "expected a number in " + std::string(exclusive_min ? "(" : "[") + fmt_num(min) + ", " +
-                       fmt_num(max) + "], got " + show(n));
+      fail(n, key,
+           "expected a number in " + std::string(exclusive_min ? "(" : "[") + fmt_num(min) + ", " + fmt_num(max) +
+               "], got " + show(n));
     }
     out = v;
   }

@@ -17,7 +17,8 @@ TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
   m.setRandom();
   RowMatrixXf f(5000, 8);
   f.setRandom();
-  geometry::Trajectory poses = {geometry::Mat4::Identity(), geometry::se3_exp((geometry::Vec6() << 1, 2, 3, .1, .2, .3).finished())};
+  geometry::Trajectory poses = {geometry::Mat4::Identity(),
+                                geometry::se3_exp((geometry::Vec6() << 1, 2, 3, .1, .2, .3).finished())};
   {
     H5Store s(file, H5Store::Mode::kReadWrite);
     s.begin_group("errors", "errors", "abc123");

@@ -71,7 +71,8 @@ TEST(Job, ErrorsNameFileLineAndPath) {
   text.replace(text.find("max_iterations: 12"), 18, "max_iterations: -3");
   const auto p = write_job(tmp, text);
   const std::string e = error_of(p);
-  EXPECT_NE(e.find("job.yaml:13: stages.odometry.max_iterations: expected a positive integer, got -3"), std::string::npos)
+  EXPECT_NE(e.find("job.yaml:13: stages.odometry.max_iterations: expected a positive integer, got -3"),
+            std::string::npos)
       << e;
 }
 
@@ -103,7 +104,7 @@ TEST(Job, OverridesApplyBeforeValidationAndChangeTheHash) {
   const Job b = load_job(p, {"stages.odometry.max_iterations=20", "output=/x/y"});
   EXPECT_EQ(b.odometry.max_iterations, 20);
   EXPECT_EQ(b.output, fs::path("/x/y"));
-  EXPECT_EQ(a.hash("extract"), b.hash("extract"));   // extraction does not depend on odometry
+  EXPECT_EQ(a.hash("extract"), b.hash("extract"));  // extraction does not depend on odometry
   EXPECT_NE(a.hash("odometry"), b.hash("odometry"));
   EXPECT_NE(a.hash("cv"), b.hash("cv"));
   const Job c = load_job(p, {"threads=1"});

@@ -54,8 +54,7 @@ Trajectory velodyne_to_camera(const Trajectory& velodyne_poses, const Mat4& Tr);
 class KittiSequence {
  public:
   /// Opens <root>/sequences/<name>. Throws InputError naming what is missing or inconsistent.
-  KittiSequence(const fs::path& root, const std::string& name,
-                const std::optional<Mat4>& fallback_Tr = std::nullopt);
+  KittiSequence(const fs::path& root, const std::string& name, const std::optional<Mat4>& fallback_Tr = std::nullopt);
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] std::size_t size() const { return scan_paths_.size(); }

@@ -10,10 +10,10 @@
 namespace debias::pipeline {
 
 struct BenchOptions {
-  std::string sequence;        ///< empty = the job's first sequence
-  std::size_t frames = 100;    ///< frames measured (from frame 0)
-  int repeats = 3;             ///< the median of this many runs is reported
-  std::filesystem::path out;   ///< folder for bench.json / bench.md (default results/bench/<job>)
+  std::string sequence;       ///< empty = the job's first sequence
+  std::size_t frames = 100;   ///< frames measured (from frame 0)
+  int repeats = 3;            ///< the median of this many runs is reported
+  std::filesystem::path out;  ///< folder for bench.json / bench.md (default results/bench/<job>)
 };
 
 /// Runs the benchmark and writes <out>/bench_<seq>.json and .md; returns the markdown.

@@ -21,35 +21,35 @@ namespace fs = std::filesystem;
 /// One simulated sequence: a trajectory (KITTI pose file or built-in path) driven by the simulator.
 struct SimSequenceSpec {
   std::string name;
-  std::optional<fs::path> poses;      ///< KITTI camera-0 pose file; else `path` is used
-  std::optional<fs::path> calib;      ///< calib.txt for `poses` (default: beside it, else KITTI 00)
-  sim::PathConfig path;               ///< built-in path when `poses` is not given
-  std::size_t max_frames = 0;         ///< 0 = every pose
-  bool ground_truth = true;           ///< false: treated like a test sequence (no gt used)
+  std::optional<fs::path> poses;  ///< KITTI camera-0 pose file; else `path` is used
+  std::optional<fs::path> calib;  ///< calib.txt for `poses` (default: beside it, else KITTI 00)
+  sim::PathConfig path;           ///< built-in path when `poses` is not given
+  std::size_t max_frames = 0;     ///< 0 = every pose
+  bool ground_truth = true;       ///< false: treated like a test sequence (no gt used)
 };
 
 struct DatasetSpec {
   enum class Kind { kKitti, kSim };
   Kind kind = Kind::kSim;
-  fs::path root;                          ///< kitti: dataset root (sequences/, poses/)
-  std::vector<std::string> sequences;     ///< kitti: sequences to process
+  fs::path root;                            ///< kitti: dataset root (sequences/, poses/)
+  std::vector<std::string> sequences;       ///< kitti: sequences to process
   std::vector<std::string> test_sequences;  ///< kitti: sequences without ground truth (apply flow)
-  std::optional<geometry::Mat4> Tr;       ///< fallback calibration when calib.txt lacks Tr
+  std::optional<geometry::Mat4> Tr;         ///< fallback calibration when calib.txt lacks Tr
   /// KISS-ICP's fix for the KITTI vertical-angle calibration error (degrees; 0 = off, the
   /// paper's setting; KISS-ICP uses 0.205).
   double vertical_angle_correction_deg = 0.0;
-  std::size_t max_frames = 0;             ///< kitti: cap frames per sequence (0 = all)
+  std::size_t max_frames = 0;  ///< kitti: cap frames per sequence (0 = all)
   sim::SimConfig sim;
   std::vector<SimSequenceSpec> sim_sequences;
 };
 
 struct ExtractStage {
   cloud::ExtractionConfig config;
-  bool auto_intensity = true;   ///< eps_I chosen per sequence
-  bool auto_planarity = true;   ///< eps_p chosen per sequence
+  bool auto_intensity = true;  ///< eps_I chosen per sequence
+  bool auto_planarity = true;  ///< eps_p chosen per sequence
   double target_fraction = 0.05;
   double intensity_share = 0.25;
-  int sample_frames = 10;       ///< frames sampled per sequence for auto thresholds
+  int sample_frames = 10;         ///< frames sampled per sequence for auto thresholds
   std::size_t batch_frames = 32;  ///< frames processed in parallel between store writes
 };
 
@@ -76,9 +76,9 @@ struct MapStage {
 
 struct Job {
   std::string name;
-  fs::path source;            ///< the YAML file it came from
-  fs::path output;            ///< results/<job> by default
-  int threads = 0;            ///< 0 = all cores
+  fs::path source;  ///< the YAML file it came from
+  fs::path output;  ///< results/<job> by default
+  int threads = 0;  ///< 0 = all cores
   DatasetSpec dataset;
   ExtractStage extract;
   odometry::OdometryConfig odometry;
