@@ -20,7 +20,6 @@ namespace {
 // Fixed blocks, not TBB's automatic partitioning: each block fills its own slot and the slots
 // are merged in block order, so nothing depends on how many threads ran.
 constexpr std::size_t kBlock = 2048;
-constexpr double kMaxBitmapBytes = 96e6;
 // Scans between inner-node updates and pruning: memory of unpruned free space vs. traversals.
 constexpr std::size_t kTidyEvery = 8;
 
@@ -84,7 +83,7 @@ struct OccupancyMap::Impl {
     half = static_cast<int>(std::ceil(c.max_range / c.resolution)) + 2;
     side = 2 * half + 1;
     const double words = std::pow(static_cast<double>(side), 3) / 64.0 + 1.0;
-    if (words * 8.0 <= kMaxBitmapBytes) bits.reset(new std::atomic<std::uint64_t>[static_cast<std::size_t>(words)]());
+    if (words * 8.0 <= c.max_bitmap_bytes) bits.reset(new std::atomic<std::uint64_t>[static_cast<std::size_t>(words)]());
   }
 
   void tidy() {

@@ -131,6 +131,21 @@ TEST(OccupancyMap, SameFileOnOneAndTwoThreads) {
   EXPECT_EQ(a, b);
 }
 
+TEST(OccupancyMap, BitmapAndHashSetDedupeGiveTheSameFile) {
+  TempDir tmp;
+  auto build = [&](double bitmap_bytes, const std::string& name) {
+    map::MapConfig c;
+    c.max_bitmap_bytes = bitmap_bytes;
+    map::OccupancyMap m(c);
+    for (int k = 0; k < 3; ++k) m.insert(wall(9.0F + 0.1F * static_cast<float>(k)), at(0.37 * k, 0.11 * k));
+    m.write_bt(tmp.path() / name);
+    return slurp(tmp.path() / name);
+  };
+  const std::string a = build(96e6, "bitmap.bt"), b = build(0.0, "hash.bt");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
 TEST(OccupancyMap, ConfigIsValidated) {
   map::MapConfig c;
   c.resolution = 0.0;

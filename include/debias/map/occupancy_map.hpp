@@ -33,6 +33,10 @@ struct MapConfig {
   double prob_miss = 0.4;
   double clamp_min = 0.1192;
   double clamp_max = 0.971;
+  /// Largest "voxel seen in this scan" bitmap (one bit per voxel of the cube within max_range of
+  /// the sensor) used to dedupe the ray voxels; beyond it (fine resolution and long range) a hash
+  /// set is used, which gives the same map more slowly. 0 forces the hash set.
+  double max_bitmap_bytes = 96e6;
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
 };
