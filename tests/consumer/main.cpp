@@ -1,4 +1,6 @@
-// Scores a straight 200 m drive with 1 % scale error: the KITTI metric must say 1 %.
+// Scores a straight 200 m drive (poses 1 m apart) with 1 % scale error. The devkit's 100 m
+// segment ends at the first frame beyond 100 m, 101 m on, and divides the 1.01 m error by the
+// nominal 100 m: 1.01 %.
 #include <cmath>
 #include <cstdio>
 
@@ -15,5 +17,5 @@ int main() {
   }
   const auto m = debias::eval::evaluate_sequence("line", gt, result);
   std::printf("t_err %.6f %% over %zu segments\n", m.metrics.t_err_pct, m.metrics.segments);
-  return std::abs(m.metrics.t_err_pct - 1.0) < 1e-9 ? 0 : 1;
+  return std::abs(m.metrics.t_err_pct - 1.01) < 1e-9 ? 0 : 1;
 }
