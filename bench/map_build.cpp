@@ -26,17 +26,20 @@ double process_cpu_seconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+// VmHWM, not getrusage's ru_maxrss: the kernel folds the current RSS into ru_maxrss lazily, so
+// mid-run it can read lower than the resident size.
 double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return 0.0;
 }
 
 double current_rss_mb() {
   std::ifstream f("/proc/self/statm");
   long pages = 0, resident = 0;
   f >> pages >> resident;
-  return static_cast<double>(resident) * 4096.0 / 1e6;
+  return static_cast<double>(resident) * 4096.0 / 1048576.0;  // MiB, as peak_rss_mb
 }
 
 std::vector<Eigen::Vector3f> to_points(const io::Scan& s) {
