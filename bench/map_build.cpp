@@ -50,7 +50,8 @@ std::vector<Eigen::Vector3f> to_points(const io::Scan& s) {
 }
 
 const std::vector<Eigen::Vector3f>& kitti_scan() {
-  static const auto pts = to_points(io::read_velodyne_bin(std::string(DEBIAS_DATA_DIR) + "/kitti-snippets/sequences/00/velodyne/000000.bin"));
+  static const auto pts = to_points(
+      io::read_velodyne_bin(std::string(DEBIAS_DATA_DIR) + "/kitti-snippets/sequences/00/velodyne/000000.bin"));
   return pts;
 }
 

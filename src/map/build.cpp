@@ -41,7 +41,9 @@ std::vector<BuiltMap> build_maps(const BuildConfig& config, std::size_t frames, 
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { scans[i] = load(order[start + i]); });
     if (stride == 0) {
       const double want = static_cast<double>(scans[0].size()) * static_cast<double>(order.size());
-      stride = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(want / static_cast<double>(std::max<std::size_t>(1, config.cloud_budget)))));
+      stride = std::max<std::size_t>(
+          1, static_cast<std::size_t>(
+                 std::ceil(want / static_cast<double>(std::max<std::size_t>(1, config.cloud_budget)))));
     }
     // Trajectories are independent maps; the scans go into each in frame order.
     tbb::parallel_for(std::size_t{0}, maps.size(), [&](std::size_t m) {

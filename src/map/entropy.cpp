@@ -1,8 +1,8 @@
 #include "debias/map/entropy.hpp"
 
+#include <tbb/parallel_for.h>
 #include <Eigen/Dense>
 #include <nanoflann.hpp>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstdint>

@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <tuple>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 
 #include "debias/io/error.hpp"
@@ -38,8 +38,9 @@ std::vector<Voxel> occupied_leaves(const octomap::OcTree& tree) {
   std::vector<Voxel> out;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
-    out.push_back({Eigen::Vector3f(static_cast<float>(it.getX()), static_cast<float>(it.getY()), static_cast<float>(it.getZ())),
-                   static_cast<float>(it.getSize())});
+    out.push_back(
+        {Eigen::Vector3f(static_cast<float>(it.getX()), static_cast<float>(it.getY()), static_cast<float>(it.getZ())),
+         static_cast<float>(it.getSize())});
   }
   return out;
 }
@@ -83,7 +84,8 @@ struct OccupancyMap::Impl {
     half = static_cast<int>(std::ceil(c.max_range / c.resolution)) + 2;
     side = 2 * half + 1;
     const double words = std::pow(static_cast<double>(side), 3) / 64.0 + 1.0;
-    if (words * 8.0 <= c.max_bitmap_bytes) bits.reset(new std::atomic<std::uint64_t>[static_cast<std::size_t>(words)]());
+    if (words * 8.0 <= c.max_bitmap_bytes)
+      bits.reset(new std::atomic<std::uint64_t>[static_cast<std::size_t>(words)]());
   }
 
   void tidy() {
@@ -98,7 +100,8 @@ struct OccupancyMap::Impl {
   [[nodiscard]] std::int64_t cell(const octomap::OcTreeKey& k, const octomap::OcTreeKey& o) const {
     std::int64_t idx = 0;
     for (int i = 0; i < 3; ++i) {
-      const int d = static_cast<int>(k[static_cast<unsigned>(i)]) - static_cast<int>(o[static_cast<unsigned>(i)]) + half;
+      const int d =
+          static_cast<int>(k[static_cast<unsigned>(i)]) - static_cast<int>(o[static_cast<unsigned>(i)]) + half;
       if (d < 0 || d >= side) return -1;
       idx = idx * side + d;
     }
@@ -176,7 +179,8 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
       const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
       for (std::size_t i = b * kBlock; i < end; ++i) {
         octomap::point3d target = tree.keyToCoord(ends[i]);
-        if (within[i] == 0) target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
+        if (within[i] == 0)
+          target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
         if (!tree.computeRayKeys(origin, target, ray)) continue;
         for (const auto& k : ray) {
           const std::int64_t idx = im.cell(k, origin_key);
@@ -195,7 +199,8 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
       const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
       for (std::size_t i = b * kBlock; i < end; ++i) {
         octomap::point3d target = tree.keyToCoord(ends[i]);
-        if (within[i] == 0) target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
+        if (within[i] == 0)
+          target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
         if (tree.computeRayKeys(origin, target, ray)) block_free[b].insert(ray.begin(), ray.end());
       }
     });

@@ -62,7 +62,8 @@ void chunk(std::vector<std::uint8_t>& out, const char* type, const std::vector<s
 
 void RgbImage::set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   if (x < 0 || y < 0 || x >= width || y >= height) return;
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
   rgb[i] = r;
   rgb[i + 1] = g;
   rgb[i + 2] = b;

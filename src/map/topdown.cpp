@@ -37,13 +37,16 @@ void height_colour(double t, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) 
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
   const auto i = std::min<std::size_t>(3, static_cast<std::size_t>(t));
   const double f = t - static_cast<double>(i);
-  auto mix = [&](std::size_t c) { return static_cast<std::uint8_t>(std::lround(stops[i][c] * (1 - f) + stops[i + 1][c] * f)); };
+  auto mix = [&](std::size_t c) {
+    return static_cast<std::uint8_t>(std::lround(stops[i][c] * (1 - f) + stops[i + 1][c] * f));
+  };
   r = mix(0);
   g = mix(1);
   b = mix(2);
 }
 
-void write_topdown_png(const std::filesystem::path& path, const std::vector<Panel>& panels, const TopDownOptions& options) {
+void write_topdown_png(const std::filesystem::path& path, const std::vector<Panel>& panels,
+                       const TopDownOptions& options) {
   // One extent and one height scale for every panel, so they compare pixel for pixel.
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0, smallest = x0;
   std::vector<float> heights;
@@ -80,9 +83,11 @@ void write_topdown_png(const std::filesystem::path& path, const std::vector<Pane
     for (const Voxel& v : p.voxels) {
       // Columns covered by the voxel (at least the one its centre falls in).
       const int cx0 = std::clamp(static_cast<int>(std::floor((v.centre.x() - v.size / 2 - x0) / px + 1e-6)), 0, pw - 1);
-      const int cx1 = std::clamp(static_cast<int>(std::ceil((v.centre.x() + v.size / 2 - x0) / px - 1e-6)) - 1, cx0, pw - 1);
+      const int cx1 =
+          std::clamp(static_cast<int>(std::ceil((v.centre.x() + v.size / 2 - x0) / px - 1e-6)) - 1, cx0, pw - 1);
       const int cy0 = std::clamp(static_cast<int>(std::floor((v.centre.y() - v.size / 2 - y0) / px + 1e-6)), 0, ph - 1);
-      const int cy1 = std::clamp(static_cast<int>(std::ceil((v.centre.y() + v.size / 2 - y0) / px - 1e-6)) - 1, cy0, ph - 1);
+      const int cy1 =
+          std::clamp(static_cast<int>(std::ceil((v.centre.y() + v.size / 2 - y0) / px - 1e-6)) - 1, cy0, ph - 1);
       for (int cy = cy0; cy <= cy1; ++cy)
         for (int cx = cx0; cx <= cx1; ++cx) {
           float& t = top[static_cast<std::size_t>(cy) * static_cast<std::size_t>(pw) + static_cast<std::size_t>(cx)];

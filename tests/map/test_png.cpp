@@ -13,7 +13,8 @@ using namespace debias;
 namespace {
 
 std::uint32_t be32(const std::vector<std::uint8_t>& v, std::size_t at) {
-  return (std::uint32_t{v[at]} << 24U) | (std::uint32_t{v[at + 1]} << 16U) | (std::uint32_t{v[at + 2]} << 8U) | v[at + 3];
+  return (std::uint32_t{v[at]} << 24U) | (std::uint32_t{v[at + 1]} << 16U) | (std::uint32_t{v[at + 2]} << 8U) |
+         v[at + 3];
 }
 
 std::vector<std::uint8_t> slurp(const std::filesystem::path& p) {
@@ -28,7 +29,8 @@ TEST(MapPng, DecodesBackToTheSamePixels) {
   map::RgbImage img(37, 11, 7);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
-      img.set(x, y, static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 20), static_cast<std::uint8_t>(x + y));
+      img.set(x, y, static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 20),
+              static_cast<std::uint8_t>(x + y));
   img.set(-1, 0, 1, 2, 3);  // outside: ignored
   const auto path = tmp.path() / "a.png";
   map::write_png(path, img);
@@ -41,14 +43,17 @@ TEST(MapPng, DecodesBackToTheSamePixels) {
   int chunks = 0;
   while (at + 12 <= f.size()) {
     const std::uint32_t len = be32(f, at);
-    const std::string type(f.begin() + static_cast<std::ptrdiff_t>(at + 4), f.begin() + static_cast<std::ptrdiff_t>(at + 8));
+    const std::string type(f.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                           f.begin() + static_cast<std::ptrdiff_t>(at + 8));
     const uLong crc = crc32(0L, f.data() + at + 4, len + 4);
     EXPECT_EQ(be32(f, at + 8 + len), static_cast<std::uint32_t>(crc)) << type;
     if (type == "IHDR") {
       EXPECT_EQ(be32(f, at + 8), 37u);
       EXPECT_EQ(be32(f, at + 12), 11u);
     }
-    if (type == "IDAT") idat.insert(idat.end(), f.begin() + static_cast<std::ptrdiff_t>(at + 8), f.begin() + static_cast<std::ptrdiff_t>(at + 8 + len));
+    if (type == "IDAT")
+      idat.insert(idat.end(), f.begin() + static_cast<std::ptrdiff_t>(at + 8),
+                  f.begin() + static_cast<std::ptrdiff_t>(at + 8 + len));
     at += 12 + len;
     ++chunks;
   }

@@ -15,11 +15,11 @@ namespace debias::map {
 
 struct BuildConfig {
   MapConfig map;
-  std::size_t every_kth_frame = 1;      ///< frames 0, k, 2k, ... are mapped
+  std::size_t every_kth_frame = 1;  ///< frames 0, k, 2k, ... are mapped
   /// Points kept for the entropy over the whole sequence: each scan keeps every s-th return with
   /// s = ceil(points of the first scan x frames mapped / budget) (the same s for every trajectory).
   std::size_t cloud_budget = 3'000'000;
-  std::size_t batch = 8;                ///< scans read concurrently
+  std::size_t batch = 8;  ///< scans read concurrently
   EntropyConfig entropy;
 };
 
@@ -38,7 +38,7 @@ struct MapQuality {
   EntropyResult entropy;
   std::size_t cloud_points = 0;  ///< size of the aggregated cloud the entropy was computed on
   std::size_t cloud_stride = 1;
-  double insert_seconds = 0.0;   ///< wall time of the insertions (all trajectories together)
+  double insert_seconds = 0.0;  ///< wall time of the insertions (all trajectories together)
   double entropy_seconds = 0.0;
 };
 

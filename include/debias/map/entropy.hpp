@@ -18,16 +18,16 @@
 namespace debias::map {
 
 struct EntropyConfig {
-  double radius = 0.3;              ///< r [m]
-  std::size_t min_neighbours = 10;  ///< fewer neighbours (query included): skipped
-  std::size_t max_queries = 200000; ///< query subsample (every s-th point)
+  double radius = 0.3;               ///< r [m]
+  std::size_t min_neighbours = 10;   ///< fewer neighbours (query included): skipped
+  std::size_t max_queries = 200000;  ///< query subsample (every s-th point)
 };
 
 struct EntropyResult {
-  double mean_entropy = 0.0;  ///< H [nats]; NaN when no query was used
-  std::size_t queries = 0;    ///< points asked
-  std::size_t used = 0;       ///< of them with enough neighbours and a regular covariance
-  double mean_neighbours = 0; ///< over the used queries
+  double mean_entropy = 0.0;   ///< H [nats]; NaN when no query was used
+  std::size_t queries = 0;     ///< points asked
+  std::size_t used = 0;        ///< of them with enough neighbours and a regular covariance
+  double mean_neighbours = 0;  ///< over the used queries
 };
 
 /// H of `cloud` (world frame). Parallel over fixed blocks of queries (TBB) with the block sums

@@ -26,10 +26,10 @@
 namespace debias::map {
 
 struct MapConfig {
-  double resolution = 0.2;   ///< leaf edge length [m]
-  double max_range = 40.0;   ///< rays are cut here; farther returns only carve free space [m]
-  double min_range = 0.0;    ///< returns nearer than this are dropped (e.g. the car itself) [m]
-  double prob_hit = 0.7;     ///< OctoMap's defaults
+  double resolution = 0.2;  ///< leaf edge length [m]
+  double max_range = 40.0;  ///< rays are cut here; farther returns only carve free space [m]
+  double min_range = 0.0;   ///< returns nearer than this are dropped (e.g. the car itself) [m]
+  double prob_hit = 0.7;    ///< OctoMap's defaults
   double prob_miss = 0.4;
   double clamp_min = 0.1192;
   double clamp_max = 0.971;

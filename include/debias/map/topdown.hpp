@@ -18,10 +18,10 @@ struct Panel {
 };
 
 struct TopDownOptions {
-  double pixel_size = 0.0;       ///< metres per pixel; 0 = the smallest voxel edge
-  int max_panel_pixels = 900;    ///< the pixel size grows until a panel fits in this many pixels
-  double z_low_quantile = 0.02;  ///< colour scale from this quantile of voxel heights...
-  double z_high_quantile = 0.98; ///< ...to this one (robust to a few stray voxels)
+  double pixel_size = 0.0;        ///< metres per pixel; 0 = the smallest voxel edge
+  int max_panel_pixels = 900;     ///< the pixel size grows until a panel fits in this many pixels
+  double z_low_quantile = 0.02;   ///< colour scale from this quantile of voxel heights...
+  double z_high_quantile = 0.98;  ///< ...to this one (robust to a few stray voxels)
 };
 
 /// Writes the panels side by side as an RGB PNG with a colour bar (height) and a scale bar.
@@ -33,7 +33,8 @@ void write_topdown_png(const std::filesystem::path& path, const std::vector<Pane
 struct RgbImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;
-  RgbImage(int w, int h, std::uint8_t grey) : width(w), height(h), rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, grey) {}
+  RgbImage(int w, int h, std::uint8_t grey)
+      : width(w), height(h), rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, grey) {}
   void set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
   /// Text in a 5x7 pixel font, `scale` pixels per font pixel; unknown characters are blank.
   void text(int x, int y, const std::string& s, int scale, std::uint8_t r, std::uint8_t g, std::uint8_t b);
