@@ -59,7 +59,6 @@ debias_module(gp         PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Ceres::ceres TBB
 debias_module(correction PUBLIC_DEPS debias::io)
 debias_module(eval       PUBLIC_DEPS debias::io PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
 debias_module(sim        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_EMBREE} TBB::tbb spdlog::spdlog fmt::fmt)
-find_package(ZLIB REQUIRED)  # map: PNG pictures
 debias_module(map        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
 debias_module(pipeline   PUBLIC_DEPS debias::features debias::odometry debias::gp debias::correction
                                      debias::eval debias::sim debias::map

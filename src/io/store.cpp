@@ -499,6 +499,35 @@ bool H5Store::has_attribute(const std::string& p, const std::string& name) const
   return impl_->open_object(abs)->attrExists(name);
 }
 
+std::string H5Store::attribute_text(const std::string& p, const std::string& name) const {
+  std::lock_guard lock(hdf5_mutex());
+  auto obj = impl_->open_object(impl_->resolve(p));
+  if (!obj->attrExists(name)) return "";
+  auto a = obj->openAttribute(name);
+  switch (a.getTypeClass()) {
+    case H5T_INTEGER: {
+      std::int64_t v = 0;
+      a.read(H5::PredType::NATIVE_INT64, &v);
+      return std::to_string(v);
+    }
+    case H5T_FLOAT: {
+      double v = 0;
+      a.read(H5::PredType::NATIVE_DOUBLE, &v);
+      std::ostringstream os;
+      os.precision(10);
+      os << v;
+      return os.str();
+    }
+    case H5T_STRING: {
+      std::string v;
+      a.read(a.getStrType(), v);
+      return v;
+    }
+    default:
+      return "(unsupported type)";
+  }
+}
+
 std::vector<std::string> H5Store::attribute_names(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
   auto obj = impl_->open_object(impl_->resolve(p));
@@ -523,21 +552,7 @@ void describe_rec(const H5Store& s, const std::string& group, int depth, std::os
   const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
   auto attrs = [&](const std::string& p) {
     for (const auto& a : s.attribute_names(p)) {
-      std::string v;
-      try {
-        v = s.string_attribute(p, a);
-      } catch (...) {
-        try {
-          v = std::to_string(s.int_attribute(p, a));
-        } catch (...) {
-          try {
-            v = std::to_string(s.double_attribute(p, a));
-          } catch (...) {
-            v = "?";
-          }
-        }
-      }
-      out << indent << "  @" << a << " = " << v << "\n";
+      out << indent << "  @" << a << " = " << s.attribute_text(p, a) << "\n";
     }
   };
   if (depth == 0) attrs("/");

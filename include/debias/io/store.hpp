@@ -87,6 +87,8 @@ class H5Store {
   [[nodiscard]] std::int64_t int_attribute(const std::string& path, const std::string& name) const;
   [[nodiscard]] bool has_attribute(const std::string& path, const std::string& name) const;
   [[nodiscard]] std::vector<std::string> attribute_names(const std::string& path) const;
+  /// Any attribute as text (integers, floats, strings), for listings.
+  [[nodiscard]] std::string attribute_text(const std::string& path, const std::string& name) const;
 
   /// Flushes HDF5's buffers of the working copy.
   void flush();
