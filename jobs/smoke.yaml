@@ -1,4 +1,5 @@
-# The smoke job: three short simulated drives at reduced resolution, the whole pipeline in a
+# The smoke job: three short simulated drives with ground truth and one without, at reduced
+# resolution; the whole pipeline (cross-validation, and train/apply for the one without) in a
 # few minutes on two cores. The README's first command runs it; CI checks its report.
 name: smoke
 output: results/smoke
@@ -24,6 +25,9 @@ dataset:
         path: {kind: hills, length: 300, speed: 10}
       - name: s02
         path: {kind: straight, length: 300, speed: 12}
+      - name: t00                 # no ground truth: corrected by the trained model (train/apply)
+        path: {kind: hills, length: 120, speed: 9}
+        ground_truth: false
 stages:
   extract:
     eps_intensity: auto

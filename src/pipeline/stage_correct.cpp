@@ -94,6 +94,7 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
     store.set_attribute("/", "job_hash", job.hash("cv"));
     store.set_attribute("/", "stage", std::string("train"));
+    store.commit_file();
   }
   fs::rename(tmp, path);  // a reader never sees half a model
   spdlog::info("train: {} models fitted on {} sequences -> {}", models.size(), gt.size(), path.string());

@@ -10,6 +10,11 @@ start=$(date +%s)
 "$debias" run "$src/jobs/smoke.yaml" --set output="$out" 2> "$out/run.log" || { tail -40 "$out/run.log"; exit 1; }
 echo "smoke job: $(( $(date +%s) - start )) s"
 /usr/bin/python3 "$src/tests/integration/check_report.py" "$debias" "$out"
+# The sequence without ground truth is corrected by the trained model (train/apply).
+applied="$out/poses/applied/t00.txt"
+test -s "$applied" || { echo "no $applied"; exit 1; }
+test "$(wc -l < "$applied")" -eq "$(wc -l < "$out/poses/odometry/t00.txt")" || { echo "$applied: wrong length"; exit 1; }
+if grep -qiE "nan|inf" "$applied"; then echo "$applied: non-finite pose"; exit 1; fi
 # A rerun finds every stage complete for the same job hash.
 "$debias" run "$src/jobs/smoke.yaml" --set output="$out" 2> "$out/rerun.log"
 for stage in extract odometry; do
