@@ -259,25 +259,18 @@ H5Store& H5Store::operator=(H5Store&&) noexcept = default;
 
 const std::filesystem::path& H5Store::path() const { return impl_->path; }
 
-bool H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash, bool resume) {
+void H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash) {
   std::lock_guard lock(hdf5_mutex());
   const std::string partial = "/" + name + kPartialSuffix;
-  bool kept = false;
-  if (link_exists(impl_->f().getId(), partial)) {
-    const bool same_job = has_attribute(partial, "job_hash") && string_attribute(partial, "job_hash") == job_hash;
-    if (resume && same_job) {
-      kept = true;
-    } else {
-      H5Ldelete(impl_->f().getId(), partial.c_str(), H5P_DEFAULT);
-    }
-  }
-  if (!kept) impl_->f().createGroup(partial);
+  // A partial group can only come from an older file layout or a commit_file() mid-stage;
+  // unfinished work is never continued, it is redone.
+  if (link_exists(impl_->f().getId(), partial)) H5Ldelete(impl_->f().getId(), partial.c_str(), H5P_DEFAULT);
+  impl_->f().createGroup(partial);
   impl_->open_groups.push_back(name);
   set_attribute(partial, "stage", stage);
   set_attribute(partial, "job_hash", job_hash);
   set_attribute(partial, "software_version", std::string(kVersion));
   set_attribute(partial, "complete", std::int64_t{0});
-  return kept;
 }
 
 void H5Store::commit_group(const std::string& name) {

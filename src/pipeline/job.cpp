@@ -57,8 +57,6 @@ void apply_override(YAML::Node& root, const std::string& text) {
   chain.back()[parts.back()] = value;
 }
 
-fs::path resolve(const std::string& p) { return fs::path(p); }
-
 geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
   const auto n = r.node()[key];
   r.mark_seen(key);
@@ -135,8 +133,8 @@ void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
       std::string poses, calib;
       rr.optional_string("poses", poses);
       rr.optional_string("calib", calib);
-      if (!poses.empty()) spec.poses = resolve(poses);
-      if (!calib.empty()) spec.calib = resolve(calib);
+      if (!poses.empty()) spec.poses = fs::path(poses);
+      if (!calib.empty()) spec.calib = fs::path(calib);
       auto pr = rr.child("path");
       std::string kind = "straight";
       pr.optional_string("kind", kind, {"straight", "loop", "hills"});

@@ -19,11 +19,13 @@ namespace debias::pipeline {
 namespace {
 
 void write_corrected(const Job& job, const SequenceSource& seq, const std::string& group, const std::string& stage,
-                     const std::string& hash, const geometry::Trajectory& corrected, const std::string& folder) {
+                     const std::string& hash, const geometry::Trajectory& corrected, const std::string& folder,
+                     double seconds = -1.0) {
   io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
   store.begin_group(group, stage, hash);
   store.write(group + "/poses", corrected, {"m", "world<-velodyne", "T_w_s after the correction of Algorithm 1"});
   store.set_attribute(group, "kappa", static_cast<std::int64_t>(job.kappa));
+  if (seconds >= 0.0) store.set_attribute(group, "seconds", seconds);
   store.commit_group(group);
   io::write_poses(job.output / "poses" / folder / (seq.name() + ".txt"), io::velodyne_to_camera(corrected, seq.Tr()));
 }
@@ -132,11 +134,9 @@ void run_apply(const StageContext& ctx) {
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied");
-    io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kReadWrite);
-    store.set_attribute(kApplied, "seconds", secs);
-    double odo_secs = 0;
-    if (store.has_attribute(kOdometry, "seconds")) odo_secs = store.double_attribute(kOdometry, "seconds");
+    write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied", secs);
+    const io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
+    const double odo_secs = store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;
     spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(),
                  secs, odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
   }

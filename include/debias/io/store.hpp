@@ -46,10 +46,8 @@ class H5Store {
 
   [[nodiscard]] const std::filesystem::path& path() const;
 
-  /// Starts writing group `name` as "<name>.partial" (any stale partial group is discarded
-  /// unless resume is set and it was written for the same job hash). Returns true if an
-  /// existing partial group was kept.
-  bool begin_group(const std::string& name, const std::string& stage, const std::string& job_hash, bool resume = false);
+  /// Starts writing group `name` as "<name>.partial" (a stale partial group is discarded).
+  void begin_group(const std::string& name, const std::string& stage, const std::string& job_hash);
   /// Publishes "<name>.partial" as "<name>" (replacing an older complete group) and marks it complete.
   void commit_group(const std::string& name);
   /// True when `name` exists, is marked complete and (if job_hash is not empty) was written
