@@ -54,6 +54,8 @@ class SimSource final : public SequenceSource {
     times_ = traj.times;
     if (seq.ground_truth) gt_ = traj.T_w_s;
     config_ = spec.sim;
+    config_.world = seq.world;
+    config_.world_seed = seq.world_seed;
     poses_ = std::move(traj.T_w_s);
   }
   const std::string& name() const override { return name_; }

@@ -66,6 +66,40 @@ geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
   return T;
 }
 
+// The world seed as written: `shared` (the sim seed), `per_sequence` (mixed with the sequence
+// name) or a number.
+struct WorldSeedChoice {
+  enum class Mode { kShared, kPerSequence, kExplicit } mode = Mode::kShared;
+  std::uint64_t value = 0;
+};
+
+void read_world(YamlReader wr, sim::WorldConfig& w, WorldSeedChoice& seed) {
+  std::string scene = sim::to_string(w.scene);
+  wr.optional_string("scene", scene, {"street", "tunnel", "open_field", "highway"});
+  w.scene = sim::parse_scene(scene);
+  wr.optional_double("density", w.density, 0.0, 10.0);
+  wr.optional_double("road_half_width", w.road_half_width, 1.0, 50.0);
+  wr.optional_double("district_size", w.district_size, 10.0, 10000.0);
+  wr.optional_double("tunnel_height", w.tunnel_height, 3.0, 50.0);
+  wr.optional_double("tunnel_walkway", w.tunnel_walkway, 0.0, 10.0);
+  if (wr.has("seed")) {
+    const auto n = wr.node()["seed"];
+    const std::string v = n.IsScalar() ? n.as<std::string>() : std::string();
+    long long number = 0;
+    wr.mark_seen("seed");
+    if (v == "shared") {
+      seed.mode = WorldSeedChoice::Mode::kShared;
+    } else if (v == "per_sequence") {
+      seed.mode = WorldSeedChoice::Mode::kPerSequence;
+    } else if (n.IsScalar() && YAML::convert<long long>::decode(n, number) && number >= 0) {
+      seed = {WorldSeedChoice::Mode::kExplicit, static_cast<std::uint64_t>(number)};
+    } else {
+      wr.fail(n, "seed", "expected shared, per_sequence or a non-negative integer, got '" + v + "'");
+    }
+  }
+  wr.finish();
+}
+
 void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
   auto& s = d.sim;
   r.optional_int("seed", s.seed, 0);
@@ -114,13 +148,8 @@ void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
     m.finish();
     br.finish();
   }
-  {
-    auto wr = r.child("world");
-    wr.optional_double("density", s.world.density, 0.0, 10.0);
-    wr.optional_double("road_half_width", s.world.road_half_width, 1.0, 50.0);
-    wr.optional_double("district_size", s.world.district_size, 10.0, 10000.0);
-    wr.finish();
-  }
+  WorldSeedChoice world_seed;
+  read_world(r.child("world"), s.world, world_seed);
   if (r.has("sequences")) {
     r.mark_seen("sequences");
     const auto seqs = r.node()["sequences"];
@@ -146,6 +175,11 @@ void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
       pr.finish();
       rr.optional_int("max_frames", spec.max_frames, 0);
       rr.optional_bool("ground_truth", spec.ground_truth);
+      spec.world = s.world;
+      WorldSeedChoice seed = world_seed;
+      read_world(rr.child("world"), spec.world, seed);
+      if (seed.mode == WorldSeedChoice::Mode::kPerSequence) spec.world_seed = sim::sequence_world_seed(s.seed, spec.name);
+      if (seed.mode == WorldSeedChoice::Mode::kExplicit) spec.world_seed = seed.value;
       rr.finish();
       d.sim_sequences.push_back(spec);
     }

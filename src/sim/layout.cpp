@@ -12,6 +12,12 @@ Layout::Layout(const WorldConfig& config, const PathIndex& index, std::uint64_t 
     : config_(config), index_(index), seed_(seed) {}
 
 District Layout::district(const Eigen::Vector2d& p) const {
+  switch (config_.scene) {
+    case Scene::kStreet: break;
+    case Scene::kTunnel: return District::kTunnel;
+    case Scene::kOpenField: return District::kOpen;
+    case Scene::kHighway: return District::kHighway;
+  }
   const auto ix = static_cast<std::int64_t>(std::floor(p.x() / config_.district_size));
   const auto iy = static_cast<std::int64_t>(std::floor(p.y() / config_.district_size));
   const double u = rng::Stream(rng::hash(seed_, 0xD157ULL, rng::cell_key(ix, iy))).uniform();
@@ -26,6 +32,7 @@ double Layout::road_half(District d) const {
 }
 
 double Layout::sidewalk(District d) const {
+  if (d == District::kTunnel) return config_.tunnel_walkway;
   return (d == District::kUrban || d == District::kResidential) ? config_.sidewalk_width : 0.0;
 }
 
@@ -130,7 +137,11 @@ World generate_world(const WorldConfig& config, const geometry::Trajectory& T_w_
   const Layout layout(config, index, seed);
   World world;
   add_ground(world, layout);
-  add_objects(world, layout);
+  if (config.scene == Scene::kTunnel) {
+    add_tunnel(world, layout);
+  } else {
+    add_objects(world, layout);
+  }
   world.commit();
   return world;
 }

@@ -11,7 +11,7 @@
 
 namespace debias::sim {
 
-enum class District : std::uint8_t { kUrban, kResidential, kOpen, kHighway };
+enum class District : std::uint8_t { kUrban, kResidential, kOpen, kHighway, kTunnel };
 
 enum class Surface : std::uint8_t { kRoad, kLaneMark, kCurb, kSidewalk, kTerrain };
 
@@ -47,5 +47,7 @@ class Layout {
 
 void add_ground(World& world, const Layout& layout);
 void add_objects(World& world, const Layout& layout);
+/// Walls and ceiling along the whole (extended) track, for Scene::kTunnel.
+void add_tunnel(World& world, const Layout& layout);
 
 }  // namespace debias::sim

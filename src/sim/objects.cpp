@@ -218,6 +218,7 @@ void generate_cell(World& w, const Layout& L, std::int64_t ix, std::int64_t iy) 
       if (s_pole.chance(0.2 * dens)) pole(P, s_pole, W + 1.2, s_pole.chance(0.3));
       if (s_tree.chance(0.15 * dens)) tree(P, s_tree, W + s_tree.uniform(8.0, 30.0), 0.0);
       break;
+    case District::kTunnel: break;  // the tunnel's walls come from add_tunnel, not from cells
   }
 }
 

@@ -90,7 +90,7 @@ Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::v
     : config_(config), T_w_s_(std::move(T_w_s)), times_(std::move(times)) {
   check_inputs(T_w_s_, times_);
   const auto t0 = std::chrono::steady_clock::now();
-  world_ = std::make_shared<const World>(generate_world(config_.world, T_w_s_, config_.seed));
+  world_ = std::make_shared<const World>(generate_world(config_.world, T_w_s_, config_.world_seed.value_or(config_.seed)));
   spdlog::info("sim world: {} triangles, {} cylinders, {} spheres ({:.1f} s)", world_->triangle_count(),
                world_->cylinder_count(), world_->sphere_count(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -26,6 +26,8 @@ struct SimSequenceSpec {
   sim::PathConfig path;           ///< built-in path when `poses` is not given
   std::size_t max_frames = 0;     ///< 0 = every pose
   bool ground_truth = true;       ///< false: treated like a test sequence (no gt used)
+  sim::WorldConfig world;         ///< the dataset's `sim.world`, with this sequence's `world:` overrides
+  std::optional<std::uint64_t> world_seed;  ///< resolved world seed; unset = the sim seed
 };
 
 struct DatasetSpec {

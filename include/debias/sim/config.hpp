@@ -5,7 +5,9 @@
 // only error is zero-mean Gaussian range noise (and random dropouts), so any odometry bias seen on
 // such data comes from the scene geometry alone.
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace debias::sim {
 
@@ -102,8 +104,23 @@ struct BiasConfig {
   static BiasConfig none() { return {}; }
 };
 
+/// What the world around the trajectory is made of. Every kind but kStreet is opt-in and exists
+/// to study degenerate geometry, where some direction of motion is barely observable.
+enum class Scene {
+  kStreet,     ///< districts drawn per cell: urban, residential, open, highway (the default)
+  kTunnel,     ///< smooth walls and a flat ceiling along the whole track, nothing else: motion
+               ///< along the tunnel axis is constrained only by the gentle terrain of the floor
+  kOpenField,  ///< open land everywhere (sparse trees and fences, scaled by density; density 0
+               ///< leaves bare undulating ground)
+  kHighway     ///< highway everywhere: wide road, guard rails, noise walls, few poles
+};
+/// Parses "street" | "tunnel" | "open_field" | "highway" (throws debias::InputError otherwise).
+Scene parse_scene(const std::string& name);
+const char* to_string(Scene scene);
+
 /// The procedural world built around the trajectory.
 struct WorldConfig {
+  Scene scene = Scene::kStreet;
   double sensor_height = 1.73;      ///< velodyne above the road [m] (KITTI car)
   double road_half_width = 4.5;     ///< kept free of objects [m]
   double crown_slope = 0.02;        ///< road cross-slope, falling off both sides of the centre
@@ -114,11 +131,18 @@ struct WorldConfig {
   double district_size = 160.0;     ///< size of the cells that pick urban/residential/open/highway
   double object_cell = 8.0;         ///< cell of the spatial hash that places objects [m]
   double density = 1.0;             ///< scales object counts
+  double tunnel_height = 5.0;       ///< ceiling above the road centre [m] (Scene::kTunnel)
+  double tunnel_walkway = 1.0;      ///< raised walkway between road edge and wall [m] (Scene::kTunnel)
 };
 
 /// Everything the simulator needs besides the trajectory.
 struct SimConfig {
   std::uint64_t seed = 1;
+  /// Seed of the procedural world only (the sensor's calibration and noise keep `seed`); unset
+  /// means `seed`. Every trajectory starts at the world origin, so sequences simulated with one
+  /// world seed all begin in the same district: give each its own (sequence_world_seed) to see
+  /// different places.
+  std::optional<std::uint64_t> world_seed;
   SensorConfig sensor;
   BiasConfig biases;
   WorldConfig world;
@@ -126,5 +150,9 @@ struct SimConfig {
   /// the true trajectory) instead of each point in the sensor frame at its own time (raw).
   bool deskew = false;
 };
+
+/// A world seed of its own for a named sequence: the seed mixed with a hash of the name, so the
+/// same (seed, name) always gives the same world and different names give different districts.
+std::uint64_t sequence_world_seed(std::uint64_t seed, std::string_view name);
 
 }  // namespace debias::sim
