@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Checks the odometry of the degenerate-scene job (jobs/degenerate.yaml).
+
+usage: check_degenerate.py OUTPUT_DIR
+Always: every pose and every odometry statistic is finite; the store's `degenerate_frames` and
+`fallbacks` attributes count what the per-frame statistics say; the street drive is tracked to
+2 % of its length (the control); the degenerate scenes carry less information than the street
+(median smallest eigenvalue); the world seed options give different / identical worlds.
+With DEBIAS_STRICT_DEGENERACY=1, also: a scene whose travelled distance the odometry misses by
+more than half must have flagged degenerate frames (fails today, see results/sim/degenerate.md).
+"""
+import os
+import sys
+
+import h5py
+import numpy as np
+
+THRESHOLD = 1e-6  # OdometryConfig::degeneracy_eigenvalue (default)
+out = sys.argv[1]
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+
+
+def load(seq):
+    with h5py.File(os.path.join(out, "store", seq + ".h5"), "r") as h:
+        return (h["odometry/poses"][()], h["odometry/stats"][()], dict(h["odometry"].attrs),
+                h["extract/stats"][()])
+
+
+rows = {}
+for seq in ["street", "tunnel", "field", "highway"]:
+    P, st, attrs, ex = load(seq)
+    check(np.isfinite(P).all(), f"{seq}: non-finite pose")
+    check(np.isfinite(st).all(), f"{seq}: non-finite odometry statistic")
+    ev = st[1:, 6]  # frame 0 has no registration
+    degenerate = int(np.sum(ev < THRESHOLD))
+    check(int(attrs["degenerate_frames"]) == degenerate,
+          f"{seq}: degenerate_frames {attrs['degenerate_frames']} but {degenerate} frames below {THRESHOLD}")
+    check(int(attrs["fallbacks"]) == int(np.sum(st[:, 7])), f"{seq}: fallbacks attribute disagrees with stats")
+    truth = 1.2 * (len(P) - 1)  # 12 m/s at 10 Hz along +x
+    est = float(np.linalg.norm(P[-1, :3, 3] - P[0, :3, 3]))
+    rows[seq] = dict(frames=len(P), truth=truth, est=est, degenerate=degenerate, fallbacks=int(attrs["fallbacks"]),
+                     ev_median=float(np.median(ev)), ev_min=float(np.min(ev)))
+
+print("| scene | frames | distance true [m] | odometry [m] | degenerate frames | fallbacks | median min eigenvalue | min |")
+print("|---|---|---|---|---|---|---|---|")
+for seq, r in rows.items():
+    print(f"| {seq} | {r['frames']} | {r['truth']:.1f} | {r['est']:.2f} | {r['degenerate']} | {r['fallbacks']} | "
+          f"{r['ev_median']:.3g} | {r['ev_min']:.3g} |")
+
+s = rows["street"]
+check(abs(s["est"] - s["truth"]) < 0.02 * s["truth"], f"street (control) tracked {s['est']:.2f} of {s['truth']:.1f} m")
+for seq in ["tunnel", "field", "highway"]:
+    check(rows[seq]["ev_median"] < s["ev_median"],
+          f"{seq}: median smallest eigenvalue {rows[seq]['ev_median']:.3g} not below the street's {s['ev_median']:.3g}")
+    r = rows[seq]
+    missed = abs(r["est"] - r["truth"]) > 0.5 * r["truth"]
+    if missed and r["degenerate"] == 0:
+        msg = f"{seq}: odometry travelled {r['est']:.2f} of {r['truth']:.1f} m without flagging a degenerate frame"
+        print("WARNING:", msg)
+        if os.environ.get("DEBIAS_STRICT_DEGENERACY") == "1":
+            failures.append(msg)
+
+# World seeds: per_sequence draws a world per name; shared keeps the one world (and the sensor's
+# noise is the same), so the two shared drives give identical scans and statistics.
+pa, pb, sa, sb = (load(s)[3][:, :5] for s in ["seed_a", "seed_b", "shared_a", "shared_b"])
+check(not np.array_equal(pa, pb), "world seed per_sequence: seed_a and seed_b saw the same world")
+check(np.array_equal(sa, sb), "world seed shared: shared_a and shared_b differ")
+check(not np.array_equal(pa, sa), "world seed per_sequence: same world as the shared seed")
+
+if failures:
+    print("FAILED:\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print("degenerate: ok")
