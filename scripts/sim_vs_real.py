@@ -12,6 +12,8 @@ import os
 
 import numpy as np
 
+import sim_vs_real_features
+
 RANGE_BINS = [0, 5, 10, 20, 40, 80, 1e9]
 REFL_BINS = [0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.6, 1.01]
 GROUND_Z = -1.73 + 0.3
@@ -50,6 +52,9 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--sequences", nargs="+", default=["00", "01", "02", "03", "04", "05"])
     ap.add_argument("--note", default="")
+    ap.add_argument("--real-store", help="store of `debias extract` on REAL_ROOT: adds keypoints and features")
+    ap.add_argument("--sim-store", help="store of `debias extract` on SIM_ROOT")
+    ap.add_argument("--long-store", help="store of a long simulated drive, for reference (e.g. results/sim-kitti-short/store)")
     a = ap.parse_args()
     rows, sim_all, real_all = [], [], []
     for seq in a.sequences:
@@ -86,9 +91,10 @@ def main():
           f"| median reflectance | {S['refl_median']:.2f} | {R['refl_median']:.2f} |",
           f"| reflectance exactly 0 | {S['refl_zero']:.3f} | {R['refl_zero']:.3f} |",
           f"| ground fraction | {S['ground']:.3f} | {R['ground']:.3f} |",
-          f"| 5th percentile of z [m] | {S['z_p5']:.2f} | {R['z_p5']:.2f} |",
-          "", "Keypoint fraction and feature statistics: not yet compared (needs the `cloud`/`features`",
-          "extraction wired into this script).", ""]
+          f"| 5th percentile of z [m] | {S['z_p5']:.2f} | {R['z_p5']:.2f} |"]
+    if a.real_store and a.sim_store:
+        L += sim_vs_real_features.section(a.real_store, a.sim_store, a.sequences, a.long_store)
+    L.append("")
     with open(a.out, "w") as f:
         f.write("\n".join(L))
     print("\n".join(L))

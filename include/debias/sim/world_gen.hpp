@@ -9,6 +9,16 @@
 // (urban: facades with recesses and gaps, poles, signs, parked cars; residential: houses, fences,
 // trees; open fields; highway: wide road, guard rails, noise walls) makes the geometry, and with
 // it the odometry bias, vary along the path. A lane of +-2.3 m around the track is always free.
+//
+// Opt-in, for degenerate-geometry studies (WorldConfig::scene, job key `sim.world.scene`):
+// `tunnel` (smooth walls and a flat ceiling along the whole track, nothing else), `open_field`
+// (open land everywhere; density 0 leaves bare ground), `highway` (highway everywhere).
+//
+// Every trajectory starts at the world origin, so with one seed every sequence begins in the
+// same district. SimConfig::world_seed (job key `sim.world.seed: per_sequence`, which mixes the
+// seed with the sequence name, see sequence_world_seed) gives each sequence its own world; the
+// sensor's calibration and noise keep SimConfig::seed. The default stays `shared` so existing
+// jobs keep producing the same bytes.
 #include <cstdint>
 
 #include "debias/geometry/se3.hpp"
