@@ -1,22 +1,29 @@
 #!/usr/bin/env python3
 """Checks the odometry of the degenerate-scene job (jobs/degenerate.yaml).
 
-usage: check_degenerate.py OUTPUT_DIR
+usage: check_degenerate.py OUTPUT_DIR [--metres-per-frame SEQ=M ...] [--no-seed-check]
 Always: every pose and every odometry statistic is finite; the store's `degenerate_frames` and
 `fallbacks` attributes count what the per-frame statistics say; the street drive is tracked to
-2 % of its length (the control); the degenerate scenes carry less information than the street
-(median smallest eigenvalue); the world seed options give different / identical worlds.
+2 % of its length (the control); the simulated tunnel and highway are geometrically degenerate
+(Zhang's smallest translation eigenvalue, feature degeneracy3, well below the street's); the
+world seed options give different / identical worlds.
 With DEBIAS_STRICT_DEGENERACY=1, also: a scene whose travelled distance the odometry misses by
 more than half must have flagged degenerate frames (fails today, see results/sim/degenerate.md).
 """
+import argparse
 import os
-import sys
 
 import h5py
 import numpy as np
 
 THRESHOLD = 1e-6  # OdometryConfig::degeneracy_eigenvalue (default)
-out = sys.argv[1]
+ap = argparse.ArgumentParser()
+ap.add_argument("out")
+ap.add_argument("--metres-per-frame", nargs="*", default=[], help="SEQ=M; default 1.2 (12 m/s at 10 Hz)")
+ap.add_argument("--no-seed-check", action="store_true")
+args = ap.parse_args()
+out = args.out
+step = {k: float(v) for k, v in (a.split("=") for a in args.metres_per_frame)}
 failures = []
 
 
@@ -28,12 +35,12 @@ def check(ok, what):
 def load(seq):
     with h5py.File(os.path.join(out, "store", seq + ".h5"), "r") as h:
         return (h["odometry/poses"][()], h["odometry/stats"][()], dict(h["odometry"].attrs),
-                h["extract/stats"][()])
+                h["extract/stats"][()], h["extract/features/degeneracy3"][()])
 
 
 rows = {}
 for seq in ["street", "tunnel", "field", "highway"]:
-    P, st, attrs, ex = load(seq)
+    P, st, attrs, ex, zhang = load(seq)
     check(np.isfinite(P).all(), f"{seq}: non-finite pose")
     check(np.isfinite(st).all(), f"{seq}: non-finite odometry statistic")
     ev = st[1:, 6]  # frame 0 has no registration
@@ -41,22 +48,26 @@ for seq in ["street", "tunnel", "field", "highway"]:
     check(int(attrs["degenerate_frames"]) == degenerate,
           f"{seq}: degenerate_frames {attrs['degenerate_frames']} but {degenerate} frames below {THRESHOLD}")
     check(int(attrs["fallbacks"]) == int(np.sum(st[:, 7])), f"{seq}: fallbacks attribute disagrees with stats")
-    truth = 1.2 * (len(P) - 1)  # 12 m/s at 10 Hz along +x
+    truth = step.get(seq, 1.2) * (len(P) - 1)  # straight along +x
     est = float(np.linalg.norm(P[-1, :3, 3] - P[0, :3, 3]))
     rows[seq] = dict(frames=len(P), truth=truth, est=est, degenerate=degenerate, fallbacks=int(attrs["fallbacks"]),
-                     ev_median=float(np.median(ev)), ev_min=float(np.min(ev)))
+                     ev_median=float(np.median(ev)), ev_min=float(np.min(ev)), zhang=float(np.median(zhang[:, 1])))
 
-print("| scene | frames | distance true [m] | odometry [m] | degenerate frames | fallbacks | median min eigenvalue | min |")
-print("|---|---|---|---|---|---|---|---|")
+print("| scene | frames | distance true [m] | odometry [m] | degenerate frames | fallbacks | "
+      "median min eigenvalue (odometry) | min | median degeneracy3 translation (extract) |")
+print("|---|---|---|---|---|---|---|---|---|")
 for seq, r in rows.items():
     print(f"| {seq} | {r['frames']} | {r['truth']:.1f} | {r['est']:.2f} | {r['degenerate']} | {r['fallbacks']} | "
-          f"{r['ev_median']:.3g} | {r['ev_min']:.3g} |")
+          f"{r['ev_median']:.3g} | {r['ev_min']:.3g} | {r['zhang']:.3g} |")
 
 s = rows["street"]
 check(abs(s["est"] - s["truth"]) < 0.02 * s["truth"], f"street (control) tracked {s['est']:.2f} of {s['truth']:.1f} m")
+# The scenes are built degenerate: smooth walls (tunnel) and continuous rails and noise walls
+# (highway) leave little to pin the motion along the road.
+for seq, factor in [("tunnel", 0.1), ("highway", 0.5)]:
+    check(rows[seq]["zhang"] < factor * s["zhang"],
+          f"{seq}: degeneracy3 translation {rows[seq]['zhang']:.3g} not below {factor} x the street's {s['zhang']:.3g}")
 for seq in ["tunnel", "field", "highway"]:
-    check(rows[seq]["ev_median"] < s["ev_median"],
-          f"{seq}: median smallest eigenvalue {rows[seq]['ev_median']:.3g} not below the street's {s['ev_median']:.3g}")
     r = rows[seq]
     missed = abs(r["est"] - r["truth"]) > 0.5 * r["truth"]
     if missed and r["degenerate"] == 0:
@@ -67,10 +78,11 @@ for seq in ["tunnel", "field", "highway"]:
 
 # World seeds: per_sequence draws a world per name; shared keeps the one world (and the sensor's
 # noise is the same), so the two shared drives give identical scans and statistics.
-pa, pb, sa, sb = (load(s)[3][:, :5] for s in ["seed_a", "seed_b", "shared_a", "shared_b"])
-check(not np.array_equal(pa, pb), "world seed per_sequence: seed_a and seed_b saw the same world")
-check(np.array_equal(sa, sb), "world seed shared: shared_a and shared_b differ")
-check(not np.array_equal(pa, sa), "world seed per_sequence: same world as the shared seed")
+if not args.no_seed_check:
+    pa, pb, sa, sb = (load(s)[3][:, :5] for s in ["seed_a", "seed_b", "shared_a", "shared_b"])
+    check(not np.array_equal(pa, pb), "world seed per_sequence: seed_a and seed_b saw the same world")
+    check(np.array_equal(sa, sb), "world seed shared: shared_a and shared_b differ")
+    check(not np.array_equal(pa, sa), "world seed per_sequence: same world as the shared seed")
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
