@@ -27,7 +27,11 @@ debias_test(correction debias::correction debias::eval)
 debias_test(eval debias::eval debias::correction)
 debias_test(sim debias::sim debias::eval)
 debias_test(map debias::map debias::sim ${DEBIAS_OCTOMAP} TBB::tbb)
-debias_test(pipeline debias::pipeline)
+debias_test(pipeline debias::pipeline debias::gp)
+# Model selection is a private piece of the pipeline; its test reaches into src/pipeline.
+if(TARGET test_pipeline)
+  target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/src/pipeline)
+endif()
 
 # Integration tests that drive the `debias` command end to end (scripts in tests/integration).
 file(GLOB integration_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.sh)

@@ -65,6 +65,8 @@ void add_pipeline_commands(CLI::App& app) {
       {"correct", "Algorithm 1 with the cross-validated predictions -> /corrected, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
       {"report", "KITTI metric before and after correction -> report.md, report.json, plots/"},
+      {"diagnose",
+       "which DOF carry the error, oracle and constant-bias corrections, what the features explain -> diagnosis.md"},
   };
   for (const auto& s : stages) {
     auto args = std::make_shared<PipelineArgs>();

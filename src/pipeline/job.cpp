@@ -343,6 +343,9 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     gr.finish();
     cr.optional_double("variance_gate", c.variance_gate, 0.0, 1e6);
     cr.finish();
+    std::string selection = c.select_by_inner_cv ? "inner_cv" : "always_gp";
+    cr.optional_string("selection", selection, {"inner_cv", "always_gp"});
+    c.select_by_inner_cv = selection == "inner_cv";
   }
   {
     auto mr = stages.child("map");
@@ -371,7 +374,9 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   job.stage_hash["extract"] = fnv1a(base + sub("extract"));
   job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry"));
   job.stage_hash["errors"] = fnv1a(job.stage_hash["odometry"] + std::to_string(job.kappa));
-  job.stage_hash["cv"] = fnv1a(job.stage_hash["errors"] + sub("cv"));
+  // The resolved selection mode joins the YAML text: its default lives in code.
+  job.stage_hash["cv"] =
+      fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp"));
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }

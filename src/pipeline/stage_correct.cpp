@@ -11,6 +11,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "model_selection.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 #include "training_data.hpp"
@@ -66,15 +67,22 @@ void run_train(const StageContext& ctx) {
   const auto gt = ctx.with_ground_truth();
   if (gt.empty()) throw InputError("train needs at least one sequence with ground truth");
   std::vector<SequenceData> data;
-  for (const auto& s : gt) data.push_back(load_sequence_data(job, s->name(), true));
+  for (const auto& s : gt) {
+    data.push_back(load_sequence_data(job, s->name(), true));
+    if (job.cv.select_by_inner_cv) attach_trajectories(job, *s, data.back());
+  }
   std::vector<const SequenceData*> all;
   for (const auto& d : data) all.push_back(&d);
   std::vector<gp::GpModel> models(job.cv.dofs.size());
+  std::vector<Selection> selections(job.cv.dofs.size());
   tbb::parallel_for(std::size_t{0}, job.cv.dofs.size(), [&](std::size_t k) {
     Eigen::MatrixXd X;
     Eigen::VectorXd y;
-    stack(all, job.cv.features.at(job.cv.dofs[k]), static_cast<int>(job.cv.dofs[k]), X, y);
+    const std::string& feature = job.cv.features.at(job.cv.dofs[k]);
+    stack(all, feature, static_cast<int>(job.cv.dofs[k]), X, y);
     models[k] = gp::fit_gp(X, y, job.cv.gp);
+    if (job.cv.select_by_inner_cv)
+      selections[k] = select_correction(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.kappa);
   });
   const fs::path path = default_model_path(job);
   const fs::path tmp = path.string() + ".partial";
@@ -94,6 +102,12 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "dofs", dofs);
     store.set_attribute("/", "features", feats);
     store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      store.set_attribute("/", "correction_" + to_string(job.cv.dofs[k]), to_string(selections[k].choice));
+      spdlog::info("train {}: correction {} (inner-CV slow residual: gp {:.3e}, constant {:.3e}, none {:.3e})",
+                   to_string(job.cv.dofs[k]), to_string(selections[k].choice), selections[k].score_gp,
+                   selections[k].score_constant, selections[k].score_none);
+    }
     store.set_attribute("/", "job_hash", job.hash("cv"));
     store.set_attribute("/", "stage", std::string("train"));
     store.commit_file();
@@ -109,6 +123,7 @@ void run_apply(const StageContext& ctx) {
     throw InputError("apply: model '" + model_path.string() + "' does not exist; run `debias train`");
   std::vector<Dof> dofs;
   std::vector<std::string> feats;
+  std::vector<Correction> choices;
   int kappa = 0;
   {
     io::H5Store meta(model_path, io::H5Store::Mode::kRead);
@@ -116,6 +131,12 @@ void run_apply(const StageContext& ctx) {
     for (std::string s; std::getline(ds, s, ',');) dofs.push_back(dof_from_string(s));
     for (std::string s; std::getline(fs_, s, ',');) feats.push_back(s);
     kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
+    for (Dof d : dofs) {
+      // Models written before model selection existed carry no choice: the GP, as then.
+      const std::string key = "correction_" + to_string(d);
+      choices.push_back(meta.has_attribute("/", key) ? correction_from_string(meta.string_attribute("/", key))
+                                                     : Correction::kGp);
+    }
   }
   if (kappa != job.kappa) {
     throw InputError("apply: model '" + model_path.string() + "' was trained with kappa " + std::to_string(kappa) +
@@ -129,14 +150,18 @@ void run_apply(const StageContext& ctx) {
     const SequenceData data = load_sequence_data(job, seq->name(), false);
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
-    for (std::size_t k = 0; k < dofs.size(); ++k) models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
+    for (std::size_t k = 0; k < dofs.size(); ++k) {
+      models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
+      means[k] = corrected_prediction(models[k], choices[k], data.inputs.at(feats[k]));
+    }
     const auto xi =
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied", secs);
     const io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
-    const double odo_secs = store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;
+    const double odo_secs =
+        store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;
     spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(),
                  secs, odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
   }

@@ -11,6 +11,7 @@
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "model_selection.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 #include "training_data.hpp"
@@ -31,7 +32,10 @@ void run_cv(const StageContext& ctx) {
     }
   }
   std::vector<SequenceData> data;
-  for (const auto& s : gt) data.push_back(load_sequence_data(job, s->name(), true));
+  for (const auto& s : gt) {
+    data.push_back(load_sequence_data(job, s->name(), true));
+    if (job.cv.select_by_inner_cv) attach_trajectories(job, *s, data.back());
+  }
 
   struct Task {
     std::size_t fold;
@@ -41,7 +45,8 @@ void run_cv(const StageContext& ctx) {
   for (std::size_t f = 0; f < data.size(); ++f)
     for (Dof d : job.cv.dofs) tasks.push_back({f, d});
   struct Result {
-    Eigen::VectorXd mean, var;
+    Eigen::VectorXd gp_mean, mean, var;
+    Selection selection;
     gp::GpModel model;
     double seconds = 0;
   };
@@ -62,7 +67,11 @@ void run_cv(const StageContext& ctx) {
     cfg.seed = job.cv.gp.seed + 1000 * task.fold + static_cast<std::uint64_t>(task.dof);
     Result& r = results[t];
     r.model = gp::fit_gp(X, y, cfg);
-    r.model.predict(Xs, r.mean, r.var);
+    r.model.predict(Xs, r.gp_mean, r.var);
+    if (job.cv.select_by_inner_cv) {
+      r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa);
+    }
+    r.mean = corrected_prediction(r.model, r.selection.choice, Xs);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.advance();
   });
@@ -76,13 +85,28 @@ void run_cv(const StageContext& ctx) {
     const std::string g = "cv/" + data[task.fold].name + "/" + to_string(task.dof);
     write_prediction(store, g, r.mean, r.var, r.model, job.cv.features.at(task.dof));
     store.set_attribute(g, "seconds", r.seconds);
+    store.write(g + "/gp_mean", std::vector<double>(r.gp_mean.data(), r.gp_mean.data() + r.gp_mean.size()),
+                {"m or rad", "velodyne", "the GP's predicted xi_err before model selection"});
+    store.set_attribute(g, "correction", to_string(r.selection.choice));
+    store.set_attribute(g, "inner_score_gp", r.selection.score_gp);
+    store.set_attribute(g, "inner_score_constant", r.selection.score_constant);
+    store.set_attribute(g, "inner_score_none", r.selection.score_none);
+    store.set_attribute(g, "inner_t_gp", r.selection.t_gp);
+    store.set_attribute(g, "inner_t_constant", r.selection.t_constant);
+    store.set_attribute(
+        g, "inner_score",
+        std::string(r.selection.scored_by_drift ? "mean t_err improvement, points" : "low-pass residual"));
     const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));
     const double rmse_before = std::sqrt(ys.squaredNorm() / static_cast<double>(ys.size()));
     const double rmse_after = std::sqrt((ys - r.mean).squaredNorm() / static_cast<double>(ys.size()));
     store.set_attribute(g, "rmse_uncorrected", rmse_before);
     store.set_attribute(g, "rmse_residual", rmse_after);
-    spdlog::info("cv fold {} {}: rmse of xi {:.3e} -> {:.3e} after prediction ({:.1f} s)", data[task.fold].name,
-                 to_string(task.dof), rmse_before, rmse_after, r.seconds);
+    spdlog::info(
+        "cv fold {} {}: rmse of xi {:.3e} -> {:.3e} by the GP; inner CV gp {:.4g} (t {:.2f}) "
+        "constant {:.4g} (t {:.2f}) none {:.4g} -> {} ({:.1f} s)",
+        data[task.fold].name, to_string(task.dof), rmse_before, rmse_after, r.selection.score_gp, r.selection.t_gp,
+        r.selection.score_constant, r.selection.t_constant, r.selection.score_none, to_string(r.selection.choice),
+        r.seconds);
   }
   store.set_attribute("cv", "kappa", static_cast<std::int64_t>(job.kappa));
   store.set_attribute("cv", "seconds", progress.seconds());

@@ -84,9 +84,12 @@ void run_report(const StageContext& ctx) {
              : "off")
      << "; corrected DOF:";
   for (Dof d : job.cv.dofs) md << " " << to_string(d) << " (" << job.cv.features.at(d) << ")";
-  md << "; GP " << gp::to_string(job.cv.gp.method) << ".\n\n";
+  md << "; GP " << gp::to_string(job.cv.gp.method) << "; model selection: "
+     << (job.cv.select_by_inner_cv ? "inner CV on the training sequences (beyond the paper)"
+                                   : "off (the paper's setting)")
+     << ".\n\n";
   md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
-        "others.\n\n";
+        "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
   md << "| Sequence | Frames | Uncorrected t (%) | Corrected t (%) | Uncorrected r (deg/100m) | Corrected r (deg/100m) "
         "| "
         "RPE t (cm) | RPE t corr. (cm) |\n|---|---|---|---|---|---|---|---|\n";
@@ -98,7 +101,8 @@ void run_report(const StageContext& ctx) {
       const auto& b = cor.sequences[i].metrics;
       md << pct(b.t_err_pct) << " | " << pct(a.r_err_deg_per_100m) << " | " << pct(b.r_err_deg_per_100m) << " | "
          << pct(a.rpe_t_cm) << " | " << pct(b.rpe_t_cm) << " |\n";
-      improved += (b.t_err_pct < a.t_err_pct) ? 1 : 0;
+      // A sequence left uncorrected differs only by rounding: that is not an improvement.
+      improved += (b.t_err_pct < a.t_err_pct * (1.0 - 1e-6)) ? 1 : 0;
     } else {
       md << "- | " << pct(a.r_err_deg_per_100m) << " | - | " << pct(a.rpe_t_cm) << " | - |\n";
     }
@@ -128,19 +132,23 @@ void run_report(const StageContext& ctx) {
   if (fs::exists(cv_store_path(job))) {
     io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
     if (cv.is_complete("cv", job.hash("cv"))) {
-      md << "## GP hyperparameters per fold\n\n| Fold | DOF | feature | sigma_f | sigma_n | length scales | n | fit "
-            "(s) |\n"
-            "|---|---|---|---|---|---|---|---|\n";
+      md << "## GP hyperparameters per fold\n\n"
+            "`applied`: what the correction used after model selection on the training sequences (gp, constant = "
+            "their mean error, none), with the paired t of the GP's inner-CV drift improvement.\n\n"
+            "| Fold | DOF | feature | applied | t (gp) | sigma_f | sigma_n | length scales | n | fit (s) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto& s : odo.sequences) {
         for (Dof d : job.cv.dofs) {
           const std::string g = "cv/" + s.name + "/" + to_string(d);
           if (!cv.exists(g)) continue;
           std::string ls;
           for (double v : cv.read_vector(g + "/length_scales")) ls += fmt::format("{:.3g} ", v);
-          md << fmt::format("| {} | {} | {} | {:.3e} | {:.3e} | {}| {} | {:.1f} |\n", s.name, to_string(d),
-                            cv.string_attribute(g, "feature"), cv.double_attribute(g, "sigma_f"),
-                            cv.double_attribute(g, "sigma_n"), ls, cv.int_attribute(g, "n_train"),
-                            cv.double_attribute(g, "seconds"));
+          const bool selected = cv.has_attribute(g, "correction");
+          md << fmt::format("| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {}| {} | {:.1f} |\n", s.name, to_string(d),
+                            cv.string_attribute(g, "feature"), selected ? cv.string_attribute(g, "correction") : "gp",
+                            selected ? fmt::format("{:.2f}", cv.double_attribute(g, "inner_t_gp")) : "",
+                            cv.double_attribute(g, "sigma_f"), cv.double_attribute(g, "sigma_n"), ls,
+                            cv.int_attribute(g, "n_train"), cv.double_attribute(g, "seconds"));
         }
       }
       md << "\n";

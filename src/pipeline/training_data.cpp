@@ -40,6 +40,15 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
   return d;
 }
 
+void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d) {
+  io::H5Store store(job.store_path(d.name), io::H5Store::Mode::kRead);
+  if (!store.is_complete(kOdometry, job.hash("odometry")))
+    throw InputError("sequence " + d.name + ": no complete odometry in " + store.path().string());
+  d.odometry = store.read_poses(kOdometry + "/poses");
+  d.ground_truth = source.ground_truth_velodyne();
+  d.Tr = source.Tr();
+}
+
 void stack(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof, Eigen::MatrixXd& X,
            Eigen::VectorXd& y) {
   Eigen::Index rows = 0, cols = 0;

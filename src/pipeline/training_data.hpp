@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "debias/geometry/se3.hpp"
+#include "debias/pipeline/dataset.hpp"
 #include "debias/pipeline/job.hpp"
 
 namespace debias::pipeline {
@@ -14,10 +16,17 @@ struct SequenceData {
   std::map<std::string, Eigen::MatrixXd> inputs;
   /// xi_err rows for tau = kappa..N-1 (empty without ground truth).
   Eigen::MatrixXd xi;
+  /// Odometry and ground truth (T_w_velo) and velodyne -> camera, for scoring a correction with
+  /// the KITTI metric (set by attach_trajectories; empty otherwise).
+  geometry::Trajectory odometry, ground_truth;
+  geometry::Mat4 Tr = geometry::Mat4::Identity();
 };
 
 /// Reads what the GP needs for `seq` from its store (errors only when with_errors).
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors);
+
+/// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
+void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);
 
 /// Stacks the inputs of feature set `feature` and column `dof` of xi over several sequences.
 void stack(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof, Eigen::MatrixXd& X,

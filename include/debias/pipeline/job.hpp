@@ -21,12 +21,12 @@ namespace fs = std::filesystem;
 /// One simulated sequence: a trajectory (KITTI pose file or built-in path) driven by the simulator.
 struct SimSequenceSpec {
   std::string name;
-  std::optional<fs::path> poses;  ///< KITTI camera-0 pose file; else `path` is used
-  std::optional<fs::path> calib;  ///< calib.txt for `poses` (default: beside it, else KITTI 00)
-  sim::PathConfig path;           ///< built-in path when `poses` is not given
-  std::size_t max_frames = 0;     ///< 0 = every pose
-  bool ground_truth = true;       ///< false: treated like a test sequence (no gt used)
-  sim::WorldConfig world;         ///< the dataset's `sim.world`, with this sequence's `world:` overrides
+  std::optional<fs::path> poses;            ///< KITTI camera-0 pose file; else `path` is used
+  std::optional<fs::path> calib;            ///< calib.txt for `poses` (default: beside it, else KITTI 00)
+  sim::PathConfig path;                     ///< built-in path when `poses` is not given
+  std::size_t max_frames = 0;               ///< 0 = every pose
+  bool ground_truth = true;                 ///< false: treated like a test sequence (no gt used)
+  sim::WorldConfig world;                   ///< the dataset's `sim.world`, with this sequence's `world:` overrides
   std::optional<std::uint64_t> world_seed;  ///< resolved world seed; unset = the sim seed
 };
 
@@ -67,6 +67,10 @@ struct CvStage {
   /// Beyond the paper: a prediction whose predictive sd exceeds this multiple of |mean| is
   /// shrunk toward zero (0 = off, the paper's setting).
   double variance_gate = 0.0;
+  /// Beyond the paper: per fold and DOF, apply the GP only where cross-validation on the
+  /// training sequences shows it leaves less slow error than a constant or no correction
+  /// (model_selection.hpp). false applies the GP everywhere, the paper's setting.
+  bool select_by_inner_cv = true;
 };
 
 struct MapStage {

@@ -41,6 +41,9 @@ void run_correct(const StageContext& ctx);
 void run_train(const StageContext& ctx);
 void run_apply(const StageContext& ctx);
 void run_report(const StageContext& ctx);
+/// Where the error lives (oracle corrections per DOF, constant and slow parts) and what the
+/// features explain -> diagnosis.md, diagnosis.json.
+void run_diagnose(const StageContext& ctx);
 void run_map(const StageContext& ctx);
 
 /// Runs one stage by name inside a task arena of job.threads threads.

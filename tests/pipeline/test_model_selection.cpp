@@ -1,0 +1,85 @@
+// Nested model selection: the GP is kept where its inputs predict the error, dropped where they
+// do not; the low-pass it scores with is an exact moving average.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model_selection.hpp"
+
+using namespace debias;
+using namespace debias::pipeline;
+
+namespace {
+
+// Four sequences of one 1-D feature; xi column `dof` is signal(x) + offset + noise.
+std::vector<SequenceData> make_sequences(double signal, double offset, double noise, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> g(0.0, noise);
+  std::vector<SequenceData> out(4);
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    const Eigen::Index n = 200;
+    Eigen::MatrixXd x(n, 1);
+    Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(n, 6);
+    double walk = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      walk = std::clamp(walk + 0.1 * u(rng), -1.0, 1.0);  // slowly varying input, as scene features are
+      x(i, 0) = walk;
+      xi(i, 4) = signal * std::sin(3.0 * walk) + offset + g(rng);
+    }
+    out[s].name = std::to_string(s);
+    out[s].frames = static_cast<std::size_t>(n);
+    out[s].inputs["f"] = x;
+    out[s].xi = xi;
+  }
+  return out;
+}
+
+Selection select(const std::vector<SequenceData>& seqs) {
+  std::vector<const SequenceData*> all;
+  for (const auto& s : seqs) all.push_back(&s);
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  stack(all, "f", 4, X, y);
+  gp::GpConfig cfg;
+  cfg.inducing_points = 32;
+  cfg.restarts = 1;
+  const auto model = gp::fit_gp(X, y, cfg);
+  return select_correction(model, all, "f", 4, 2);
+}
+
+}  // namespace
+
+TEST(ModelSelection, KeepsTheGpWhereTheFeatureExplainsTheError) {
+  const auto s = select(make_sequences(0.01, 0.0, 0.002, 1));
+  EXPECT_EQ(s.choice, Correction::kGp);
+  EXPECT_LT(s.score_gp, 0.2 * s.score_none);
+}
+
+TEST(ModelSelection, DropsTheGpForNoiseButKeepsAConstantBias) {
+  const auto s = select(make_sequences(0.0, 0.01, 0.002, 2));
+  EXPECT_NE(s.choice, Correction::kNone);           // the bias is worth removing
+  EXPECT_LT(s.score_constant, 0.1 * s.score_none);  // and a constant removes it
+}
+
+TEST(ModelSelection, PureNoiseIsBestLeftAlone) {
+  const auto s = select(make_sequences(0.0, 0.0, 0.002, 3));
+  // Nothing here is predictable: no candidate can beat leaving the error alone by much.
+  EXPECT_GT(s.score_gp, 0.8 * s.score_none);
+  EXPECT_GT(s.score_constant, 0.8 * s.score_none);
+}
+
+TEST(ModelSelection, MovingAverageIsCentredAndShrinksAtTheEnds) {
+  Eigen::VectorXd v(5);
+  v << 1, 2, 3, 4, 10;
+  const auto m = moving_average(v, 3);
+  EXPECT_DOUBLE_EQ(m(0), 1.5);
+  EXPECT_DOUBLE_EQ(m(2), 3.0);
+  EXPECT_DOUBLE_EQ(m(4), 7.0);
+}
+
+TEST(ModelSelection, ChoicesRoundTripThroughTheirNames) {
+  for (auto c : {Correction::kGp, Correction::kConstant, Correction::kNone})
+    EXPECT_EQ(correction_from_string(to_string(c)), c);
+  EXPECT_THROW(correction_from_string("sometimes"), std::exception);
+}
