@@ -11,6 +11,7 @@ Usage: scripts/gp_fixtures.py [output_dir]
        scripts/gp_fixtures.py sklearn-bench data.csv   # times sklearn's exact fit (bench reference)
 """
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -76,20 +77,39 @@ def fixture(d, seed, outdir, optimize=True):
     ])
 
 
+def blas_libraries():
+    """The BLAS/LAPACK shared objects this process actually loaded (numpy's config can't tell)."""
+    with open("/proc/self/maps") as f:
+        return sorted({l.split()[-1] for l in f if "blas" in l or "lapack" in l})
+
+
 def sklearn_bench(csv):
     """One exact fit from MATLAB's default start on the data bench_gp_fit --dump_exact_data wrote."""
+    from scipy.optimize import minimize
     data = np.loadtxt(csv, delimiter=",")
     X, y = data[:, :-1], data[:, -1]
     sy = np.std(y, ddof=1)
     k = (ConstantKernel(sy ** 2 / 2, constant_value_bounds=(1e-5, 1e5)) *
          RBF(length_scale=np.std(X, axis=0, ddof=1), length_scale_bounds=(1e-5, 1e5)) +
          WhiteKernel(sy ** 2 / 2, noise_level_bounds=((1e-2 * sy) ** 2, 1e5)))
+    stats = {}
+
+    def lbfgsb(obj_func, initial_theta, bounds):
+        # What sklearn's default "fmin_l_bfgs_b" does, keeping the iteration counts.
+        res = minimize(obj_func, initial_theta, method="L-BFGS-B", jac=True, bounds=bounds)
+        stats.update(nit=int(res.nit), nfev=int(res.nfev), message=str(res.message))
+        return res.x, res.fun
+
     t0, c0 = time.time(), time.process_time()
-    gp = GaussianProcessRegressor(kernel=k, alpha=0.0, normalize_y=False, n_restarts_optimizer=0).fit(X, y)
+    gp = GaussianProcessRegressor(kernel=k, alpha=0.0, normalize_y=False, n_restarts_optimizer=0,
+                                  optimizer=lbfgsb).fit(X, y)
     print(json.dumps({"n": int(X.shape[0]), "D": int(X.shape[1]), "wall_s": time.time() - t0,
                       "cpu_s": time.process_time() - c0,
                       "lml": float(gp.log_marginal_likelihood_value_),
-                      "kernel": str(gp.kernel_)}))
+                      "kernel": str(gp.kernel_), **stats,
+                      "blas": blas_libraries(),
+                      "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS", ""),
+                      "load_avg": os.getloadavg()}))
 
 
 def main():

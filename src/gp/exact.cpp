@@ -35,23 +35,26 @@ Eigen::VectorXd solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& y) {
 }
 }  // namespace
 
-std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                const Hyperparameters& h, Eigen::VectorXd* grad) {
+std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Hyperparameters& h,
+                                Eigen::VectorXd* grad, ExactWorkspace* workspace) {
+  ExactWorkspace local;
+  ExactWorkspace& ws = workspace != nullptr ? *workspace : local;
   const Eigen::Index n = X.rows();
   const double sf2 = std::exp(2.0 * h.log_sf);
   const double sn2 = std::exp(2.0 * h.log_sn);
-  const Eigen::MatrixXd Kf = se_ard(X, X, h);
-  Eigen::MatrixXd L;
+  se_ard(X, X, h, ws.K);
+  const Eigen::MatrixXd& Kf = ws.K;
+  Eigen::MatrixXd& L = ws.L;
   if (!factorize(Kf, sn2, sf2, L)) return std::nullopt;
   const Eigen::VectorXd a = solve(L, y);
-  const double lml = -0.5 * y.dot(a) - detail::half_log_det(L) -
-                     0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
+  const double lml =
+      -0.5 * y.dot(a) - detail::half_log_det(L) - 0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
   if (!std::isfinite(lml)) return std::nullopt;
   if (grad == nullptr) return lml;
 
   // W = (a a^T - K_y^-1) o Kf, built in place in the inverse's storage, in fixed column blocks.
-  Eigen::MatrixXd W = detail::spd_inverse_from_cholesky(L);
-  L.resize(0, 0);
+  Eigen::MatrixXd& W = ws.W;
+  detail::spd_inverse_from_cholesky(L, ws.Z, W);
   const double noise_trace = a.squaredNorm() - W.trace();
   detail::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     for (std::ptrdiff_t j = j0; j < j1; ++j) {
@@ -61,8 +64,8 @@ std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   grad->resize(h.size());
   const Eigen::Index d = h.dim();
   grad->head(d) = 0.5 * se_ard_length_gradient(W, X, X, h);
-  (*grad)(d) = W.sum();                  // 1/2 tr(W' 2 Kf)
-  (*grad)(d + 1) = sn2 * noise_trace;    // 1/2 tr(W' 2 sn^2 I)
+  (*grad)(d) = W.sum();                // 1/2 tr(W' 2 Kf)
+  (*grad)(d + 1) = sn2 * noise_trace;  // 1/2 tr(W' 2 sn^2 I)
   return lml;
 }
 

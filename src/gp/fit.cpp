@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -45,9 +46,7 @@ std::vector<Hyperparameters> make_starts(const Eigen::VectorXd& log_std_x, doubl
   base.log_sn = base.log_sf;
   std::vector<Hyperparameters> starts{base};
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
-  auto unif = [&](double a, double b) {
-    return a + (b - a) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  auto unif = [&](double a, double b) { return a + (b - a) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   for (int r = 1; r < count; ++r) {
     Hyperparameters h = base;
     for (Eigen::Index d = 0; d < h.log_length.size(); ++d) h.log_length(d) += unif(-1.5, 1.5);
@@ -83,8 +82,8 @@ void GpConfig::validate() const {
 
 GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfig& config) {
   config.validate();
-  if (X.rows() != y.size()) throw InputError("gp fit: X has " + std::to_string(X.rows()) +
-                                             " rows but y has " + std::to_string(y.size()));
+  if (X.rows() != y.size())
+    throw InputError("gp fit: X has " + std::to_string(X.rows()) + " rows but y has " + std::to_string(y.size()));
   if (X.rows() < 2 || X.cols() < 1) throw InputError("gp fit: need at least 2 points and 1 input");
   if (!X.allFinite() || !y.allFinite()) throw InputError("gp fit: non-finite training data");
   const auto t0 = std::chrono::steady_clock::now();
@@ -135,7 +134,10 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
   if (config.method == Method::Vfe) {
     obj.lml = [&](const Hyperparameters& h, Eigen::VectorXd* g) { return vfe_bound(Xh, yh, Z, h, g); };
   } else {
-    obj.lml = [&](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xh, yh, h, g); };
+    obj.make_lml = [&]() -> detail::Objective::Lml {
+      auto ws = std::make_shared<ExactWorkspace>();
+      return [&Xh, &yh, ws](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xh, yh, h, g, ws.get()); };
+    };
   }
   const auto starts = make_starts(log_std_x, std_y, config.restarts, config.seed);
   const detail::OptimResult best =
@@ -163,8 +165,7 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("gp: {} fit, n = {}, D = {}, basis {} points, objective {:.4f}, {} iterations, {} evaluations, {:.2f} s",
-               to_string(config.method), n, D, model.basis.rows(), best.lml, best.iterations,
-               best.evaluations, secs);
+               to_string(config.method), n, D, model.basis.rows(), best.lml, best.iterations, best.evaluations, secs);
   return model;
 }
 

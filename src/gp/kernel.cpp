@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dense_kernels.hpp"
 #include "parallel_blocks.hpp"
 
 namespace debias::gp {
@@ -11,8 +12,8 @@ constexpr std::ptrdiff_t kColumnBlock = 256;
 
 // Centre both sets on A's column mean (distances are translation invariant; centring keeps the
 // |a|^2 + |b|^2 - 2 a.b expansion from cancelling catastrophically) and divide by the length scales.
-void scaled_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h,
-                   Eigen::MatrixXd& As, Eigen::MatrixXd& Bs) {
+void scaled_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h, Eigen::MatrixXd& As,
+                   Eigen::MatrixXd& Bs) {
   const Eigen::RowVectorXd inv_l = (-h.log_length.array()).exp().matrix().transpose();
   Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(A.cols());
   if (A.rows() > 0) mean = A.colwise().mean();
@@ -22,33 +23,39 @@ void scaled_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyp
 }  // namespace
 
 Eigen::MatrixXd se_ard(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h) {
+  Eigen::MatrixXd K;
+  se_ard(A, B, h, K);
+  return K;
+}
+
+void se_ard(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h, Eigen::MatrixXd& K) {
   Eigen::MatrixXd As, Bs;
   scaled_inputs(A, B, h, As, Bs);
   const Eigen::VectorXd a2 = As.rowwise().squaredNorm();
   const Eigen::VectorXd b2 = Bs.rowwise().squaredNorm();
   const double sf2 = std::exp(2.0 * h.log_sf);
-  Eigen::MatrixXd K(A.rows(), B.rows());
-  detail::for_blocks(B.rows(), kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
-    auto Kb = K.middleCols(j0, j1 - j0);
-    Kb.noalias() = -2.0 * As * Bs.middleRows(j0, j1 - j0).transpose();
-    for (std::ptrdiff_t j = j0; j < j1; ++j) {
-      auto col = K.col(j).array();
-      col = sf2 * (-0.5 * (col + a2.array() + b2(j)).max(0.0)).exp();
-    }
+  K.resize(A.rows(), B.rows());
+  const detail::DenseKernels& k = detail::dense();
+  const Eigen::Index na = A.rows(), nb = B.rows();
+  detail::for_blocks(nb, kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+    double* Kb = K.data() + j0 * na;
+    k.gemm(false, true, na, j1 - j0, As.cols(), -2.0, As.data(), na, Bs.data() + j0, nb, 0.0, Kb, na);
+    k.se_exp(na, j1 - j0, Kb, na, a2.data(), b2.data() + j0, sf2);
   });
-  return K;
 }
 
-Eigen::VectorXd se_ard_length_gradient(const Eigen::MatrixXd& WK, const Eigen::MatrixXd& A,
-                                       const Eigen::MatrixXd& B, const Hyperparameters& h) {
+Eigen::VectorXd se_ard_length_gradient(const Eigen::MatrixXd& WK, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                       const Hyperparameters& h) {
   Eigen::MatrixXd As, Bs;
   scaled_inputs(A, B, h, As, Bs);
   const Eigen::VectorXd r = WK.rowwise().sum();
   const Eigen::VectorXd c = WK.colwise().sum().transpose();
   // WK * Bs in row blocks: the only O(n m D) step.
   Eigen::MatrixXd WB(A.rows(), B.cols());
+  const detail::DenseKernels& k = detail::dense();
   detail::for_blocks(A.rows(), kColumnBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
-    WB.middleRows(i0, i1 - i0).noalias() = WK.middleRows(i0, i1 - i0) * Bs;
+    k.gemm(false, false, i1 - i0, Bs.cols(), Bs.rows(), 1.0, WK.data() + i0, WK.rows(), Bs.data(), Bs.rows(), 0.0,
+           WB.data() + i0, WB.rows());
   });
   Eigen::VectorXd g = (As.array().square().colwise() * r.array()).colwise().sum().transpose() +
                       (Bs.array().square().colwise() * c.array()).colwise().sum().transpose() -

@@ -28,8 +28,7 @@ Eigen::VectorXd GpModel::predict_mean(const Eigen::MatrixXd& Xstar) const {
                      std::to_string(basis.cols()));
   mean.resize(Xstar.rows());
   detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
-    const Eigen::MatrixXd Xs =
-        (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
+    const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     mean.segment(i0, i1 - i0) = (se_ard(basis, Xs, hyper_std).transpose() * weights).array() * y_scale + y_mean;
   });
   return mean;
@@ -43,8 +42,7 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
   var.resize(Xstar.rows());
   const double sf2 = std::exp(2.0 * hyper_std.log_sf);
   detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
-    const Eigen::MatrixXd Xs =
-        (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
+    const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     const Eigen::MatrixXd Ks = se_ard(basis, Xs, hyper_std);
     mean.segment(i0, i1 - i0) = (Ks.transpose() * weights).array() * y_scale + y_mean;
     const Eigen::MatrixXd VK = V * Ks;
@@ -55,9 +53,12 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
 
 std::string to_string(Method m) {
   switch (m) {
-    case Method::Exact: return "exact";
-    case Method::SubsetOfData: return "subset";
-    case Method::Vfe: return "vfe";
+    case Method::Exact:
+      return "exact";
+    case Method::SubsetOfData:
+      return "subset";
+    case Method::Vfe:
+      return "vfe";
   }
   return "?";
 }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace debias::gp::detail {
 
@@ -24,12 +25,13 @@ Hyperparameters from_theta(const double* theta, int size, double floor) {
 // Ceres minimizes, so the cost is -J(theta).
 class NegativeObjective final : public ceres::FirstOrderFunction {
  public:
-  NegativeObjective(const Objective& obj, int size) : obj_(obj), size_(size) {}
+  NegativeObjective(const Objective& obj, Objective::Lml lml, int size)
+      : obj_(obj), lml_(std::move(lml)), size_(size) {}
   bool Evaluate(const double* theta, double* cost, double* gradient) const override {
     ++evaluations_;
     const Hyperparameters h = from_theta(theta, size_, obj_.noise_floor);
     Eigen::VectorXd g;
-    const auto lml = obj_.lml(h, gradient != nullptr ? &g : nullptr);
+    const auto lml = lml_(h, gradient != nullptr ? &g : nullptr);
     if (!lml || !std::isfinite(*lml)) return false;  // Ceres' line search backs off
     const int d = size_ - 2;
     double J = *lml;
@@ -53,6 +55,7 @@ class NegativeObjective final : public ceres::FirstOrderFunction {
 
  private:
   const Objective& obj_;
+  Objective::Lml lml_;
   int size_;
   mutable int evaluations_ = 0;  // one object per start, so no sharing between threads
 };
@@ -75,7 +78,8 @@ OptimResult optimize_from(const Objective& obj, const Hyperparameters& start, in
   options.parameter_tolerance = 1e-9;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  auto* function = new NegativeObjective(obj, size);  // owned by the problem
+  const Objective::Lml lml_fn = obj.make_lml ? obj.make_lml() : obj.lml;
+  auto* function = new NegativeObjective(obj, lml_fn, size);  // owned by the problem
   ceres::GradientProblem problem(function);
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, theta.data(), &summary);
@@ -86,17 +90,16 @@ OptimResult optimize_from(const Objective& obj, const Hyperparameters& start, in
   res.evaluations = function->evaluations();
   res.ok = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
   res.objective = res.ok ? -summary.final_cost : -std::numeric_limits<double>::infinity();
-  const auto lml = obj.lml(res.h, nullptr);
+  const auto lml = lml_fn(res.h, nullptr);
   res.lml = lml ? *lml : -std::numeric_limits<double>::infinity();
   if (!lml) res.ok = false;
-  spdlog::debug("gp: start done after {} iterations ({} evaluations), J = {:.6f}, {}",
-                res.iterations, res.evaluations, res.objective,
-                summary.message);
+  spdlog::debug("gp: start done after {} iterations ({} evaluations), J = {:.6f}, {}", res.iterations, res.evaluations,
+                res.objective, summary.message);
   return res;
 }
 
-OptimResult optimize_restarts(const Objective& obj, const std::vector<Hyperparameters>& starts,
-                              int max_iterations, bool parallel) {
+OptimResult optimize_restarts(const Objective& obj, const std::vector<Hyperparameters>& starts, int max_iterations,
+                              bool parallel) {
   std::vector<OptimResult> results(starts.size());
   auto run = [&](std::size_t i) { results[i] = optimize_from(obj, starts[i], max_iterations); };
   if (parallel) {

@@ -14,13 +14,14 @@ template <class F>
 void for_blocks(std::ptrdiff_t n, std::ptrdiff_t block, F&& f) {
   if (n <= 0) return;
   const std::ptrdiff_t nblocks = (n + block - 1) / block;
-  tbb::parallel_for(tbb::blocked_range<std::ptrdiff_t>(0, nblocks, 1),
-                    [&](const tbb::blocked_range<std::ptrdiff_t>& r) {
-                      for (std::ptrdiff_t b = r.begin(); b != r.end(); ++b) {
-                        f(b * block, std::min(n, (b + 1) * block));
-                      }
-                    },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<std::ptrdiff_t>(0, nblocks, 1),
+      [&](const tbb::blocked_range<std::ptrdiff_t>& r) {
+        for (std::ptrdiff_t b = r.begin(); b != r.end(); ++b) {
+          f(b * block, std::min(n, (b + 1) * block));
+        }
+      },
+      tbb::simple_partitioner());
 }
 
 }  // namespace debias::gp::detail

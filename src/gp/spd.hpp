@@ -15,6 +15,9 @@ bool cholesky_in_place(Eigen::MatrixXd& A);
 /// Given the lower Cholesky factor L (upper triangle ignored), returns (L L^T)^-1, full and
 /// symmetric. Uses the triangular structure of L^-1, n^3/3 + n^3/3 flops.
 Eigen::MatrixXd spd_inverse_from_cholesky(const Eigen::MatrixXd& L);
+/// Same into `Kinv`, with `Z` as scratch for L^-1 (both resized only when their size differs, so a
+/// caller that keeps them avoids fresh pages on every call).
+void spd_inverse_from_cholesky(const Eigen::MatrixXd& L, Eigen::MatrixXd& Z, Eigen::MatrixXd& Kinv);
 
 /// Sum of log of the diagonal of L (half the log determinant of L L^T).
 double half_log_det(const Eigen::MatrixXd& L);

@@ -1,13 +1,14 @@
 #include "debias/gp/vfe.hpp"
 
-#include <Eigen/Cholesky>
 #include <spdlog/spdlog.h>
+#include <Eigen/Cholesky>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include "debias/gp/kernel.hpp"
+#include "dense_kernels.hpp"
 #include "parallel_blocks.hpp"
 #include "spd.hpp"
 
@@ -45,13 +46,14 @@ bool compute_terms(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   t.A.resize(m, n);
   const std::ptrdiff_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Eigen::MatrixXd> partial(static_cast<std::size_t>(nblocks));
+  const detail::DenseKernels& k = detail::dense();
   detail::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
-    auto Ab = t.A.middleCols(j0, j1 - j0);
-    Ab = t.Kuf.middleCols(j0, j1 - j0) / t.sn;
-    t.Lu.triangularView<Eigen::Lower>().solveInPlace(Ab);
+    t.A.middleCols(j0, j1 - j0) = t.Kuf.middleCols(j0, j1 - j0) / t.sn;
+    double* Ab = t.A.data() + j0 * m;
+    k.trsm_lower(true, false, m, j1 - j0, t.Lu.data(), m, Ab, m);
     auto& P = partial[static_cast<std::size_t>(j0 / kBlock)];
     P = Eigen::MatrixXd::Zero(m, m);
-    P.selfadjointView<Eigen::Lower>().rankUpdate(Ab);
+    k.syrk_lower(m, j1 - j0, 1.0, Ab, m, P.data(), m);
   });
   // Fixed-order reduction keeps the result independent of the thread count.
   t.AAt = Eigen::MatrixXd::Zero(m, m);
@@ -68,14 +70,11 @@ bool compute_terms(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
 }
 
 // B^-1 from its Cholesky factor.
-Eigen::MatrixXd inverse_B(const VfeTerms& t) {
-  return detail::spd_inverse_from_cholesky(t.LB);
-}
+Eigen::MatrixXd inverse_B(const VfeTerms& t) { return detail::spd_inverse_from_cholesky(t.LB); }
 }  // namespace
 
-std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                const Eigen::MatrixXd& Z, const Hyperparameters& h,
-                                Eigen::VectorXd* grad) {
+std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                                const Hyperparameters& h, Eigen::VectorXd* grad) {
   VfeTerms t;
   if (!compute_terms(X, y, Z, h, t)) return std::nullopt;
   const double n = static_cast<double>(X.rows());
@@ -83,8 +82,8 @@ std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   const double yy = y.squaredNorm();
   const double cc = t.Ay.dot(t.v) / s;  // c^T c = (A y)^T B^-1 (A y) / sn^2
   const double trAAt = t.AAt.trace();
-  const double F = -0.5 * n * std::log(2.0 * std::numbers::pi) - detail::half_log_det(t.LB) -
-                   n * h.log_sn - 0.5 * yy / s + 0.5 * cc - 0.5 * n * t.sf2 / s + 0.5 * trAAt;
+  const double F = -0.5 * n * std::log(2.0 * std::numbers::pi) - detail::half_log_det(t.LB) - n * h.log_sn -
+                   0.5 * yy / s + 0.5 * cc - 0.5 * n * t.sf2 / s + 0.5 * trAAt;
   if (!std::isfinite(F)) return std::nullopt;
   if (grad == nullptr) return F;
 
@@ -107,11 +106,13 @@ std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   Guu = 0.5 * (Guu + Guu.transpose()).eval();
 
   const Eigen::VectorXd e = y - t.A.transpose() * t.v;
+  const detail::DenseKernels& k = detail::dense();
   // W_uf = G_uf o K_uf, overwriting A block by block (A is not needed afterwards).
   Eigen::MatrixXd& Wuf = t.A;
   detail::for_blocks(X.rows(), kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     const std::ptrdiff_t w = j1 - j0;
-    Eigen::MatrixXd G = M * Wuf.middleCols(j0, w);
+    Eigen::MatrixXd G(m, w);
+    k.gemm(false, false, m, w, m, 1.0, M.data(), m, Wuf.data() + j0 * m, m, 0.0, G.data(), m);
     G.noalias() += (1.0 / s) * p * e.segment(j0, w).transpose();
     Wuf.middleCols(j0, w) = (G / t.sn).cwiseProduct(t.Kuf.middleCols(j0, w));
   });
@@ -122,13 +123,12 @@ std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   grad->head(d) = se_ard_length_gradient(Wuu, Z, Z, h) + se_ard_length_gradient(Wuf, Z, X, h);
   (*grad)(d) = 2.0 * Wuu.sum() + 2.0 * Wuf.sum() - n * t.sf2 / s;
   const double vAAtv = t.v.dot(t.AAt * t.v);
-  (*grad)(d + 1) = Binv.cwiseProduct(t.AAt).sum() - n + yy / s - 2.0 * cc + vAAtv / s +
-                   n * t.sf2 / s - trAAt;
+  (*grad)(d + 1) = Binv.cwiseProduct(t.AAt).sum() - n + yy / s - 2.0 * cc + vAAtv / s + n * t.sf2 / s - trAAt;
   return F;
 }
 
-std::optional<VfePosterior> vfe_posterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                          const Eigen::MatrixXd& Z, const Hyperparameters& h) {
+std::optional<VfePosterior> vfe_posterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                                          const Hyperparameters& h) {
   VfeTerms t;
   if (!compute_terms(X, y, Z, h, t)) return std::nullopt;
   const Eigen::Index m = Z.rows();

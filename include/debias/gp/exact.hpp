@@ -16,8 +16,13 @@ namespace debias::gp {
 /// matrices), never an n x n x D tensor.
 /// If the Cholesky fails, jitter (1e-10, 1e-8, 1e-6) * sf^2 is added to the diagonal; if it
 /// still fails the result is std::nullopt (the optimizer treats it as a failed step).
-std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                const Hyperparameters& h, Eigen::VectorXd* grad = nullptr);
+/// Buffers exact_lml keeps between calls: four n x n matrices. Allocating them afresh costs page
+/// faults that were a third of an evaluation at n = 2000. One workspace per concurrent caller.
+struct ExactWorkspace {
+  Eigen::MatrixXd K, L, Z, W;
+};
+std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Hyperparameters& h,
+                                Eigen::VectorXd* grad = nullptr, ExactWorkspace* workspace = nullptr);
 
 /// The exact posterior in the form prediction needs: mean = k*^T w, latent variance
 /// = k** - k*^T V k*, with w = K_y^-1 y and V = K_y^-1. Empty optional if K_y is not PD.

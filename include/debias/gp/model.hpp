@@ -26,15 +26,15 @@ struct GpConfig {
   /// m for Vfe (and for SubsetPredict::FullVfe). The inducing inputs are picked from the data by
   /// k-means++ and stay fixed; only the kernel hyperparameters and the noise are optimized.
   int inducing_points = 128;
-  int subset_size = 2000;      ///< SubsetOfData subset size (MATLAB's ActiveSetSize)
+  int subset_size = 2000;  ///< SubsetOfData subset size (MATLAB's ActiveSetSize)
   SubsetPredict subset_predict = SubsetPredict::Subset;
   /// Vfe only: if > 0 and < n, the hyperparameters maximize the bound on this many random points
   /// (same inducing inputs); the posterior then uses all n points. 0 = all points.
   int hyper_subset = 4000;
-  int restarts = 3;            ///< number of starts: MATLAB's default start + (restarts-1) random
-  int max_iterations = 300;    ///< LBFGS iterations per start
-  std::uint64_t seed = 1;      ///< subset, inducing-point and random-start RNG seed
-  bool standardize = true;     ///< standardize X per column and y on the training data
+  int restarts = 3;          ///< number of starts: MATLAB's default start + (restarts-1) random
+  int max_iterations = 300;  ///< LBFGS iterations per start
+  std::uint64_t seed = 1;    ///< subset, inducing-point and random-start RNG seed
+  bool standardize = true;   ///< standardize X per column and y on the training data
   /// Noise lower bound as a fraction of std(y) (MATLAB: 1e-2); sn = floor + exp(theta_n).
   double noise_floor = 1e-2;
   /// Weak log-normal prior on the length scales: log l_d ~ N(log std(x_d), sd^2), added to the
@@ -51,16 +51,16 @@ struct GpConfig {
 /// var(x*)  = y_scale^2 * (sf^2 - k^T V k)            (latent f; add noise_variance() for y)
 struct GpModel {
   Method method = Method::Vfe;
-  Hyperparameters hyper_std;      ///< hyperparameters in standardized units
+  Hyperparameters hyper_std;  ///< hyperparameters in standardized units
   Eigen::RowVectorXd x_mean, x_scale;
   double y_mean = 0.0, y_scale = 1.0;
-  Eigen::MatrixXd basis;          ///< standardized training inputs (exact/subset) or inducing inputs
-  Eigen::VectorXd weights;        ///< mean weight vector
-  Eigen::MatrixXd V;              ///< variance matrix (K_y^-1 or K_uu^-1 - Sigma^-1)
-  double objective = 0.0;         ///< best LML (or VFE bound) in standardized units, without prior
+  Eigen::MatrixXd basis;    ///< standardized training inputs (exact/subset) or inducing inputs
+  Eigen::VectorXd weights;  ///< mean weight vector
+  Eigen::MatrixXd V;        ///< variance matrix (K_y^-1 or K_uu^-1 - Sigma^-1)
+  double objective = 0.0;   ///< best LML (or VFE bound) in standardized units, without prior
   long n_train = 0;
-  int iterations = 0;              ///< LBFGS iterations of the winning start (diagnostic)
-  int evaluations = 0;             ///< objective evaluations of the winning start (diagnostic)
+  int iterations = 0;   ///< LBFGS iterations of the winning start (diagnostic)
+  int evaluations = 0;  ///< objective evaluations of the winning start (diagnostic)
 
   /// Hyperparameters in raw units (length scales in x units, sf and sn in y units).
   [[nodiscard]] Hyperparameters hyper() const;

@@ -17,9 +17,8 @@ namespace debias::gp {
 /// If `grad` is given it receives dF/d[log l, log sf, log sn] with Z held fixed (the inducing
 /// inputs are not optimized). K_uu gets jitter 1e-8 sf^2 (1e-6, 1e-4 on failure); std::nullopt
 /// when even that fails.
-std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                const Eigen::MatrixXd& Z, const Hyperparameters& h,
-                                Eigen::VectorXd* grad = nullptr);
+std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                                const Hyperparameters& h, Eigen::VectorXd* grad = nullptr);
 
 /// Posterior of the VFE model in the form prediction needs: mean = k_u*^T w,
 /// latent variance = k** - k_u*^T V k_u*, with w = sn^-2 Sigma^-1 K_uf y and
@@ -28,8 +27,8 @@ struct VfePosterior {
   Eigen::VectorXd weights;
   Eigen::MatrixXd V;
 };
-std::optional<VfePosterior> vfe_posterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                          const Eigen::MatrixXd& Z, const Hyperparameters& h);
+std::optional<VfePosterior> vfe_posterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                                          const Hyperparameters& h);
 
 /// m inducing inputs picked from the rows of X by k-means++ seeding (D^2 sampling, Arthur &
 /// Vassilvitskii 2007) with a seeded RNG; m >= n returns X itself. Deterministic for a seed.
