@@ -55,3 +55,16 @@ for s in report["sequences"]:
             assert abs(a - b) <= 1e-6 * max(1.0, abs(b)), f"{name}.{run}.{f}: report {b}, recomputed {a}"
 print(f"report ok: {len(report['sequences'])} sequences, total t_err "
       f"{report['total']['odometry']['t_err_pct']:.4f} % -> {report['total']['corrected']['t_err_pct']:.4f} %")
+
+# diagnose: the oracle fed the true errors of every DOF must remove most of the drift (Algorithm 1
+# with exact window errors is nearly exact), and every number is finite.
+diag = json.loads((out / "diagnosis.json").read_text())
+rows = {c["label"]: c for c in diag["corrections"]}
+base = rows["odometry, uncorrected"]["t_err_pct"]
+oracle = rows["oracle all six"]["t_err_pct"]
+assert all(math.isfinite(c["t_err_pct"]) for c in diag["corrections"]), "diagnosis: non-finite drift"
+assert oracle < 0.5 * base, f"diagnosis: oracle all six {oracle} % is not well below the odometry's {base} %"
+assert abs(base - report["total"]["odometry"]["t_err_pct"]) <= 1e-9 * max(1.0, base), "diagnosis and report disagree"
+for dof in ("x", "y", "z", "roll", "pitch", "yaw"):
+    assert math.isfinite(diag["xi"][dof]["std"]), f"diagnosis: xi {dof} std not finite"
+print(f"diagnosis ok: oracle all six {base:.4f} % -> {oracle:.4f} %")
