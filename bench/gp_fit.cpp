@@ -119,7 +119,10 @@ gp::GpConfig config_from(const benchmark::State& state, gp::Method method) {
     c.inducing_points = static_cast<int>(state.range(1));
     c.hyper_subset = static_cast<int>(state.range(2));
   }
-  if (method == gp::Method::SubsetOfData) c.subset_size = static_cast<int>(state.range(1));
+  if (method == gp::Method::SubsetOfData) {
+    c.subset_size = static_cast<int>(state.range(1));
+    c.restarts = 1;  // MATLAB fitrgp: one start
+  }
   return c;
 }
 
@@ -191,7 +194,7 @@ BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::Vfe)
     ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}})->Unit(benchmark::kSecond)->Iterations(1)
     ->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::SubsetOfData)
-    ->ArgsProduct({{3, 16}, {2000}})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+    ->ArgsProduct({{3, 16}, {1000, 2000}})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 

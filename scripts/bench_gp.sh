@@ -4,31 +4,42 @@
 #   summary.md              all groups as one markdown table
 #   sklearn_exact_fit.json  (only with SKLEARN=1) sklearn's exact fit on BM_ExactFit's data
 # Usage: scripts/bench_gp.sh [build_dir]
-#   GP_GROUPS="cv3 tradeoff3 cv16 tradeoff16 exact" (default: all, in that order; ~15 min idle 2 cores)
+#   GP_GROUPS="exact store cv3 cv16 tradeoff3 tradeoff16" (default: all, in that order)
+#   STORE=<dir>   pipeline store for the "store" group (default results/sim-kitti-short/store, read only)
+#   SKLEARN=1     also time sklearn's exact fit on BM_ExactFit's data; OPENBLAS_DIR=<dir with
+#                 libblas.so.3> runs it on that OpenBLAS (2 threads) instead of the system BLAS, e.g.
+#                 `apt-get download libopenblas0-pthread && dpkg -x libopenblas0-pthread_*.deb ob`
+#                 -> OPENBLAS_DIR=$PWD/ob/usr/lib/x86_64-linux-gnu/openblas-pthread
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-gp}
 out=$root/results/gp
 mkdir -p "$out"
-ninja -C "$build" bench_gp_fit >/dev/null
+ninja -C "$build" bench_gp_fit bench_gp_cv_store >/dev/null
 bench=$build/bench/bench_gp_fit
+store=${STORE:-$root/results/sim-kitti-short/store}
 
 declare -A filter=(
   [cv3]='BM_CvWorkload/3/'
   [cv16]='BM_CvWorkload/16/'
-  [tradeoff3]='BM_Tradeoff<.*>/3/(64/4000|128/4000|256/4000|128/0|2000)'
-  [tradeoff16]='BM_Tradeoff<.*>/16/(64/4000|128/4000|256/4000|128/0|2000)'
+  [tradeoff3]='BM_Tradeoff<.*>/3/(64/4000|128/4000|256/4000|128/0|1000|2000)'
+  [tradeoff16]='BM_Tradeoff<.*>/16/(64/4000|128/4000|256/4000|128/0|1000|2000)'
   [exact]='BM_ExactFit'
+  [store]='BM_StoreCv<.*Vfe>/|BM_StoreCv<.*SubsetOfData>/[0-9]+/5/'
 )
-for g in ${GP_GROUPS:-cv3 tradeoff3 cv16 tradeoff16 exact}; do
-  "$bench" --benchmark_filter="${filter[$g]}" --benchmark_out="$out/bench_$g.json" --benchmark_out_format=json
+for g in ${GP_GROUPS:-exact store cv3 cv16 tradeoff3 tradeoff16}; do
+  prog=$bench
+  extra=()
+  if [[ $g == store ]]; then prog=$build/bench/bench_gp_cv_store; extra=(--store="$store"); fi
+  "$prog" "${extra[@]}" --benchmark_filter="${filter[$g]}" --benchmark_out="$out/bench_$g.json" \
+    --benchmark_out_format=json
 done
 
 if [[ "${SKLEARN:-0}" == 1 ]]; then
   tmp=$(mktemp -d)
   "$bench" --dump_exact_data="$tmp/exact2000.csv"
-  OPENBLAS_NUM_THREADS=2 /usr/bin/python3 "$root/scripts/gp_fixtures.py" sklearn-bench "$tmp/exact2000.csv" \
-    > "$out/sklearn_exact_fit.json"
+  LD_LIBRARY_PATH=${OPENBLAS_DIR:-} OPENBLAS_NUM_THREADS=2 /usr/bin/python3 "$root/scripts/gp_fixtures.py" \
+    sklearn-bench "$tmp/exact2000.csv" > "$out/sklearn_exact_fit.json"
   rm -rf "$tmp"
 fi
 

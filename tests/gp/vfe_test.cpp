@@ -17,27 +17,41 @@ struct Data {
   Hyperparameters h = test::from_sklearn(f.vec("theta_fixed"));
 };
 
-TEST(Vfe, InducingEqualToDataGivesExactLml) {
-  Data d;
-  const double exact = *exact_lml(d.X, d.y, d.h);
-  const double bound = *vfe_bound(d.X, d.y, d.X, d.h);
+class VfeFixture : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VfeFixture, InducingEqualToDataGivesExactLmlAndGradient) {
+  const auto f = test::load_fixture(GetParam());
+  const Eigen::MatrixXd X = f["X"];
+  const Eigen::VectorXd y = f.vec("y");
+  const Hyperparameters h = test::from_sklearn(f.vec("theta_fixed"));
+  Eigen::VectorXd ge, gv;
+  const double exact = *exact_lml(X, y, h, &ge);
+  const double bound = *vfe_bound(X, y, X, h, &gv);
   // Only the 1e-8 sf^2 jitter on K_uu separates them.
   EXPECT_NEAR(bound, exact, 1e-5 * std::abs(exact));
+  for (Eigen::Index i = 0; i < ge.size(); ++i) {
+    EXPECT_NEAR(gv(i), ge(i), 1e-3 * std::max(1.0, std::abs(ge(i)))) << "component " << i;
+  }
 }
 
-TEST(Vfe, BoundBelowExactAndRisesWithM) {
-  Data d;
-  const double exact = *exact_lml(d.X, d.y, d.h);
+TEST_P(VfeFixture, BoundBelowExactAndRisesWithM) {
+  const auto f = test::load_fixture(GetParam());
+  const Eigen::MatrixXd X = f["X"];
+  const Eigen::VectorXd y = f.vec("y");
+  const Hyperparameters h = test::from_sklearn(f.vec("theta_fixed"));
+  const double exact = *exact_lml(X, y, h);
   double previous = -1e300;
   // Nested inducing sets (k-means++ with one seed is a prefix sequence), so the bound is monotone.
-  const Eigen::MatrixXd all = select_inducing_kmeanspp(d.X, 199, 7);
-  for (int m : {5, 10, 20, 40, 80, 160}) {
-    const double b = *vfe_bound(d.X, d.y, all.topRows(m), d.h);
+  const Eigen::MatrixXd all = select_inducing_kmeanspp(X, 199, 7);
+  for (int m : {5, 10, 20, 40, 80, 160, 199}) {
+    const double b = *vfe_bound(X, y, all.topRows(m), h);
     EXPECT_LE(b, exact + 1e-9) << "m = " << m;
     EXPECT_GT(b, previous) << "m = " << m;
     previous = b;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Gp, VfeFixture, ::testing::Values("sklearn_d3.txt", "sklearn_d16.txt"));
 
 TEST(Vfe, GradientMatchesCentralDifferences) {
   for (const char* file : {"sklearn_d3.txt", "sklearn_d16.txt"}) {
@@ -54,8 +68,9 @@ TEST(Vfe, GradientMatchesCentralDifferences) {
       Eigen::VectorXd a = p, b = p;
       a(i) += eps;
       b(i) -= eps;
-      const double fd = (*vfe_bound(X, y, Z, Hyperparameters::unpack(a)) -
-                         *vfe_bound(X, y, Z, Hyperparameters::unpack(b))) / (2 * eps);
+      const double fd =
+          (*vfe_bound(X, y, Z, Hyperparameters::unpack(a)) - *vfe_bound(X, y, Z, Hyperparameters::unpack(b))) /
+          (2 * eps);
       EXPECT_NEAR(g(i), fd, 1e-5 * std::max(1.0, std::abs(fd))) << file << " component " << i;
     }
   }
