@@ -132,7 +132,12 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
   obj.prior_sd = config.length_prior_sd;
   obj.prior_mean = log_std_x;
   if (config.method == Method::Vfe) {
-    obj.lml = [&](const Hyperparameters& h, Eigen::VectorXd* g) { return vfe_bound(Xh, yh, Z, h, g); };
+    obj.make_lml = [&]() -> detail::Objective::Lml {
+      auto ws = std::make_shared<VfeWorkspace>();
+      return [&Xh, &yh, &Z, ws](const Hyperparameters& h, Eigen::VectorXd* g) {
+        return vfe_bound(Xh, yh, Z, h, g, ws.get());
+      };
+    };
   } else {
     obj.make_lml = [&]() -> detail::Objective::Lml {
       auto ws = std::make_shared<ExactWorkspace>();

@@ -42,7 +42,7 @@ bool compute_terms(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   }
   if (!ok) return false;
   t.Lu.triangularView<Eigen::StrictlyUpper>().setZero();
-  t.Kuf = se_ard(Z, X, h);
+  se_ard(Z, X, h, t.Kuf);
   t.A.resize(m, n);
   const std::ptrdiff_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Eigen::MatrixXd> partial(static_cast<std::size_t>(nblocks));
@@ -69,13 +69,32 @@ bool compute_terms(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   return true;
 }
 
+// Lends a workspace's buffers to the terms for one call (O(1) swaps there and back).
+class BorrowBuffers {
+ public:
+  BorrowBuffers(VfeTerms& t, VfeWorkspace* ws) : t_(t), ws_(ws) { swap(); }
+  ~BorrowBuffers() { swap(); }
+  BorrowBuffers(const BorrowBuffers&) = delete;
+  BorrowBuffers& operator=(const BorrowBuffers&) = delete;
+
+ private:
+  void swap() {
+    if (ws_ == nullptr) return;
+    t_.Kuf.swap(ws_->Kuf);
+    t_.A.swap(ws_->A);
+  }
+  VfeTerms& t_;
+  VfeWorkspace* ws_;
+};
+
 // B^-1 from its Cholesky factor.
 Eigen::MatrixXd inverse_B(const VfeTerms& t) { return detail::spd_inverse_from_cholesky(t.LB); }
 }  // namespace
 
 std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
-                                const Hyperparameters& h, Eigen::VectorXd* grad) {
+                                const Hyperparameters& h, Eigen::VectorXd* grad, VfeWorkspace* workspace) {
   VfeTerms t;
+  BorrowBuffers borrow(t, workspace);
   if (!compute_terms(X, y, Z, h, t)) return std::nullopt;
   const double n = static_cast<double>(X.rows());
   const double s = t.sn * t.sn;

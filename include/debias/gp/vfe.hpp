@@ -17,8 +17,14 @@ namespace debias::gp {
 /// If `grad` is given it receives dF/d[log l, log sf, log sn] with Z held fixed (the inducing
 /// inputs are not optimized). K_uu gets jitter 1e-8 sf^2 (1e-6, 1e-4 on failure); std::nullopt
 /// when even that fails.
+/// Buffers vfe_bound keeps between calls (two m x n matrices; fresh pages cost a third of an
+/// evaluation). One workspace per concurrent caller.
+struct VfeWorkspace {
+  Eigen::MatrixXd Kuf, A;
+};
 std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
-                                const Hyperparameters& h, Eigen::VectorXd* grad = nullptr);
+                                const Hyperparameters& h, Eigen::VectorXd* grad = nullptr,
+                                VfeWorkspace* workspace = nullptr);
 
 /// Posterior of the VFE model in the form prediction needs: mean = k_u*^T w,
 /// latent variance = k** - k_u*^T V k_u*, with w = sn^-2 Sigma^-1 K_uf y and
