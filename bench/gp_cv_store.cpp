@@ -145,7 +145,7 @@ void BM_StoreCv(benchmark::State& state) {
   state.counters["fit_s"] = seconds / static_cast<double>(tasks.size());
 }
 BENCHMARK_TEMPLATE(BM_StoreCv, gp::Method::Vfe)
-    ->ArgsProduct({{32, 64, 128, 256}, {1}})
+    ->ArgsProduct({{32, 64, 128, 256}, {1, 5}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime()

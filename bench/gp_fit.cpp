@@ -38,25 +38,26 @@ struct Rng {
     return z ^ (z >> 31);
   }
   double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
-  double normal() {
-    return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
-  }
+  double normal() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform()); }
 };
 
 // Output k's true function of standardized inputs u (only u0..u3 matter).
 double truth(const Eigen::RowVectorXd& u, int k) {
   const double a = u(0), b = u(1), c = u(2), d = u.size() > 3 ? u(3) : 0.0;
   switch (k) {
-    case 0: return std::sin(1.5 * a) + 0.5 * std::cos(b) * c;
-    case 1: return 0.6 * std::tanh(2.0 * b) - 0.4 * a * c + 0.3 * d * d;
-    default: return std::exp(-0.5 * (a * a + c * c)) + 0.3 * std::sin(2.0 * b + d);
+    case 0:
+      return std::sin(1.5 * a) + 0.5 * std::cos(b) * c;
+    case 1:
+      return 0.6 * std::tanh(2.0 * b) - 0.4 * a * c + 0.3 * d * d;
+    default:
+      return std::exp(-0.5 * (a * a + c * c)) + 0.3 * std::sin(2.0 * b + d);
   }
 }
 
 struct Dataset {
-  Eigen::MatrixXd X;       // raw inputs
-  Eigen::MatrixXd Y;       // one column per output
-  std::vector<int> seq;    // sequence of each row
+  Eigen::MatrixXd X;     // raw inputs
+  Eigen::MatrixXd Y;     // one column per output
+  std::vector<int> seq;  // sequence of each row
 };
 
 Dataset make_dataset(int D, int sequences, int per_seq, std::uint64_t seed) {
@@ -84,7 +85,8 @@ struct Split {
 
 Split fold(const Dataset& ds, int test_seq, int output) {
   std::vector<Eigen::Index> tr, te;
-  for (Eigen::Index i = 0; i < ds.X.rows(); ++i) (ds.seq[static_cast<std::size_t>(i)] == test_seq ? te : tr).push_back(i);
+  for (Eigen::Index i = 0; i < ds.X.rows(); ++i)
+    (ds.seq[static_cast<std::size_t>(i)] == test_seq ? te : tr).push_back(i);
   Split s;
   s.Xtr = ds.X(tr, Eigen::all);
   s.Xte = ds.X(te, Eigen::all);
@@ -174,8 +176,12 @@ void BM_CvWorkload(benchmark::State& state) {
   }
   report(state, scores);
 }
-BENCHMARK(BM_CvWorkload)->ArgsProduct({{3, 16}, {128}, {4000}})->Unit(benchmark::kSecond)->Iterations(1)
-    ->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_CvWorkload)
+    ->ArgsProduct({{3, 16}, {128}, {4000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // Accuracy on a few (fold, output) pairs: range(0) = D, range(1) = m or subset size.
 template <gp::Method method>
@@ -191,10 +197,17 @@ void BM_Tradeoff(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::Vfe)
-    ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}})->Unit(benchmark::kSecond)->Iterations(1)
-    ->UseRealTime()->MeasureProcessCPUTime();
+    ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::SubsetOfData)
-    ->ArgsProduct({{3, 16}, {1000, 2000}})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+    ->ArgsProduct({{3, 16}, {1000, 2000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 
