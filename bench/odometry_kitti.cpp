@@ -13,13 +13,13 @@
 
 #include <time.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <map>
 #include <set>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "debias/cloud/extract.hpp"
@@ -44,7 +44,9 @@ const Sequence& sequence(int id) {
   auto it = cache.find(id);
   if (it != cache.end()) return it->second;
   const std::string name = fmt::format("{:02d}", id);
-  const io::KittiSequence seq(kRoot, name);
+  // DEBIAS_BENCH_ROOT: another KITTI-layout root (e.g. written by `debias simulate`), diagnostics only.
+  const char* root = std::getenv("DEBIAS_BENCH_ROOT");
+  const io::KittiSequence seq(root != nullptr ? root : kRoot, name);
   std::vector<io::Scan> scans;
   for (std::size_t k = 0; k < seq.size(); ++k) scans.push_back(seq.read_scan(k));
   cloud::ExtractionConfig ec;
@@ -94,7 +96,8 @@ Score run(const odometry::OdometryConfig& config, int id) {
     poses.push_back(r.T_w_s);
     if (k > 0) {
       sc.seconds += r.seconds;
-      sc.cpu_seconds += static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
+      sc.cpu_seconds +=
+          static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
       sc.fallbacks += r.fallback ? 1 : 0;
       sc.keypoints += static_cast<double>(r.keypoints);
       sc.iterations += r.iterations;
@@ -109,10 +112,12 @@ Score run(const odometry::OdometryConfig& config, int id) {
     sc.rot_deg += geometry::rotation_angle(err) * 180.0 / M_PI;
     if (std::getenv("DEBIAS_BENCH_VERBOSE") != nullptr) {
       const Eigen::Vector3d e = err.topRightCorner<3, 1>();
-      std::fprintf(stderr, "seq %02d frame %zu: err %.2f cm (%.1f %.1f %.1f) %.3f deg, gt step %.3f m, odo %.3f m\n", id, k,
-                   100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(),
-                   geometry::rotation_angle(err) * 180.0 / M_PI,
-                   rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
+      const Eigen::Vector3d phi = geometry::se3_log(err).tail<3>() * 180.0 / M_PI;
+      std::fprintf(
+          stderr,
+          "seq %02d frame %zu: err %.2f cm (%.1f %.1f %.1f) %.3f deg (%.3f %.3f %.3f), gt step %.3f m, odo %.3f m\n",
+          id, k, 100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(), geometry::rotation_angle(err) * 180.0 / M_PI,
+          phi.x(), phi.y(), phi.z(), rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
     }
   }
   sc.trans_cm /= sc.frames;
@@ -169,6 +174,7 @@ odometry::OdometryConfig config_for(int solver) {
   c.max_iterations = static_cast<int>(iters);
   c.first_frame_iterations = std::max(c.first_frame_iterations, c.max_iterations);
   env("DEBIAS_ODOM_MAX_RANGE", c.max_range);
+  env("DEBIAS_ODOM_REFINE", c.first_frame_refine);
   double prior = c.use_motion_prior ? 1.0 : 0.0, nonplanar = c.use_nonplanar ? 1.0 : 0.0;
   double normal_map = 0.0;
   env("DEBIAS_ODOM_PRIOR", prior);
@@ -211,6 +217,63 @@ void BM_OdometryKittiAll(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK(BM_OdometryKittiAll)->Arg(0)->Arg(1)->ArgName("ceres")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Diagnostic (DEBIAS_BENCH_PAIRS=1): each pair (k-1, k) registered scan to scan, no motion prior,
+// from the identity and from the ground-truth step, to tell a local minimum of the odometry from a
+// ground truth the scans do not support.
+void BM_OdometryPairs(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  if (std::getenv("DEBIAS_BENCH_PAIRS") == nullptr) {
+    state.SkipWithError("set DEBIAS_BENCH_PAIRS=1");
+    return;
+  }
+  const Sequence& s = sequence(id);
+  auto config = config_for(0);
+  config.use_motion_prior = false;
+  const auto samples_of = [](const cloud::KeypointCloud& kc) {
+    std::vector<odometry::Sample> out;
+    for (const auto& k : kc.points) {
+      odometry::Sample smp;
+      smp.p = k.position.cast<double>();
+      if (smp.p.norm() < 1.0 || smp.p.norm() > 100.0) continue;
+      const Eigen::Vector3d n = k.normal.cast<double>();
+      smp.planar = k.planar() && n.norm() > 0.5;
+      smp.n = smp.planar ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
+      out.push_back(smp);
+    }
+    return out;
+  };
+  for (auto _ : state) {
+    for (std::size_t k = 1; k < s.keypoints.size() + 1; ++k) {
+      // k == size: the last frame against frame 0 directly (no chain of small steps).
+      const std::size_t a = k == s.keypoints.size() ? 0 : k - 1, b = k == s.keypoints.size() ? k - 1 : k;
+      odometry::VoxelMap map(config.voxel_size, config.max_points_per_voxel, config.min_point_distance);
+      std::vector<odometry::MapPoint> mp;
+      for (const auto& smp : samples_of(s.keypoints[a])) mp.push_back({smp.p, smp.n, smp.planar});
+      map.add(mp);
+      const Mat4 rel_gt = geometry::se3_inverse(s.gt[b]) * s.gt[a];  // T_{b,a}
+      for (int init = 0; init < 2; ++init) {
+        odometry::Window w;
+        w.previous_W = 1e6 * odometry::Mat12::Identity();
+        w.current.T = init == 0 ? Mat4::Identity() : rel_gt;
+        odometry::RegistrationOptions opt;
+        opt.gate = 1.0;
+        opt.gm_scale = 0.3;
+        opt.max_iterations = 100;
+        const auto r = odometry::register_frame_window(samples_of(s.keypoints[b]), map, w, opt, config);
+        const Mat4 err = rel_gt * geometry::se3_inverse(r.current.T);
+        std::fprintf(stderr,
+                     "seq %02d pair %zu-%zu init %s: step %.3f m (gt %.3f), err %.1f cm, rot err (%.3f %.3f %.3f) deg, "
+                     "cost %.2f, matches %zu\n",
+                     id, a, b, init == 0 ? "I " : "gt", r.current.T.topRightCorner<3, 1>().norm(),
+                     rel_gt.topRightCorner<3, 1>().norm(), 100.0 * err.topRightCorner<3, 1>().norm(),
+                     180.0 / M_PI * geometry::se3_log(err)(3), 180.0 / M_PI * geometry::se3_log(err)(4),
+                     180.0 / M_PI * geometry::se3_log(err)(5), r.cost, r.matches);
+      }
+    }
+  }
+}
+BENCHMARK(BM_OdometryPairs)->DenseRange(0, 5)->ArgName("seq")->Iterations(1);
 
 }  // namespace
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the odometry benchmarks and writes results/odometry/{odometry_kitti.json,summary.md}.
+# Runs the odometry benchmarks and writes results/odometry/{odometry_kitti.json,snippets.md} (results/odometry/summary.md is the hand-written record).
 # Usage: scripts/bench_odometry.sh [build-dir]   (default: build)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -9,7 +9,7 @@ mkdir -p "$out"
 ninja -C "$build" bench_odometry_kitti >/dev/null
 "$build/bench/bench_odometry_kitti" --benchmark_repetitions=3 \
   --benchmark_out="$out/odometry_kitti.json" --benchmark_out_format=json >/dev/null
-python3 - "$out/odometry_kitti.json" "$out/summary.md" <<'PY'
+python3 - "$out/odometry_kitti.json" "$out/snippets.md" <<'PY'
 import json, sys
 data = json.load(open(sys.argv[1]))
 rows = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
@@ -32,4 +32,4 @@ with open(sys.argv[2], "w") as f:
     f.write("\nTargets: <= 3 cm, <= 0.1 deg, >= 40 frames/s on one thread. ceres:0 is the "
             "hand-written Gauss-Newton, ceres:1 the Ceres solver on the same cost.\n")
 PY
-cat "$out/summary.md"
+cat "$out/snippets.md"

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "debias/io/error.hpp"
 
@@ -21,11 +22,11 @@ void OdometryConfig::validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   require(positive(voxel_size), "voxel_size", voxel_size, "> 0");
   require(max_points_per_voxel >= 1, "max_points_per_voxel", max_points_per_voxel, ">= 1");
-  require(std::isfinite(min_point_distance) && min_point_distance >= 0.0, "min_point_distance",
-          min_point_distance, ">= 0");
+  require(std::isfinite(min_point_distance) && min_point_distance >= 0.0, "min_point_distance", min_point_distance,
+          ">= 0");
   require(positive(max_range), "max_range", max_range, "> 0");
-  require(std::isfinite(min_range) && min_range >= 0.0 && min_range < max_range, "min_range",
-          min_range, "in [0, max_range)");
+  require(std::isfinite(min_range) && min_range >= 0.0 && min_range < max_range, "min_range", min_range,
+          "in [0, max_range)");
   require(positive(initial_threshold), "initial_threshold", initial_threshold, "> 0");
   require(std::isfinite(min_motion) && min_motion >= 0.0, "min_motion", min_motion, ">= 0");
   require(positive(gate_sigmas), "gate_sigmas", gate_sigmas, "> 0");
@@ -38,11 +39,49 @@ void OdometryConfig::validate() const {
   require(positive(initial_velocity_sigma), "initial_velocity_sigma", initial_velocity_sigma, "> 0");
   require(max_iterations >= 1, "max_iterations", max_iterations, ">= 1");
   require(first_frame_iterations >= 1, "first_frame_iterations", first_frame_iterations, ">= 1");
-  require(positive(convergence_translation), "convergence_translation", convergence_translation,
-          "> 0");
+  require(std::isfinite(first_frame_refine) && first_frame_refine >= 0.0 && first_frame_refine <= 1.0,
+          "first_frame_refine", first_frame_refine, "in [0, 1]");
+  require(positive(convergence_translation), "convergence_translation", convergence_translation, "> 0");
   require(positive(convergence_rotation), "convergence_rotation", convergence_rotation, "> 0");
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
+}
+
+std::string OdometryConfig::fingerprint() const {
+  std::ostringstream out;
+  out.precision(17);  // round-trip: equal configs give equal text, different ones differ
+  const double fields[] = {voxel_size,
+                           static_cast<double>(max_points_per_voxel),
+                           min_point_distance,
+                           max_range,
+                           min_range,
+                           initial_threshold,
+                           min_motion,
+                           gate_sigmas,
+                           fixed_gate,
+                           static_cast<double>(normal_source),
+                           plane_sigma,
+                           point_sigma,
+                           gm_scale,
+                           static_cast<double>(use_nonplanar),
+                           static_cast<double>(min_planar_keypoints),
+                           qc_translation,
+                           qc_rotation,
+                           initial_velocity_sigma,
+                           static_cast<double>(use_motion_prior),
+                           static_cast<double>(continuous_time),
+                           static_cast<double>(solver),
+                           static_cast<double>(max_iterations),
+                           static_cast<double>(first_frame_iterations),
+                           first_frame_refine,
+                           convergence_translation,
+                           convergence_rotation,
+                           static_cast<double>(ceres_inner_iterations),
+                           static_cast<double>(min_matches),
+                           degeneracy_eigenvalue,
+                           static_cast<double>(block_size)};
+  for (const double f : fields) out << f << ' ';
+  return out.str();
 }
 
 }  // namespace debias::odometry

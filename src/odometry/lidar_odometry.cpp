@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -31,11 +32,16 @@ double model_error(const Mat4& delta, double max_range) {
   return delta.topRightCorner<3, 1>().norm() + 2.0 * max_range * std::sin(0.5 * angle);
 }
 
+// A frame can be suspect for several reasons; keep them all.
+void add_warning(FrameResult& out, const std::string& text) {
+  spdlog::warn("odometry: {}", text);
+  out.warning = out.warning.empty() ? text : out.warning + "; " + text;
+}
+
 }  // namespace
 
 LidarOdometry::LidarOdometry(const OdometryConfig& config)
-    : config_(config),
-      map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance) {
+    : config_(config), map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance) {
   config_.validate();
 }
 
@@ -67,8 +73,7 @@ std::vector<Sample> LidarOdometry::prepare(const cloud::KeypointCloud& keypoints
   return out;
 }
 
-void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& x,
-                               bool continuous) {
+void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& x, bool continuous) {
   std::vector<MapPoint> points;
   points.reserve(samples.size());
   const Mat4 Tinv = se3_inverse(x.T);
@@ -92,8 +97,7 @@ void LidarOdometry::update_threshold(const Mat4& predicted, const Mat4& register
   }
 }
 
-FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
-                                          double timestamp) {
+FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints, double timestamp) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t k = poses_.size();
   FrameResult out;
@@ -140,7 +144,18 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
   opt.max_iterations = k <= 2 ? config_.first_frame_iterations : config_.max_iterations;
   out.gate = opt.gate;
 
-  RegistrationResult reg = register_frame_window(samples, map_, window, opt, config_);
+  // A scene without planes (vegetation, an open field): the point-to-point terms are all there is.
+  OdometryConfig frame_config = config_;
+  if (!config_.use_nonplanar) {
+    const auto planar = static_cast<std::size_t>(
+        std::count_if(samples.begin(), samples.end(), [](const Sample& s) { return s.planar; }));
+    if (planar < config_.min_planar_keypoints) {
+      frame_config.use_nonplanar = true;
+      add_warning(out, fmt::format("frame {}: only {} planar keypoints, point-to-point terms used too", k, planar));
+    }
+  }
+
+  RegistrationResult reg = register_frame_window(samples, map_, window, opt, frame_config);
   for (int pass = 0; pass < 3 && k == 1 && continuous && reg.ok; ++pass) {
     // Frame 0 entered the map with an unknown (zero) velocity, so its points were not
     // de-skewed. Frame 1's window has now estimated varpi_0: rebuild the map from frame 0 with it
@@ -148,12 +163,25 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     map_.clear();
     update_map(first_samples_, reg.previous, continuous);
     window.current = reg.current;
-    RegistrationResult again = register_frame_window(samples, map_, window, opt, config_);
+    RegistrationResult again = register_frame_window(samples, map_, window, opt, frame_config);
     if (!again.ok) break;
     const double change = (again.previous.w - reg.previous.w).norm();
     again.iterations += reg.iterations;
     reg = again;
     if (change < 1e-3) break;
+  }
+  if (k == 1 && reg.ok && config_.first_frame_refine > 0.0) {
+    // Frame 1 had to start from standing still with the wide initial gate and Geman-McClure
+    // scale, which let far matches bias it; once it is close, tighten both and solve again.
+    RegistrationOptions fine = opt;
+    fine.gate *= config_.first_frame_refine;
+    fine.gm_scale *= config_.first_frame_refine;
+    window.current = reg.current;
+    RegistrationResult again = register_frame_window(samples, map_, window, fine, frame_config);
+    if (again.ok) {
+      again.iterations += reg.iterations;
+      reg = again;
+    }
   }
   out.iterations = reg.iterations;
   out.matches = reg.matches;
@@ -170,9 +198,8 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     out.min_eigenvalue = eig.eigenvalues()(0);
     out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue;
     if (out.degenerate) {
-      out.warning = fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g})",
-                                k, out.min_eigenvalue);
-      spdlog::warn("odometry: {}", out.warning);
+      add_warning(out, fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g})", k,
+                                   out.min_eigenvalue));
     }
     update_threshold(window.current.T, cur.T);
   } else {
@@ -180,15 +207,16 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     cur = window.current;
     out.fallback = true;
     ++fallbacks_;
-    out.warning = fmt::format(
-        "frame {}: registration failed ({} matches of {} keypoints), using the motion prior "
-        "({} fallbacks so far)",
-        k, reg.matches, samples.size(), fallbacks_);
-    spdlog::warn("odometry: {}", out.warning);
+    add_warning(out, fmt::format("frame {}: registration failed ({} matches of {} keypoints), using the motion "
+                                 "prior ({} fallbacks so far)",
+                                 k, reg.matches, samples.size(), fallbacks_));
   }
   if (!cur.T.allFinite() || !cur.w.allFinite()) {  // cannot happen by construction; never emit NaN
     cur = State{last_.T, Vec6::Zero()};
+    if (!out.fallback) ++fallbacks_;
     out.fallback = true;
+    add_warning(
+        out, fmt::format("frame {}: non-finite state, holding the previous pose ({} fallbacks so far)", k, fallbacks_));
   }
   cur.T = orthonormalize(cur.T);
   last_ = cur;

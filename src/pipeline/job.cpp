@@ -286,6 +286,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     orr.optional_double("plane_sigma", o.plane_sigma, 0.0, 100.0, true);
     orr.optional_double("point_sigma", o.point_sigma, 0.0, 100.0, true);
     orr.optional_bool("use_nonplanar", o.use_nonplanar);
+    orr.optional_int("min_planar_keypoints", o.min_planar_keypoints, 0);
     orr.optional_double("qc_translation", o.qc_translation, 0.0, 1e9, true);
     orr.optional_double("qc_rotation", o.qc_rotation, 0.0, 1e9, true);
     orr.optional_bool("use_motion_prior", o.use_motion_prior);
@@ -298,6 +299,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     o.normal_source = normals == "map" ? odometry::NormalSource::kMap : odometry::NormalSource::kKeypoint;
     orr.optional_int("max_iterations", o.max_iterations, 1, 10000);
     orr.optional_int("min_matches", o.min_matches, 0);
+    orr.optional_double("first_frame_refine", o.first_frame_refine, 0.0, 1.0);
     orr.finish();
   }
   {
@@ -372,7 +374,8 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   const auto st = root["stages"];
   auto sub = [&](const char* k) { return st ? dump(st[k]) : std::string("~"); };
   job.stage_hash["extract"] = fnv1a(base + sub("extract"));
-  job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry"));
+  // The resolved odometry settings join the YAML text: their defaults live in code.
+  job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry") + "|" + job.odometry.fingerprint());
   job.stage_hash["errors"] = fnv1a(job.stage_hash["odometry"] + std::to_string(job.kappa));
   // The resolved selection mode joins the YAML text: its default lives in code.
   job.stage_hash["cv"] =

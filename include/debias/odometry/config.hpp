@@ -22,26 +22,35 @@ enum class SolverKind {
 
 struct OdometryConfig {
   // --- local map (voxel hash, as KISS-ICP) ---
-  double voxel_size = 1.0;            ///< metres, edge of a map voxel
-  int max_points_per_voxel = 20;      ///< points kept per voxel (first come; 10 is 1.3x faster, as accurate on KITTI, worse on the synthetic drive)
-  double min_point_distance = 0.1;    ///< metres; a new map point this close to one in its voxel is skipped
-  double max_range = 100.0;           ///< metres; keypoints beyond are ignored, map voxels beyond are dropped
-  double min_range = 1.0;             ///< metres; keypoints closer (the ego vehicle) are ignored
+  double voxel_size = 1.0;        ///< metres, edge of a map voxel
+  int max_points_per_voxel = 20;  ///< points kept per voxel (first come; 10 is 1.3x faster, as accurate on KITTI, worse
+                                  ///< on the synthetic drive)
+  double min_point_distance = 0.1;  ///< metres; a new map point this close to one in its voxel is skipped
+  double max_range = 100.0;         ///< metres; keypoints beyond are ignored, map voxels beyond are dropped
+  double min_range = 1.0;           ///< metres; keypoints closer (the ego vehicle) are ignored
 
   // --- matching gate (KISS-ICP adaptive threshold) ---
-  double initial_threshold = 2.0;     ///< metres, sigma before any motion has been observed
-  double min_motion = 0.1;            ///< metres; frames whose model error is smaller don't update sigma
-  double gate_sigmas = 3.0;           ///< max correspondence distance = gate_sigmas * sigma
-  double fixed_gate = 0.0;            ///< metres; > 0 replaces the adaptive gate by a fixed one
+  double initial_threshold = 2.0;  ///< metres, sigma before any motion has been observed
+  double min_motion = 0.1;         ///< metres; frames whose model error is smaller don't update sigma
+  double gate_sigmas = 3.0;        ///< max correspondence distance = gate_sigmas * sigma
+  double fixed_gate = 0.0;         ///< metres; > 0 replaces the adaptive gate by a fixed one
 
   // --- cost terms (paper eq. point-to-plane / point-to-point, Geman-McClure) ---
   NormalSource normal_source = NormalSource::kKeypoint;
-  double plane_sigma = 1.0;           ///< metres; u = |n^T e| / plane_sigma (1 = the paper literally)
-  double point_sigma = 1.0;           ///< metres; R = point_sigma^2 I for point-to-point terms
+  double plane_sigma = 1.0;  ///< metres; u = |n^T e| / plane_sigma (1 = the paper literally)
+  double point_sigma = 1.0;  ///< metres; R = point_sigma^2 I for point-to-point terms
   /// Geman-McClure scale c in whitened units; <= 0 means adaptive: c = sigma / (3 * plane_sigma),
   /// with sigma the adaptive gate (KISS-ICP's kernel choice).
   double gm_scale = -1.0;
-  bool use_nonplanar = true;          ///< include point-to-point terms for non-planar keypoints
+  /// Include point-to-point terms for the non-planar keypoints. Off by default: matched to the
+  /// nearest map point, they pull a scan onto the ring pattern of the scans before it, so the
+  /// estimate follows only part of a real attitude change (simulated ideal sensor: drift 1.13 %
+  /// with them, 0.06 % without; KITTI snippets 3.52 -> 3.44 cm, 0.085 -> 0.074 deg, 1.8x faster;
+  /// results/odometry/summary.md).
+  bool use_nonplanar = false;
+  /// A frame with fewer planar keypoints than this uses the point-to-point terms as well (a
+  /// scene without planes), with a warning, whatever use_nonplanar says.
+  std::size_t min_planar_keypoints = 200;
 
   // --- motion prior (white-noise-on-acceleration, STEAM) ---
   /// Power spectral density Q_c = diag(qc_translation x3, qc_rotation x3), units (m/s^2)^2 s and
@@ -57,21 +66,28 @@ struct OdometryConfig {
 
   // --- solver ---
   SolverKind solver = SolverKind::kGaussNewton;
-  int max_iterations = 30;            ///< outer iterations (each re-matches)
-  int first_frame_iterations = 60;    ///< used while the velocity is still unknown (frames 1, 2)
+  int max_iterations = 30;          ///< outer iterations (each re-matches)
+  int first_frame_iterations = 60;  ///< used while the velocity is still unknown (frames 1, 2)
+  /// Frame 1 (no velocity known yet) is solved again from its first answer with the gate and the
+  /// Geman-McClure scale times this factor; 0 = off. Off by default: 0.25 gave KITTI snippets
+  /// 3.44 -> 3.39 cm but the gicp pair 0.198 -> 0.263 deg (limit 0.2).
+  double first_frame_refine = 0.0;
   double convergence_translation = 1e-3;  ///< metres; stop when the update is smaller ...
-  double convergence_rotation = 1e-4;     ///< ... and the rotation update (rad) too (tighter: same KITTI error, 1.6x slower)
-  int ceres_inner_iterations = 5;     ///< LM iterations per outer iteration (Ceres solver)
+  double convergence_rotation =
+      1e-4;                        ///< ... and the rotation update (rad) too (tighter: same KITTI error, 1.6x slower)
+  int ceres_inner_iterations = 5;  ///< LM iterations per outer iteration (Ceres solver)
 
   // --- robustness ---
-  std::size_t min_matches = 50;       ///< fewer matches: fall back to the motion prior
+  std::size_t min_matches = 50;         ///< fewer matches: fall back to the motion prior
   double degeneracy_eigenvalue = 1e-6;  ///< smallest information eigenvalue below this warns
 
   // --- parallelism ---
-  std::size_t block_size = 512;       ///< points per TBB block (fixed; makes sums thread-count independent)
+  std::size_t block_size = 512;  ///< points per TBB block (fixed; makes sums thread-count independent)
 
   /// Throws debias::InputError naming the bad field.
   void validate() const;
+  /// Every field as text: a job's stage hash includes it, so a changed default reruns the stage.
+  [[nodiscard]] std::string fingerprint() const;
 };
 
 /// What the odometry reports per frame (written to the store by the pipeline).
@@ -81,16 +97,16 @@ struct FrameResult {
   /// m/s and rad/s. For forward motion nu_x is negative.
   geometry::Vec6 velocity = geometry::Vec6::Zero();
   int iterations = 0;
-  std::size_t matches = 0;            ///< correspondences within the gate at the last iteration
-  std::size_t keypoints = 0;          ///< keypoints offered (after range filtering)
-  double inlier_fraction = 0.0;       ///< matches with u < gm scale, over keypoints
-  double final_cost = 0.0;            ///< total cost (measurements + priors) at the solution
-  double seconds = 0.0;               ///< wall time of register_frame
-  double min_eigenvalue = 0.0;        ///< smallest eigenvalue of the 6x6 measurement information of the pose
-  double gate = 0.0;                  ///< metres, the correspondence distance used
-  bool fallback = false;              ///< true when the pose came from the motion prior alone
-  bool degenerate = false;            ///< min_eigenvalue below OdometryConfig::degeneracy_eigenvalue
-  std::string warning;                ///< empty, or why this frame is suspect
+  std::size_t matches = 0;       ///< correspondences within the gate at the last iteration
+  std::size_t keypoints = 0;     ///< keypoints offered (after range filtering)
+  double inlier_fraction = 0.0;  ///< matches with u < gm scale, over keypoints
+  double final_cost = 0.0;       ///< total cost (measurements + priors) at the solution
+  double seconds = 0.0;          ///< wall time of register_frame
+  double min_eigenvalue = 0.0;   ///< smallest eigenvalue of the 6x6 measurement information of the pose
+  double gate = 0.0;             ///< metres, the correspondence distance used
+  bool fallback = false;         ///< true when the pose came from the motion prior alone
+  bool degenerate = false;       ///< min_eigenvalue below OdometryConfig::degeneracy_eigenvalue
+  std::string warning;           ///< empty, or why this frame is suspect
 };
 
 }  // namespace debias::odometry
