@@ -344,10 +344,10 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     gr.optional_bool("standardize", c.gp.standardize);
     gr.finish();
     cr.optional_double("variance_gate", c.variance_gate, 0.0, 1e6);
-    cr.finish();
     std::string selection = c.select_by_inner_cv ? "inner_cv" : "always_gp";
     cr.optional_string("selection", selection, {"inner_cv", "always_gp"});
     c.select_by_inner_cv = selection == "inner_cv";
+    cr.finish();
   }
   {
     auto mr = stages.child("map");
