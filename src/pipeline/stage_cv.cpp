@@ -98,7 +98,8 @@ void run_cv(const StageContext& ctx) {
         std::string(r.selection.scored_by_drift ? "mean t_err improvement, points" : "low-pass residual"));
     const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));
     const double rmse_before = std::sqrt(ys.squaredNorm() / static_cast<double>(ys.size()));
-    const double rmse_after = std::sqrt((ys - r.mean).squaredNorm() / static_cast<double>(ys.size()));
+    // The GP's own skill, whatever model selection then applied.
+    const double rmse_after = std::sqrt((ys - r.gp_mean).squaredNorm() / static_cast<double>(ys.size()));
     store.set_attribute(g, "rmse_uncorrected", rmse_before);
     store.set_attribute(g, "rmse_residual", rmse_after);
     spdlog::info(
