@@ -22,6 +22,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "model_selection.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 
@@ -72,14 +73,10 @@ std::array<bool, 6> mask_of(std::initializer_list<int> dofs) {
   return m;
 }
 
-/// Centred moving average over `window` rows (shrinking at the ends), per column.
+/// moving_average() of every column.
 Eigen::MatrixXd low_pass(const Eigen::MatrixXd& m, Eigen::Index window) {
   Eigen::MatrixXd out(m.rows(), m.cols());
-  const Eigen::Index h = window / 2;
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    const Eigen::Index a = std::max<Eigen::Index>(0, i - h), b = std::min<Eigen::Index>(m.rows() - 1, i + h);
-    out.row(i) = m.middleRows(a, b - a + 1).colwise().mean();
-  }
+  for (Eigen::Index c = 0; c < m.cols(); ++c) out.col(c) = moving_average(m.col(c), window);
   return out;
 }
 
