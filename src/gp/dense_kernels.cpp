@@ -13,7 +13,9 @@ bool cpu_runs(std::string_view isa) {
   // libgcc's checks include the OS's XSAVE support for the wider registers.
   if (isa == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   if (isa == "avx512") {
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("fma");
+    // Every extension the AVX-512 file is compiled with (CMakeLists.txt), or it may fault.
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("fma");
   }
 #endif
   return isa == "generic";
