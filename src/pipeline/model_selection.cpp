@@ -43,16 +43,16 @@ Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
   return out;
 }
 
-Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::MatrixXd& X) {
+Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean) {
   switch (choice) {
     case Correction::kGp:
-      return model.predict_mean(X);
+      return gp_mean;
     case Correction::kConstant:
-      return Eigen::VectorXd::Constant(X.rows(), model.y_mean);
+      return Eigen::VectorXd::Constant(gp_mean.size(), model.y_mean);
     case Correction::kNone:
-      return Eigen::VectorXd::Zero(X.rows());
+      return Eigen::VectorXd::Zero(gp_mean.size());
   }
-  return model.predict_mean(X);
+  return gp_mean;
 }
 
 namespace {
@@ -103,9 +103,7 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
   const Eigen::MatrixXd Z = model.method == gp::Method::Vfe || model.basis.rows() <= 256
                                 ? model.basis
                                 : gp::select_inducing_kmeanspp(model.basis, 256, 1);
-  const Eigen::Index window = 10 * kappa + 1;
-  std::vector<Eigen::VectorXd> pred_gp, pred_constant, pred_none;
-  double lp_gp = 0, lp_constant = 0, lp_none = 0;
+  std::vector<Eigen::VectorXd> truth, pred_gp, pred_constant, pred_none;
   for (std::size_t j = 0; j < train.size(); ++j) {
     std::vector<const SequenceData*> rest;
     for (std::size_t k = 0; k < train.size(); ++k)
@@ -122,7 +120,6 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
       gp::GpModel inner = model;
       inner.basis = Z;
       inner.weights = post->weights;
-      inner.y_mean = model.y_mean;
       gp_pred = inner.predict_mean(Xj);
     } else {
       gp_pred = model.predict_mean(Xj);  // a failed inner factorisation falls back to the full fit
@@ -130,9 +127,7 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
     pred_gp.push_back(gp_pred);
     pred_constant.push_back(Eigen::VectorXd::Constant(yj.size(), y.mean()));
     pred_none.push_back(Eigen::VectorXd::Zero(yj.size()));
-    lp_gp += moving_average(yj - pred_gp.back(), window).squaredNorm();
-    lp_constant += moving_average(yj - pred_constant.back(), window).squaredNorm();
-    lp_none += moving_average(yj, window).squaredNorm();
+    truth.push_back(std::move(yj));
   }
   const bool have_trajectories =
       std::all_of(train.begin(), train.end(), [](const SequenceData* q) { return !q->odometry.empty(); });
@@ -155,7 +150,15 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
       return s;
     }
   }
-  s.score_gp = lp_gp, s.score_constant = lp_constant, s.score_none = lp_none;
+  const Eigen::Index window = 10 * kappa + 1;
+  const auto low_pass_residual = [&](const std::vector<Eigen::VectorXd>& pred) {
+    double sum = 0;
+    for (std::size_t j = 0; j < truth.size(); ++j) sum += moving_average(truth[j] - pred[j], window).squaredNorm();
+    return sum;
+  };
+  s.score_gp = low_pass_residual(pred_gp);
+  s.score_constant = low_pass_residual(pred_constant);
+  s.score_none = low_pass_residual(pred_none);
   constexpr double kMargin = 0.995;  // without segments: a more complex candidate must be clearly better
   double best = s.score_none;
   if (s.score_constant < kMargin * best) s.choice = Correction::kConstant, best = s.score_constant;

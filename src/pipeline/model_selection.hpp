@@ -44,8 +44,8 @@ struct Selection {
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                             const std::string& feature, int dof, int kappa);
 
-/// The correction's xi* for inputs X under `choice`.
-Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::MatrixXd& X);
+/// The correction's xi* under `choice`, given the GP's predicted mean for the same rows.
+Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean);
 
 /// Centred moving average over `window` rows (shrinking at the ends).
 Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window);

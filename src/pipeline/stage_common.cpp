@@ -2,7 +2,18 @@
 
 #include <cmath>
 
+#include "debias/io/error.hpp"
+#include "store_layout.hpp"
+
 namespace debias::pipeline {
+
+geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
+  io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
+  if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+    throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
+  }
+  return store.read_poses(kOdometry + "/poses");
+}
 
 void write_prediction(io::H5Store& store, const std::string& group, const Eigen::VectorXd& mean,
                       const Eigen::VectorXd& var, const gp::GpModel& model, const std::string& feature) {

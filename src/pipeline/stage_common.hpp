@@ -14,6 +14,9 @@ namespace debias::pipeline {
 inline fs::path cv_store_path(const Job& job) { return job.store_dir() / "cv.h5"; }
 inline fs::path default_model_path(const Job& job) { return job.output / "model.h5"; }
 
+/// The odometry trajectory (T_w_velo) of `seq`; InputError when its stage is not complete.
+geometry::Trajectory read_odometry(const Job& job, const std::string& seq);
+
 /// Writes mean, variance and hyperparameters of one prediction under `group`.
 void write_prediction(io::H5Store& store, const std::string& group, const Eigen::VectorXd& mean,
                       const Eigen::VectorXd& var, const gp::GpModel& model, const std::string& feature);

@@ -31,14 +31,6 @@ void write_corrected(const Job& job, const SequenceSource& seq, const std::strin
   io::write_poses(job.output / "poses" / folder / (seq.name() + ".txt"), io::velodyne_to_camera(corrected, seq.Tr()));
 }
 
-geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
-  io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
-  if (!store.is_complete(kOdometry, job.hash("odometry"))) {
-    throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
-  }
-  return store.read_poses(kOdometry + "/poses");
-}
-
 }  // namespace
 
 void run_correct(const StageContext& ctx) {
@@ -152,7 +144,7 @@ void run_apply(const StageContext& ctx) {
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {
       models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
-      means[k] = corrected_prediction(models[k], choices[k], data.inputs.at(feats[k]));
+      means[k] = corrected_prediction(models[k], choices[k], means[k]);
     }
     const auto xi =
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);

@@ -71,7 +71,7 @@ void run_cv(const StageContext& ctx) {
     if (job.cv.select_by_inner_cv) {
       r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa);
     }
-    r.mean = corrected_prediction(r.model, r.selection.choice, Xs);
+    r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.advance();
   });

@@ -4,6 +4,7 @@
 
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
+#include "stage_common.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
@@ -41,10 +42,7 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
 }
 
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d) {
-  io::H5Store store(job.store_path(d.name), io::H5Store::Mode::kRead);
-  if (!store.is_complete(kOdometry, job.hash("odometry")))
-    throw InputError("sequence " + d.name + ": no complete odometry in " + store.path().string());
-  d.odometry = store.read_poses(kOdometry + "/poses");
+  d.odometry = read_odometry(job, d.name);
   d.ground_truth = source.ground_truth_velodyne();
   d.Tr = source.Tr();
 }
