@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
+#include "debias/gp/vfe.hpp"
 
 namespace gp = debias::gp;
 
@@ -211,10 +213,110 @@ BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::SubsetOfData)
 
 }  // namespace
 
+namespace {
+
+// Rows "x_1,..,x_D,y" of a CSV file.
+bool read_csv(const char* path, Eigen::MatrixXd& X, Eigen::VectorXd& y) {
+  std::FILE* f = std::fopen(path, "r");
+  if (f == nullptr) return false;
+  std::vector<std::vector<double>> rows;
+  char line[1 << 16];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    std::vector<double> r;
+    for (char* p = line; *p != '\0' && *p != '\n';) {
+      char* end = nullptr;
+      r.push_back(std::strtod(p, &end));
+      if (end == p) break;
+      p = (*end == ',') ? end + 1 : end;
+    }
+    if (!r.empty()) rows.push_back(std::move(r));
+  }
+  std::fclose(f);
+  if (rows.empty()) return false;
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  const auto D = static_cast<Eigen::Index>(rows[0].size()) - 1;
+  X.resize(n, D);
+  y.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index d = 0; d < D; ++d) X(i, d) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(d)];
+    y(i) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(D)];
+  }
+  return true;
+}
+
+long flag_value(int argc, char** argv, const char* name, long fallback) {
+  const std::size_t len = std::strlen(name);
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], name, len) == 0) return std::strtol(argv[i] + len, nullptr, 10);
+  return fallback;
+}
+
+// --fit_csv=<file> [--m=128] [--seed=1] [--hyper_subset=4000] [--restarts=3]: one VFE fit with
+// the library defaults otherwise, then the bound and the exact LML at the optimum on all points
+// (standardized units) when n <= 6000. Reproduces fits seen in pipeline runs.
+int fit_csv(const char* path, int argc, char** argv) {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  if (!read_csv(path, X, y)) return 2;
+  gp::GpConfig c;
+  c.inducing_points = static_cast<int>(flag_value(argc, argv, "--m=", c.inducing_points));
+  c.seed = static_cast<std::uint64_t>(flag_value(argc, argv, "--seed=", static_cast<long>(c.seed)));
+  c.hyper_subset = static_cast<int>(flag_value(argc, argv, "--hyper_subset=", c.hyper_subset));
+  c.restarts = static_cast<int>(flag_value(argc, argv, "--restarts=", c.restarts));
+  c.vfe_init_subset = static_cast<int>(flag_value(argc, argv, "--init_subset=", c.vfe_init_subset));
+  const gp::GpModel m = gp::fit_gp(X, y, c);
+  std::printf("n %ld D %ld objective %.6f iterations %d evaluations %d\nlog_length", static_cast<long>(X.rows()),
+              static_cast<long>(X.cols()), m.objective, m.iterations, m.evaluations);
+  for (Eigen::Index d = 0; d < m.hyper_std.dim(); ++d) std::printf(" %.3g", m.hyper_std.log_length(d));
+  std::printf("\nlog_sf %.4g log_sn %.4g\n", m.hyper_std.log_sf, m.hyper_std.log_sn);
+  const Eigen::MatrixXd Xs = (X.rowwise() - m.x_mean).array().rowwise() / m.x_scale.array();
+  const Eigen::VectorXd ys = (y.array() - m.y_mean) / m.y_scale;
+  const auto b = gp::vfe_bound(Xs, ys, m.basis, m.hyper_std);
+  const auto e = X.rows() <= 6000 ? gp::exact_lml(Xs, ys, m.hyper_std) : std::nullopt;
+  std::printf("all points: bound %.6f exact %.6f\n", b ? *b : NAN, e ? *e : NAN);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--test_csv=", 11) != 0) continue;
+    Split s;
+    if (!read_csv(argv[i] + 11, s.Xte, s.yte)) return 2;
+    Eigen::VectorXd mu, var;
+    m.predict(s.Xte, mu, var);
+    const Eigen::ArrayXd v = var.array() + m.noise_variance();
+    const Eigen::ArrayXd r = s.yte.array() - mu.array();
+    std::printf("held out: rmse %.4f nlpd %.4f\n", std::sqrt(r.square().mean()),
+                (0.5 * (2.0 * std::numbers::pi * v).log() + 0.5 * r.square() / v).mean());
+  }
+  return 0;
+}
+
+void write_csv(const char* path, const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
+  std::FILE* f = std::fopen(path, "w");
+  if (f == nullptr) return;
+  for (Eigen::Index r = 0; r < X.rows(); ++r) {
+    for (Eigen::Index d = 0; d < X.cols(); ++d) std::fprintf(f, "%.17g,", X(r, d));
+    std::fprintf(f, "%.17g\n", y(r));
+  }
+  std::fclose(f);
+}
+
+}  // namespace
+
 // --dump_exact_data=<file.csv> writes BM_ExactFit's data (x..., y) for the sklearn reference.
 int main(int argc, char** argv) {
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--fit_csv=", 10) == 0) return fit_csv(argv[i] + 10, argc, argv);
+    // --dump_fold=<D>,<test sequence>,<output>,<prefix>: the CV workload's fold as
+    // <prefix>_train.csv and <prefix>_test.csv.
+    if (std::strncmp(argv[i], "--dump_fold=", 12) == 0) {
+      int D = 0, t = 0, o = 0;
+      char prefix[4096] = {0};
+      if (std::sscanf(argv[i] + 12, "%d,%d,%d,%4095s", &D, &t, &o, prefix) != 4) return 2;
+      const Dataset ds = make_dataset(D, kSequences, kFramesPerSequence, 100 + static_cast<std::uint64_t>(D));
+      const Split s = fold(ds, t, o);
+      write_csv((std::string(prefix) + "_train.csv").c_str(), s.Xtr, s.ytr);
+      write_csv((std::string(prefix) + "_test.csv").c_str(), s.Xte, s.yte);
+      return 0;
+    }
     const char* flag = "--dump_exact_data=";
     if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0) {
       const Dataset ds = make_dataset(16, 1, 2000, 2000);

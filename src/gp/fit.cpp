@@ -68,12 +68,36 @@ Eigen::VectorXd rows(const Eigen::VectorXd& y, const std::vector<Eigen::Index>& 
   return out;
 }
 
+// The VFE bound with fixed inducing inputs has a trivial optimum at sf -> 0 (everything noise)
+// that a search from fitrgp's start (l = std(x)) falls into when the m inducing inputs are sparse
+// in the input space (16-D: the kernel between a point and its nearest inducing input is ~0 at
+// l = 1, so the bound's gradient pulls sf down before the length scales can grow). An exact fit
+// on a small random subset has no such optimum and costs little; its answer is a start for the
+// bound, so the bound's best start can only be as good or better.
+Hyperparameters exact_subset_start(const Eigen::MatrixXd& Xs, const Eigen::VectorXd& ys, const GpConfig& config,
+                                   const detail::Objective& base, const Hyperparameters& start) {
+  const Eigen::Index n = Xs.rows();
+  const Eigen::Index k = std::min<Eigen::Index>(n, config.vfe_init_subset);
+  const auto idx = random_subset(n, k, config.seed + 2);
+  const Eigen::MatrixXd Xi = rows(Xs, idx);
+  const Eigen::VectorXd yi = rows(ys, idx);
+  detail::Objective obj = base;
+  obj.make_lml = [&]() -> detail::Objective::Lml {
+    auto ws = std::make_shared<ExactWorkspace>();
+    return [&Xi, &yi, ws](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xi, yi, h, g, ws.get()); };
+  };
+  const detail::OptimResult r = detail::optimize_from(obj, start, config.max_iterations);
+  spdlog::debug("gp: exact start on {} points: lml {:.4f}, {} evaluations", k, r.lml, r.evaluations);
+  return r.ok ? r.h : start;
+}
+
 }  // namespace
 
 void GpConfig::validate() const {
   if (inducing_points < 1) throw InputError("gp config: inducing_points must be >= 1");
   if (subset_size < 2) throw InputError("gp config: subset_size must be >= 2");
   if (hyper_subset < 0) throw InputError("gp config: hyper_subset must be >= 0");
+  if (vfe_init_subset < 0) throw InputError("gp config: vfe_init_subset must be >= 0");
   if (restarts < 1) throw InputError("gp config: restarts must be >= 1");
   if (max_iterations < 1) throw InputError("gp config: max_iterations must be >= 1");
   if (!(noise_floor >= 0.0 && noise_floor < 1.0)) throw InputError("gp config: noise_floor must be in [0, 1)");
@@ -144,7 +168,10 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
       return [&Xh, &yh, ws](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xh, yh, h, g, ws.get()); };
     };
   }
-  const auto starts = make_starts(log_std_x, std_y, config.restarts, config.seed);
+  auto starts = make_starts(log_std_x, std_y, config.restarts, config.seed);
+  if (config.method == Method::Vfe && config.vfe_init_subset > 0) {
+    starts.insert(starts.begin(), exact_subset_start(Xs, ys, config, obj, starts.front()));
+  }
   const detail::OptimResult best =
       detail::optimize_restarts(obj, starts, config.max_iterations, config.parallel_restarts);
   if (!best.ok) throw std::runtime_error("gp fit: every start failed (kernel matrix never positive definite)");
