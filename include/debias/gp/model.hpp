@@ -33,7 +33,7 @@ struct GpConfig {
   int hyper_subset = 4000;
   /// Vfe only: if > 0, an exact GP is first fitted (one start, fitrgp's) on this many random
   /// points, and its hyperparameters are an extra start for the bound. 0 = off.
-  int vfe_init_subset = 1000;
+  int vfe_init_subset = 500;
   int restarts = 3;          ///< number of starts: MATLAB's default start + (restarts-1) random
   int max_iterations = 300;  ///< LBFGS iterations per start
   std::uint64_t seed = 1;    ///< subset, inducing-point and random-start RNG seed
