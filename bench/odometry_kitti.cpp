@@ -50,6 +50,8 @@ const Sequence& sequence(int id) {
   std::vector<io::Scan> scans;
   for (std::size_t k = 0; k < seq.size(); ++k) scans.push_back(seq.read_scan(k));
   cloud::ExtractionConfig ec;
+  // DEBIAS_BENCH_GROUND_KEYPOINTS: ground samples per frame (A/B against the default).
+  if (const char* g = std::getenv("DEBIAS_BENCH_GROUND_KEYPOINTS")) ec.ground_samples.count = std::atoi(g);
   ec.set_thresholds(cloud::choose_thresholds(scans, 0.05, ec));
   Sequence s;
   const char* voxel_mode = std::getenv("DEBIAS_BENCH_VOXEL_KEYPOINTS");

@@ -4,17 +4,27 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "debias/io/error.hpp"
+#include "ground_samples.hpp"
 #include "neighbours.hpp"
 
 namespace debias::cloud {
 namespace {
 
-// Ground flags, I r^2 and the candidate mask: everything before the neighbourhood loop.
-// Writes into `g`, reusing its memory; entries of g.local that are not computed are stale.
+// computed[i]: 0 = no geometry, 1 = geometry (normal only where needed), 2 = ground sample
+// (geometry and normal).
+constexpr std::uint8_t kComputed = 1;
+constexpr std::uint8_t kComputedSample = 2;
+
+thread_local std::vector<std::uint8_t> t_sample_candidates;
+
+// Ground flags, I r^2, the candidate mask and the ground samples: everything before the
+// neighbourhood loop. Writes into `g`, reusing its memory; entries of g.local that are not
+// computed are stale.
 void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& image, FrameGeometry& g) {
   if (scan.has_times() && scan.times.size() != scan.points.size()) {
     throw InputError("scan has " + std::to_string(scan.points.size()) + " points but " +
@@ -33,8 +43,18 @@ void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& i
     g.normalized_intensity[i] = scan.points[i].reflectance * r * r;
     g.ground_points += g.ground[i];
     const bool candidate = g.ground[i] == 0U || static_cast<double>(g.normalized_intensity[i]) > config.eps_intensity;
-    g.computed[i] = (image.valid[i] != 0U && candidate) ? 1 : 0;
+    g.computed[i] = (image.valid[i] != 0U && candidate) ? kComputed : 0;
   }
+  g.ground_samples.clear();
+  if (config.ground_samples.count <= 0) return;
+  // Bright ground points are keypoints already; the others were not computed.
+  auto& candidates = t_sample_candidates;
+  candidates.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    candidates[i] = (g.ground[i] != 0U && image.valid[i] != 0U && g.computed[i] == 0U) ? 1 : 0;
+  }
+  detail::sample_ground(scan, candidates, config.ground_samples, g.ground_samples);
+  for (const std::uint32_t i : g.ground_samples) g.computed[i] = kComputedSample;
 }
 
 // Normals are only needed for points that will be kept, so the eigenvectors are computed only
@@ -44,7 +64,7 @@ void compute_range(const detail::NeighbourFinder& finder, FrameGeometry& g, std:
   std::vector<Eigen::Vector3f> buffer(finder.capacity());
   std::vector<std::uint32_t> scratch(finder.capacity());
   for (std::size_t i = begin; i < end; ++i) {
-    if (g.computed[i] == 0U) continue;
+    if (g.computed[i] != kComputed) continue;
     const std::size_t count = finder.gather(i, buffer.data(), scratch);
     const auto& p = scan.points[i];
     const Eigen::Vector3f q(p.x, p.y, p.z);
@@ -54,6 +74,22 @@ void compute_range(const detail::NeighbourFinder& finder, FrameGeometry& g, std:
       local = local_geometry(buffer.data(), count, q, Eigen::Vector3f::Zero(), true);
     }
     g.local[i] = local;
+  }
+}
+
+// The ground samples, with their own neighbour distance: beyond about 15 m the rings on the
+// road are more than the default 1 m apart, and a normal needs neighbours on two rings.
+void compute_samples(const io::Scan& scan, const RangeImage& image, const ExtractionConfig& config, FrameGeometry& g) {
+  if (g.ground_samples.empty()) return;
+  ExtractionConfig wide = config;
+  wide.max_neighbour_distance = std::max(config.max_neighbour_distance, config.ground_samples.max_neighbour_distance);
+  const detail::NeighbourFinder finder(scan, image, wide);
+  std::vector<Eigen::Vector3f> buffer(finder.capacity());
+  std::vector<std::uint32_t> scratch(finder.capacity());
+  for (const std::uint32_t i : g.ground_samples) {
+    const std::size_t count = finder.gather(i, buffer.data(), scratch);
+    const auto& p = scan.points[i];
+    g.local[i] = local_geometry(buffer.data(), count, Eigen::Vector3f(p.x, p.y, p.z), Eigen::Vector3f::Zero(), true);
   }
 }
 
@@ -68,6 +104,7 @@ void compute_geometry(const io::Scan& scan, const ExtractionConfig& config, Fram
   prepare(scan, config, t_image, g);
   const detail::NeighbourFinder finder(scan, t_image, config);
   compute_range(finder, g, 0, scan.points.size(), scan, config);
+  compute_samples(scan, t_image, config, g);
 }
 
 FrameGeometry compute_geometry(const io::Scan& scan, const ExtractionConfig& config) {
@@ -86,9 +123,11 @@ void compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& con
   // Every point's result depends only on the (read-only) scan and image, so any split gives
   // the same numbers as the serial loop.
   tbb::this_task_arena::isolate([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.points.size(), 4096),
-                      [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan, config); });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, scan.points.size(), 4096),
+        [&](const tbb::blocked_range<std::size_t>& r) { compute_range(finder, g, r.begin(), r.end(), scan, config); });
   });
+  compute_samples(scan, image, config, g);
 }
 
 FrameGeometry compute_geometry_parallel(const io::Scan& scan, const ExtractionConfig& config) {
@@ -126,6 +165,21 @@ KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& g, con
     kp.time = cloud.has_times ? scan.times[i] : 0.0F;
     kp.flags = static_cast<std::uint8_t>((planar ? kPlanar : 0) | (bright ? kIntensity : 0) | (ground ? kGround : 0));
     kp.index = static_cast<std::uint32_t>(i);
+    cloud.points.push_back(kp);
+  }
+  // After the paper's keypoints, so those stay a prefix identical to the cloud without samples.
+  for (const std::uint32_t i : g.ground_samples) {
+    const LocalGeometry& local = g.local[i];
+    if (!(local.valid && local.has_normal && static_cast<double>(local.planarity) > t.eps_planarity)) continue;
+    const auto& p = scan.points[i];
+    Keypoint kp;
+    kp.position = Eigen::Vector3f(p.x, p.y, p.z);
+    kp.normal = local.normal;
+    kp.planarity = local.planarity;
+    kp.normalized_intensity = g.normalized_intensity[i];
+    kp.time = cloud.has_times ? scan.times[i] : 0.0F;
+    kp.flags = static_cast<std::uint8_t>(kPlanar | kGround | kGroundSample);
+    kp.index = i;
     cloud.points.push_back(kp);
   }
   return cloud;

@@ -41,10 +41,11 @@ std::vector<std::size_t> threshold_sample_frames(std::size_t frames, std::size_t
   return out;
 }
 
-Thresholds choose_thresholds(const std::vector<io::Scan>& sample, double target_fraction, const ExtractionConfig& config,
-                             const ThresholdOptions& options) {
+Thresholds choose_thresholds(const std::vector<io::Scan>& sample, double target_fraction,
+                             const ExtractionConfig& config, const ThresholdOptions& options) {
   if (!(target_fraction > 0.0 && target_fraction < 1.0)) {
-    throw std::invalid_argument("choose_thresholds: target fraction must be in (0, 1), got " + std::to_string(target_fraction));
+    throw std::invalid_argument("choose_thresholds: target fraction must be in (0, 1), got " +
+                                std::to_string(target_fraction));
   }
   if (sample.empty()) throw std::invalid_argument("choose_thresholds: empty sample of frames");
   const double share = std::clamp(options.intensity_share, 0.0, 1.0);
@@ -54,6 +55,7 @@ Thresholds choose_thresholds(const std::vector<io::Scan>& sample, double target_
   // values (not the whole geometry), gathered in frame order.
   ExtractionConfig cfg = config;
   cfg.eps_intensity = std::numeric_limits<double>::infinity();
+  cfg.ground_samples.count = 0;  // extra to the budget
   struct Values {
     std::vector<float> intensity;  // every point
     std::vector<float> planarity;  // candidates with a valid neighbourhood, 0-th index aligned below
@@ -81,7 +83,8 @@ Thresholds choose_thresholds(const std::vector<io::Scan>& sample, double target_
   }
   const auto budget = static_cast<std::size_t>(std::llround(target_fraction * static_cast<double>(total)));
   Thresholds t;
-  t.eps_intensity = threshold_keeping(intensity, static_cast<std::size_t>(std::llround(share * static_cast<double>(budget))));
+  t.eps_intensity =
+      threshold_keeping(intensity, static_cast<std::size_t>(std::llround(share * static_cast<double>(budget))));
 
   // Points kept for intensity, and the planarity of the off-ground candidates that are not.
   std::size_t bright = 0;

@@ -16,8 +16,12 @@ void validate(const ExtractionConfig& c) {
   if (std::isnan(c.eps_intensity) || std::isnan(c.eps_planarity)) fail("thresholds must not be NaN");
   if (c.image.columns < 16 || c.image.columns > 65535) fail("image.columns must be in [16, 65535]");
   if (c.image.fallback_rows < 1 || c.image.fallback_rows > 65535) fail("image.fallback_rows must be in [1, 65535]");
-  if (!(c.ground.max_slope_deg >= 0.0F && c.ground.max_slope_deg < 90.0F)) fail("ground.max_slope_deg must be in [0, 90)");
+  if (!(c.ground.max_slope_deg >= 0.0F && c.ground.max_slope_deg < 90.0F))
+    fail("ground.max_slope_deg must be in [0, 90)");
   if (!(c.ground.step_tolerance >= 0.0F)) fail("ground.step_tolerance must be >= 0");
+  if (c.ground_samples.count < 0) fail("ground_samples.count must be >= 0");
+  if (!(c.ground_samples.max_range > 0.0F)) fail("ground_samples.max_range must be > 0");
+  if (!(c.ground_samples.max_neighbour_distance > 0.0F)) fail("ground_samples.max_neighbour_distance must be > 0");
 }
 
 }  // namespace debias::cloud

@@ -41,10 +41,13 @@ FrameOutput process_frame(const SequenceSource& seq, std::size_t frame, const cl
   FrameOutput out;
   out.keypoints = keypoints_to_matrix(kp);
   out.has_times = kp.has_times;
+  // Features and stats describe the paper's keypoints only; the ground samples are for the
+  // odometry (stored with the keypoints, flagged kGroundSample).
+  const cloud::KeypointCloud paper = cloud::paper_keypoints(kp);
   std::vector<Eigen::VectorXd> parts;
   Eigen::Index total = 0;
   for (const auto& name : feature_names) {
-    parts.push_back(features::compute_feature(name, kp));
+    parts.push_back(features::compute_feature(name, paper));
     total += parts.back().size();
   }
   out.features.resize(total);
@@ -54,10 +57,10 @@ FrameOutput process_frame(const SequenceSource& seq, std::size_t frame, const cl
     at += p.size();
   }
   std::size_t planar = 0;
-  for (const auto& k : kp.points) planar += k.planar() ? 1 : 0;
+  for (const auto& k : paper.points) planar += k.planar() ? 1 : 0;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.resize(6);
-  out.stats << static_cast<double>(scan.size()), static_cast<double>(kp.points.size()), static_cast<double>(planar),
+  out.stats << static_cast<double>(scan.size()), static_cast<double>(paper.points.size()), static_cast<double>(planar),
       static_cast<double>(kp.ground_points), static_cast<double>(scan.dropped_nonfinite), secs;
   return out;
 }
