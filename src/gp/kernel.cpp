@@ -1,6 +1,7 @@
 #include "debias/gp/kernel.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "dense_kernels.hpp"
 #include "parallel_blocks.hpp"
@@ -20,6 +21,22 @@ void scaled_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyp
   As = (A.rowwise() - mean).array().rowwise() * inv_l.array();
   Bs = (B.rowwise() - mean).array().rowwise() * inv_l.array();
 }
+
+// The expansion's absolute error in a squared distance is about D eps (|a|^2 + |b|^2). Above this
+// |a|^2 + |b|^2 it could reach ~1e-12 and more, and at length scales far below the data's spread
+// (|a|^2 ~ 1e20 seen in a 16-D fit) it turned k(z, z) into 0 and k(x, z) into sf^2, so that
+// Q_ff > K_ff and the VFE bound rose to +1e6. Such pairs are computed by direct differences;
+// with the length scales a fit normally has, no pair comes near it.
+constexpr double kExpansionLimit = 1e4;
+
+double direct_d2(const Eigen::MatrixXd& As, Eigen::Index i, const Eigen::MatrixXd& Bs, Eigen::Index j) {
+  double d2 = 0;
+  for (Eigen::Index d = 0; d < As.cols(); ++d) {
+    const double r = As(i, d) - Bs(j, d);
+    d2 += r * r;
+  }
+  return d2;
+}
 }  // namespace
 
 Eigen::MatrixXd se_ard(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparameters& h) {
@@ -37,10 +54,17 @@ void se_ard(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparam
   K.resize(A.rows(), B.rows());
   const detail::DenseKernels& k = detail::dense();
   const Eigen::Index na = A.rows(), nb = B.rows();
+  const double a2max = na > 0 ? a2.maxCoeff() : 0.0;
   detail::for_blocks(nb, kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     double* Kb = K.data() + j0 * na;
     k.gemm(false, true, na, j1 - j0, As.cols(), -2.0, As.data(), na, Bs.data() + j0, nb, 0.0, Kb, na);
     k.se_exp(na, j1 - j0, Kb, na, a2.data(), b2.data() + j0, sf2);
+    for (std::ptrdiff_t j = j0; j < j1; ++j) {
+      if (a2max + b2(j) <= kExpansionLimit) continue;
+      for (Eigen::Index i = 0; i < na; ++i) {
+        if (a2(i) + b2(j) > kExpansionLimit) K(i, j) = sf2 * std::exp(-0.5 * direct_d2(As, i, Bs, j));
+      }
+    }
   });
 }
 
@@ -60,6 +84,21 @@ Eigen::VectorXd se_ard_length_gradient(const Eigen::MatrixXd& WK, const Eigen::M
   Eigen::VectorXd g = (As.array().square().colwise() * r.array()).colwise().sum().transpose() +
                       (Bs.array().square().colwise() * c.array()).colwise().sum().transpose() -
                       2.0 * (As.array() * WB.array()).colwise().sum().transpose();
+  // The same cancellation per dimension: where a~_d^2 or b~_d^2 is large, sum the differences.
+  for (Eigen::Index d = 0; d < As.cols(); ++d) {
+    const double big = (A.rows() > 0 ? As.col(d).cwiseAbs2().maxCoeff() : 0.0) +
+                       (B.rows() > 0 ? Bs.col(d).cwiseAbs2().maxCoeff() : 0.0);
+    if (big <= kExpansionLimit) continue;
+    std::vector<double> col(static_cast<std::size_t>(B.rows()));
+    detail::for_blocks(B.rows(), kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+      for (std::ptrdiff_t j = j0; j < j1; ++j) {
+        const Eigen::ArrayXd diff = As.col(d).array() - Bs(j, d);
+        col[static_cast<std::size_t>(j)] = (WK.col(j).array() * diff.square()).sum();
+      }
+    });
+    g(d) = 0.0;
+    for (const double v : col) g(d) += v;  // fixed order: independent of the thread count
+  }
   return g;
 }
 

@@ -101,6 +101,14 @@ std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   const double yy = y.squaredNorm();
   const double cc = t.Ay.dot(t.v) / s;  // c^T c = (A y)^T B^-1 (A y) / sn^2
   const double trAAt = t.AAt.trace();
+  // Q_ii = sn^2 |A e_i|^2 <= K_ii = sf^2 holds in exact arithmetic (jitter only lowers Q), and
+  // the bound is below the exact LML only while it does. A column beyond it means K_uu, K_uf or
+  // the factor lost the digits the bound rests on: a failed evaluation, never a value.
+  const double q_max = t.A.colwise().squaredNorm().maxCoeff() * s;
+  if (!(q_max <= t.sf2 * (1.0 + 1e-6))) {
+    spdlog::debug("vfe: Q_ii = {:.6g} > K_ii = {:.6g}, evaluation rejected", q_max, t.sf2);
+    return std::nullopt;
+  }
   const double F = -0.5 * n * std::log(2.0 * std::numbers::pi) - detail::half_log_det(t.LB) - n * h.log_sn -
                    0.5 * yy / s + 0.5 * cc - 0.5 * n * t.sf2 / s + 0.5 * trAAt;
   if (!std::isfinite(F)) return std::nullopt;
