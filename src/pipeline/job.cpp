@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "debias/version.hpp"
+#include "inputs.hpp"
 #include "yaml_reader.hpp"
 
 namespace debias::pipeline {
@@ -178,7 +179,8 @@ void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
       spec.world = s.world;
       WorldSeedChoice seed = world_seed;
       read_world(rr.child("world"), spec.world, seed);
-      if (seed.mode == WorldSeedChoice::Mode::kPerSequence) spec.world_seed = sim::sequence_world_seed(s.seed, spec.name);
+      if (seed.mode == WorldSeedChoice::Mode::kPerSequence)
+        spec.world_seed = sim::sequence_world_seed(s.seed, spec.name);
       if (seed.mode == WorldSeedChoice::Mode::kExplicit) spec.world_seed = seed.value;
       rr.finish();
       d.sim_sequences.push_back(spec);
@@ -201,6 +203,14 @@ std::string to_string(Dof d) {
   static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
   return names[static_cast<int>(d)];
 }
+
+InputWindow input_window_from_string(const std::string& s) {
+  if (s == "frame") return InputWindow::kFrame;
+  if (s == "window") return InputWindow::kKappa;
+  throw InputError("unknown cv inputs '" + s + "' (frame, window)");
+}
+
+std::string to_string(InputWindow w) { return w == InputWindow::kFrame ? "frame" : "window"; }
 
 Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   YAML::Node root;
@@ -268,6 +278,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     er.optional_int("batch_frames", e.batch_frames, 1, 100000);
     er.optional_int("range_image_columns", e.config.image.columns, 64, 65535);
     er.optional_int("column_window", e.config.column_window, 1, 100);
+    er.optional_int("ground_keypoints", e.config.ground_samples.count, 0, 1000000);
     std::string search = "range_image";
     er.optional_string("neighbour_search", search, {"range_image", "kdtree"});
     e.config.search = search == "kdtree" ? cloud::NeighbourSearch::kKdTree : cloud::NeighbourSearch::kRangeImage;
@@ -326,7 +337,13 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     for (const char* name : {"x", "y", "z", "roll", "pitch", "yaw"}) {
       std::string f;
       fr.optional_string(name, f);
-      if (!f.empty()) c.features[dof_from_string(name)] = f;
+      if (f.empty()) continue;
+      try {
+        feature_parts(f);
+      } catch (const InputError& e) {
+        fr.fail(fr.node()[name], name, e.what());
+      }
+      c.features[dof_from_string(name)] = f;
     }
     fr.finish();
     for (Dof d : c.dofs) {
@@ -347,6 +364,11 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     std::string selection = c.select_by_inner_cv ? "inner_cv" : "always_gp";
     cr.optional_string("selection", selection, {"inner_cv", "always_gp"});
     c.select_by_inner_cv = selection == "inner_cv";
+    std::string inputs = to_string(c.inputs);
+    cr.optional_string("inputs", inputs, {"frame", "window"});
+    c.inputs = input_window_from_string(inputs);
+    cr.optional_double("target_clip", c.target_clip, 0.0, 1e6);
+    cr.optional_double("selection_min_t", c.selection_min_t, 0.0, 1e6);
     cr.finish();
   }
   {
@@ -377,9 +399,11 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   // The resolved odometry settings join the YAML text: their defaults live in code.
   job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry") + "|" + job.odometry.fingerprint());
   job.stage_hash["errors"] = fnv1a(job.stage_hash["odometry"] + std::to_string(job.kappa));
-  // The resolved selection mode joins the YAML text: its default lives in code.
+  // The resolved cv settings join the YAML text: their defaults live in code.
   job.stage_hash["cv"] =
-      fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp"));
+      fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
+            to_string(job.cv.inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
+            std::to_string(job.cv.selection_min_t));
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }

@@ -57,8 +57,6 @@ Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice
 
 namespace {
 
-constexpr double kMinT = 2.0;
-
 /// KITTI t_err (%) of each sequence after correcting DOF `dof` with `xi` (one vector per
 /// sequence, rows tau = kappa..); NaN for a sequence without a 100 m segment.
 std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs, const std::vector<Eigen::VectorXd>& xi,
@@ -95,7 +93,7 @@ std::pair<double, double> paired_improvement(const std::vector<double>& none, co
 }  // namespace
 
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
-                            const std::string& feature, int dof, int kappa) {
+                            const std::string& feature, int dof, int kappa, const CvStage& cv) {
   Selection s;
   if (train.size() < 2) return s;
   // The inducing inputs the inner posteriors use: the model's own for VFE; for exact and subset
@@ -110,7 +108,7 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
       if (k != j) rest.push_back(train[k]);
     Eigen::MatrixXd X, Xj;
     Eigen::VectorXd y, yj;
-    stack(rest, feature, dof, X, y);
+    stack_training(rest, feature, dof, cv.target_clip, X, y);
     stack({train[j]}, feature, dof, Xj, yj);
     const Eigen::MatrixXd Xs = (X.rowwise() - model.x_mean).array().rowwise() / model.x_scale.array();
     const Eigen::VectorXd ys = (y.array() - model.y_mean) / model.y_scale;
@@ -142,11 +140,12 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
     if (s.scored_by_drift) {
       s.score_none = 0.0, s.score_constant = gain_constant, s.score_gp = gain_gp;
       s.t_constant = t_constant, s.t_gp = t_gp;
-      // A candidate must improve the held-out training sequences consistently (paired t > 2),
-      // not on average by luck; of those, the larger mean improvement wins.
+      // A candidate must beat no correction by more than its own uncertainty (paired t above
+      // selection_min_t; 1 is the one-standard-error rule); of those, the larger mean gain wins.
       double best = 0.0;
-      if (t_constant > kMinT && gain_constant > best) s.choice = Correction::kConstant, best = gain_constant;
-      if (t_gp > kMinT && gain_gp > best) s.choice = Correction::kGp;
+      const double min_t = cv.selection_min_t;
+      if (t_constant > min_t && gain_constant > best) s.choice = Correction::kConstant, best = gain_constant;
+      if (t_gp > min_t && gain_gp > best) s.choice = Correction::kGp;
       return s;
     }
   }

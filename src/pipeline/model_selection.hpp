@@ -40,9 +40,11 @@ struct Selection {
 
 /// Scores the three candidates by inner leave-one-sequence-out CV over `train` (at least two
 /// sequences; with fewer the GP is kept) and returns the best. Drift scoring needs
-/// attach_trajectories() on every element of `train`.
+/// attach_trajectories() on every element of `train`. Inner fits see their targets clipped like
+/// the outer fit's (cv.target_clip, see clip_targets); they are scored on the unclipped errors. A
+/// candidate replaces a simpler one only with a paired t statistic above cv.selection_min_t.
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
-                            const std::string& feature, int dof, int kappa);
+                            const std::string& feature, int dof, int kappa, const CvStage& cv);
 
 /// The correction's xi* under `choice`, given the GP's predicted mean for the same rows.
 Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean);

@@ -71,10 +71,10 @@ void run_train(const StageContext& ctx) {
     Eigen::MatrixXd X;
     Eigen::VectorXd y;
     const std::string& feature = job.cv.features.at(job.cv.dofs[k]);
-    stack(all, feature, static_cast<int>(job.cv.dofs[k]), X, y);
+    stack_training(all, feature, static_cast<int>(job.cv.dofs[k]), job.cv.target_clip, X, y);
     models[k] = gp::fit_gp(X, y, job.cv.gp);
     if (job.cv.select_by_inner_cv)
-      selections[k] = select_correction(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.kappa);
+      selections[k] = select_correction(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.kappa, job.cv);
   });
   const fs::path path = default_model_path(job);
   const fs::path tmp = path.string() + ".partial";
@@ -94,6 +94,7 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "dofs", dofs);
     store.set_attribute("/", "features", feats);
     store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
+    store.set_attribute("/", "inputs", to_string(job.cv.inputs));
     for (std::size_t k = 0; k < models.size(); ++k) {
       store.set_attribute("/", "correction_" + to_string(job.cv.dofs[k]), to_string(selections[k].choice));
       spdlog::info("train {}: correction {} (inner-CV slow residual: gp {:.3e}, constant {:.3e}, none {:.3e})",
@@ -117,12 +118,14 @@ void run_apply(const StageContext& ctx) {
   std::vector<std::string> feats;
   std::vector<Correction> choices;
   int kappa = 0;
+  InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
   {
     io::H5Store meta(model_path, io::H5Store::Mode::kRead);
     std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
     for (std::string s; std::getline(ds, s, ',');) dofs.push_back(dof_from_string(s));
     for (std::string s; std::getline(fs_, s, ',');) feats.push_back(s);
     kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
+    if (meta.has_attribute("/", "inputs")) window = input_window_from_string(meta.string_attribute("/", "inputs"));
     for (Dof d : dofs) {
       // Models written before model selection existed carry no choice: the GP, as then.
       const std::string key = "correction_" + to_string(d);
@@ -139,7 +142,8 @@ void run_apply(const StageContext& ctx) {
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
     const auto t0 = std::chrono::steady_clock::now();
-    const SequenceData data = load_sequence_data(job, seq->name(), false);
+    const SequenceData data =
+        load_sequence_data(job, seq->name(), false, std::set<std::string>(feats.begin(), feats.end()), window);
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {

@@ -61,7 +61,7 @@ void run_cv(const StageContext& ctx) {
       if (i != task.fold) train.push_back(&data[i]);
     Eigen::MatrixXd X, Xs;
     Eigen::VectorXd y, ys;
-    stack(train, feature, static_cast<int>(task.dof), X, y);
+    stack_training(train, feature, static_cast<int>(task.dof), job.cv.target_clip, X, y);
     stack({&data[task.fold]}, feature, static_cast<int>(task.dof), Xs, ys);
     gp::GpConfig cfg = job.cv.gp;
     cfg.seed = job.cv.gp.seed + 1000 * task.fold + static_cast<std::uint64_t>(task.dof);
@@ -69,7 +69,7 @@ void run_cv(const StageContext& ctx) {
     r.model = gp::fit_gp(X, y, cfg);
     r.model.predict(Xs, r.gp_mean, r.var);
     if (job.cv.select_by_inner_cv) {
-      r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa);
+      r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa, job.cv);
     }
     r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

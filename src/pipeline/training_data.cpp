@@ -1,36 +1,35 @@
 #include "training_data.hpp"
 
-#include <set>
-
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
+#include "inputs.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
 
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors) {
+  std::set<std::string> needed;
+  for (const auto& [dof, feature] : job.cv.features) needed.insert(feature);
+  return load_sequence_data(job, seq, with_errors, needed, job.cv.inputs);
+}
+
+SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
+                                const std::set<std::string>& features, InputWindow window) {
   io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
   if (!store.is_complete(kExtract, job.hash("extract"))) {
     throw InputError("sequence " + seq + ": " + store.path().string() + " has no complete extract stage for this job");
   }
   SequenceData d;
   d.name = seq;
-  std::set<std::string> needed;
-  for (const auto& [dof, feature] : job.cv.features) needed.insert(feature);
-  const auto kappa = static_cast<Eigen::Index>(job.kappa);
-  for (const auto& f : needed) {
-    const std::string path = kExtract + "/features/" + f;
-    if (!store.exists(path)) {
-      throw InputError("sequence " + seq + ": feature set '" + f + "' is not in " + store.path().string());
-    }
-    const io::RowMatrixXd all = store.read_matrix(path);
+  for (const auto& f : features) {
+    const Eigen::MatrixXd all = read_frame_inputs(store, f, seq);
     d.frames = static_cast<std::size_t>(all.rows());
-    if (all.rows() <= kappa) {
+    if (all.rows() <= job.kappa) {
       throw InputError("sequence " + seq + ": " + std::to_string(all.rows()) +
-                       " frames, fewer than kappa + 1 = " + std::to_string(kappa + 1));
+                       " frames, fewer than kappa + 1 = " + std::to_string(job.kappa + 1));
     }
-    d.inputs[f] = all.bottomRows(all.rows() - kappa);
+    d.inputs[f] = window_inputs(all, job.kappa, window);
   }
   if (with_errors) {
     if (!store.is_complete(kErrors, job.hash("errors"))) {
@@ -63,6 +62,12 @@ void stack(const std::vector<const SequenceData*>& parts, const std::string& fea
     if (p->xi.size() > 0) y.segment(at, in.rows()) = p->xi.col(dof);
     at += in.rows();
   }
+}
+
+void stack_training(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof,
+                    double target_clip, Eigen::MatrixXd& X, Eigen::VectorXd& y) {
+  stack(parts, feature, dof, X, y);
+  y = clip_targets(y, target_clip);
 }
 
 }  // namespace debias::pipeline

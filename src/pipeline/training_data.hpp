@@ -1,6 +1,7 @@
 #pragma once
 // (features, kappa-window error) pairs of one sequence, as the GP sees them.
 #include <Eigen/Core>
+#include <set>
 #include <string>
 
 #include "debias/geometry/se3.hpp"
@@ -22,8 +23,11 @@ struct SequenceData {
   geometry::Mat4 Tr = geometry::Mat4::Identity();
 };
 
-/// Reads what the GP needs for `seq` from its store (errors only when with_errors).
+/// Reads what the GP needs for `seq` from its store (errors only when with_errors): the inputs
+/// of every feature spec in `features` (default: the job's cv features), windowed as `window`.
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors);
+SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
+                                const std::set<std::string>& features, InputWindow window);
 
 /// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);
@@ -31,5 +35,9 @@ void attach_trajectories(const Job& job, const SequenceSource& source, SequenceD
 /// Stacks the inputs of feature set `feature` and column `dof` of xi over several sequences.
 void stack(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof, Eigen::MatrixXd& X,
            Eigen::VectorXd& y);
+
+/// stack() for fitting: the pooled targets clipped by clip_targets(y, target_clip).
+void stack_training(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof,
+                    double target_clip, Eigen::MatrixXd& X, Eigen::VectorXd& y);
 
 }  // namespace debias::pipeline

@@ -88,6 +88,16 @@ TEST(Job, UnknownKeysWrongTypesAndBadEnumsAreRejected) {
   std::string dof = kGood;
   dof.replace(dof.find("[z, pitch]"), 10, "[z, wobble]");
   EXPECT_NE(error_of(write_job(tmp, dof)).find("unknown degree of freedom 'wobble'"), std::string::npos);
+  std::string feature = kGood;
+  feature.replace(feature.find("pitch: information6"), 19, "pitch: normals3+spin");
+  EXPECT_NE(error_of(write_job(tmp, feature)).find("stages.cv.features.pitch: feature set 'spin' in 'normals3+spin'"),
+            std::string::npos)
+      << error_of(write_job(tmp, feature));
+  std::string inputs = kGood;
+  inputs.replace(inputs.find("features:"), 9, "inputs: mean\n    features:");
+  EXPECT_NE(error_of(write_job(tmp, inputs)).find("stages.cv.inputs: expected one of frame, window, got 'mean'"),
+            std::string::npos)
+      << error_of(write_job(tmp, inputs));
   std::string kind = kGood;
   kind.replace(kind.find("kind: sim"), 9, "kind: lidar");
   EXPECT_NE(error_of(write_job(tmp, kind)).find("dataset.kind: expected one of kitti, sim, got 'lidar'"),

@@ -45,7 +45,7 @@ Selection select(const std::vector<SequenceData>& seqs) {
   cfg.inducing_points = 32;
   cfg.restarts = 1;
   const auto model = gp::fit_gp(X, y, cfg);
-  return select_correction(model, all, "f", 4, 2);
+  return select_correction(model, all, "f", 4, 2, CvStage{});
 }
 
 }  // namespace

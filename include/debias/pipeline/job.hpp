@@ -60,6 +60,12 @@ enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
 Dof dof_from_string(const std::string& s);
 std::string to_string(Dof d);
 
+/// What a window error xi(tau) is regressed on: the features of frame tau alone (the paper) or
+/// their mean over the kappa frames tau-kappa+1..tau the window's error accumulated over.
+enum class InputWindow { kFrame, kKappa };
+InputWindow input_window_from_string(const std::string& s);
+std::string to_string(InputWindow w);
+
 struct CvStage {
   std::vector<Dof> dofs = {Dof::kZ, Dof::kRoll, Dof::kPitch};
   std::map<Dof, std::string> features = {{Dof::kZ, "normals3"}, {Dof::kRoll, "azimuth16"}, {Dof::kPitch, "normals3"}};
@@ -71,6 +77,15 @@ struct CvStage {
   /// training sequences shows it leaves less slow error than a constant or no correction
   /// (model_selection.hpp). false applies the GP everywhere, the paper's setting.
   bool select_by_inner_cv = true;
+  /// Beyond the paper: inputs averaged over the window (see InputWindow); kFrame is the paper's.
+  InputWindow inputs = InputWindow::kKappa;
+  /// Beyond the paper: training targets are clipped to median +- target_clip * 1.4826 MAD of
+  /// the pooled training errors per DOF, so that transient registration failures (the errors'
+  /// heavy tails) do not become the "bias" the GP learns. 0 = off, the paper's setting.
+  double target_clip = 3.0;
+  /// Model selection: the paired t statistic of the inner-CV gain a correction needs over no
+  /// correction. 1 is the one-standard-error rule (Hastie et al., ESL 7.10); 2 is stricter.
+  double selection_min_t = 1.0;
 };
 
 struct MapStage {

@@ -1,0 +1,89 @@
+#include "inputs.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "debias/features/registry.hpp"
+#include "debias/io/error.hpp"
+#include "store_layout.hpp"
+
+namespace debias::pipeline {
+
+const std::vector<std::string>& odometry_feature_names() {
+  static const std::vector<std::string> names = {"velocity6"};
+  return names;
+}
+
+std::vector<std::string> feature_parts(const std::string& spec) {
+  std::vector<std::string> parts;
+  std::stringstream ss(spec);
+  for (std::string p; std::getline(ss, p, '+');) parts.push_back(p);
+  if (spec.empty() || spec.back() == '+') parts.push_back("");
+  const auto& odo = odometry_feature_names();
+  for (const auto& p : parts) {
+    if (features::feature_registry().contains(p) || std::find(odo.begin(), odo.end(), p) != odo.end()) continue;
+    std::string known;
+    for (const auto& n : features::feature_registry().names()) known += " " + n;
+    for (const auto& n : odo) known += " " + n;
+    throw InputError("feature set '" + p + "' in '" + spec + "' is unknown; known:" + known +
+                     " (join several with '+')");
+  }
+  return parts;
+}
+
+Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq) {
+  std::vector<Eigen::MatrixXd> blocks;
+  Eigen::Index cols = 0;
+  for (const auto& part : feature_parts(spec)) {
+    const auto& odo = odometry_feature_names();
+    const bool from_odometry = std::find(odo.begin(), odo.end(), part) != odo.end();
+    const std::string path = from_odometry ? kOdometry + "/velocity" : kExtract + "/features/" + part;
+    if (!store.exists(path)) {
+      throw InputError("sequence " + seq + ": feature set '" + part + "' is not in " + store.path().string() +
+                       (from_odometry ? " (run the odometry stage first)" : ""));
+    }
+    blocks.push_back(store.read_matrix(path));
+    if (blocks.back().rows() != blocks.front().rows()) {
+      throw InputError("sequence " + seq + ": feature set '" + part + "' has " + std::to_string(blocks.back().rows()) +
+                       " frames in " + store.path().string() + ", '" + feature_parts(spec).front() + "' " +
+                       std::to_string(blocks.front().rows()));
+    }
+    cols += blocks.back().cols();
+  }
+  Eigen::MatrixXd out(blocks.front().rows(), cols);
+  Eigen::Index at = 0;
+  for (const auto& b : blocks) {
+    out.middleCols(at, b.cols()) = b;
+    at += b.cols();
+  }
+  return out;
+}
+
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window) {
+  const Eigen::Index n = per_frame.rows(), k = kappa;
+  if (window == InputWindow::kFrame) return per_frame.bottomRows(n - k);
+  Eigen::MatrixXd out(n - k, per_frame.cols());
+  // A running sum is exact enough here (features are O(1), windows short) and O(N) per column.
+  Eigen::RowVectorXd sum = per_frame.middleRows(1, k).colwise().sum();
+  for (Eigen::Index tau = k; tau < n; ++tau) {
+    if (tau > k) sum += per_frame.row(tau) - per_frame.row(tau - k);
+    out.row(tau - k) = sum / static_cast<double>(k);
+  }
+  return out;
+}
+
+Eigen::VectorXd clip_targets(const Eigen::VectorXd& y, double c) {
+  if (c <= 0 || y.size() < 3) return y;
+  const auto median = [](std::vector<double> v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  const double med = median(std::vector<double>(y.data(), y.data() + y.size()));
+  const Eigen::VectorXd dev = (y.array() - med).abs();
+  const double mad = 1.4826 * median(std::vector<double>(dev.data(), dev.data() + dev.size()));
+  if (!(mad > 0)) return y;
+  return y.array().min(med + c * mad).max(med - c * mad);
+}
+
+}  // namespace debias::pipeline

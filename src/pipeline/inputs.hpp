@@ -1,0 +1,32 @@
+#pragma once
+// The GP's inputs and targets beyond a single registered feature set: a feature spec may join
+// several sets with '+' ("normals3+velocity6"), draw on the odometry's own state, and be averaged
+// over the kappa window; training targets may be clipped against heavy tails.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "debias/io/store.hpp"
+#include "debias/pipeline/job.hpp"
+
+namespace debias::pipeline {
+
+/// Per-frame inputs taken from the odometry stage rather than the keypoints:
+///  velocity6  the estimated body velocity [nu; omega] (m/s, rad/s) of each frame (STEAM's varpi).
+const std::vector<std::string>& odometry_feature_names();
+
+/// The parts of a feature spec ("a+b" -> {a, b}); throws InputError on an empty part or an
+/// unknown name (naming it and the known ones).
+std::vector<std::string> feature_parts(const std::string& spec);
+
+/// Per-frame inputs of `spec` for every frame of the sequence in `store` (N x sum of dimensions).
+Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq);
+
+/// Rows tau = kappa..N-1 of what the GP sees: row tau of `per_frame` (kFrame) or the mean of
+/// rows tau-kappa+1..tau (kKappa).
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window);
+
+/// y clipped to median +- c * 1.4826 MAD (c <= 0 or a zero MAD: unchanged).
+Eigen::VectorXd clip_targets(const Eigen::VectorXd& y, double c);
+
+}  // namespace debias::pipeline
