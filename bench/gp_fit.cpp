@@ -122,6 +122,7 @@ gp::GpConfig config_from(const benchmark::State& state, gp::Method method) {
   if (method == gp::Method::Vfe) {
     c.inducing_points = static_cast<int>(state.range(1));
     c.hyper_subset = static_cast<int>(state.range(2));
+    c.vfe_init_subset = static_cast<int>(state.range(3));
   }
   if (method == gp::Method::SubsetOfData) {
     c.subset_size = static_cast<int>(state.range(1));
@@ -165,7 +166,8 @@ void BM_ExactFit(benchmark::State& state) {
 }
 BENCHMARK(BM_ExactFit)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
-// The full CV workload: range(0) = D, range(1) = m; folds x outputs as TBB tasks.
+// The full CV workload: range(0) = D, range(1) = m, range(2) = hyper subset, range(3) = exact
+// start subset (GpConfig::vfe_init_subset); folds x outputs as TBB tasks.
 void BM_CvWorkload(benchmark::State& state) {
   const int D = static_cast<int>(state.range(0));
   const Dataset ds = make_dataset(D, kSequences, kFramesPerSequence, 100 + static_cast<std::uint64_t>(D));
@@ -179,13 +181,14 @@ void BM_CvWorkload(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK(BM_CvWorkload)
-    ->ArgsProduct({{3, 16}, {128}, {4000}})
+    ->ArgsProduct({{3, 16}, {128}, {4000}, {500}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
 
-// Accuracy on a few (fold, output) pairs: range(0) = D, range(1) = m or subset size.
+// Accuracy on a few (fold, output) pairs: range(0) = D, range(1) = m or subset size; VFE also
+// range(2) = hyper subset, range(3) = exact start subset.
 template <gp::Method method>
 void BM_Tradeoff(benchmark::State& state) {
   const int D = static_cast<int>(state.range(0));
@@ -199,7 +202,7 @@ void BM_Tradeoff(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK_TEMPLATE(BM_Tradeoff, gp::Method::Vfe)
-    ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}})
+    ->ArgsProduct({{3, 16}, {64, 128, 256}, {0, 4000}, {0, 500}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime()

@@ -4,7 +4,8 @@
 #   summary.md              all groups as one markdown table
 #   sklearn_exact_fit.json  (only with SKLEARN=1) sklearn's exact fit on BM_ExactFit's data
 # Usage: scripts/bench_gp.sh [build_dir]
-#   GP_GROUPS="exact store cv3 cv16 tradeoff3 tradeoff16" (default: all, in that order)
+#   GP_GROUPS="exact store cv3 cv16 tradeoff3 tradeoff16 tradeoff_all" (default: all but tradeoff_all,
+#   VFE with all 21k points for the hyperparameters, which takes minutes per fit)
 #   STORE=<dir>   pipeline store for the "store" group (default results/sim-kitti-short/store, read only)
 #   SKLEARN=1     also time sklearn's exact fit on BM_ExactFit's data; OPENBLAS_DIR=<dir with
 #                 libblas.so.3> runs it on that OpenBLAS (2 threads) instead of the system BLAS, e.g.
@@ -22,8 +23,9 @@ store=${STORE:-$root/results/sim-kitti-short/store}
 declare -A filter=(
   [cv3]='BM_CvWorkload/3/'
   [cv16]='BM_CvWorkload/16/'
-  [tradeoff3]='BM_Tradeoff<.*>/3/(64/4000|128/4000|256/4000|128/0|1000|2000)'
-  [tradeoff16]='BM_Tradeoff<.*>/16/(64/4000|128/4000|256/4000|128/0|1000|2000)'
+  [tradeoff3]='BM_Tradeoff<.*>/3/((64|128|256)/4000/500|128/4000/0|1000|2000)/'
+  [tradeoff16]='BM_Tradeoff<.*>/16/((64|128|256)/4000/500|128/4000/0|1000|2000)/'
+  [tradeoff_all]='BM_Tradeoff<.*>/(3|16)/128/0/500/'
   [exact]='BM_ExactFit'
   [store]='BM_StoreCv<.*Vfe>/|BM_StoreCv<.*SubsetOfData>/[0-9]+/5/'
 )
