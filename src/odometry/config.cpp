@@ -44,6 +44,7 @@ void OdometryConfig::validate() const {
   require(positive(convergence_translation), "convergence_translation", convergence_translation, "> 0");
   require(positive(convergence_rotation), "convergence_rotation", convergence_rotation, "> 0");
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
+  require(std::isfinite(degeneracy_ratio) && degeneracy_ratio >= 0.0, "degeneracy_ratio", degeneracy_ratio, ">= 0");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
 }
 
@@ -79,6 +80,7 @@ std::string OdometryConfig::fingerprint() const {
                            static_cast<double>(ceres_inner_iterations),
                            static_cast<double>(min_matches),
                            degeneracy_eigenvalue,
+                           degeneracy_ratio,
                            static_cast<double>(block_size)};
   for (const double f : fields) out << f << ' ';
   return out.str();

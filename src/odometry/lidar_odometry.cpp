@@ -32,6 +32,21 @@ double model_error(const Mat4& delta, double max_range) {
   return delta.topRightCorner<3, 1>().norm() + 2.0 * max_range * std::sin(0.5 * angle);
 }
 
+// FrameResult::degeneracy. The rotation is marginalised because a rotation about a far point
+// moves the scan like a translation: what counts is what the rotation cannot take up.
+double relative_degeneracy(const Mat6& H) {
+  const Mat3 Htt = H.topLeftCorner<3, 3>();
+  const double trace = Htt.trace();
+  if (!(trace > 0.0) || !H.allFinite()) return 0.0;
+  const Mat3 Hrr = H.bottomRightCorner<3, 3>();
+  const Mat3 Htr = H.topRightCorner<3, 3>();
+  const Eigen::LDLT<Mat3> ldlt(Hrr);
+  Mat3 S = ldlt.info() == Eigen::Success ? Mat3(Htt - Htr * ldlt.solve(Htr.transpose())) : Htt;
+  S = 0.5 * (S + S.transpose());
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(S, Eigen::EigenvaluesOnly);
+  return std::max(0.0, eig.eigenvalues()(0)) / trace;
+}
+
 // A frame can be suspect for several reasons; keep them all.
 void add_warning(FrameResult& out, const std::string& text) {
   spdlog::warn("odometry: {}", text);
@@ -196,11 +211,14 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     out.final_cost = reg.cost;
     const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);
     out.min_eigenvalue = eig.eigenvalues()(0);
-    out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue;
+    out.degeneracy = relative_degeneracy(reg.pose_information);
+    out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue || out.degeneracy < config_.degeneracy_ratio;
     if (out.degenerate) {
-      add_warning(out, fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g})", k,
-                                   out.min_eigenvalue));
+      add_warning(out, fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g}, "
+                                   "relative {:.3g})",
+                                   k, out.min_eigenvalue, out.degeneracy));
     }
+    spdlog::debug("odometry: frame {} degeneracy {:.4g}", k, out.degeneracy);
     update_threshold(window.current.T, cur.T);
   } else {
     // Matching failed: trust the motion prior alone; keep the previous marginal's confidence.

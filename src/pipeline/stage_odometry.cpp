@@ -28,7 +28,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const std::size_t n = seq.size();
   odometry::LidarOdometry odom(job.odometry);
   geometry::Trajectory poses;
-  io::RowMatrixXd velocity(static_cast<Eigen::Index>(n), 6), stats(static_cast<Eigen::Index>(n), 9);
+  io::RowMatrixXd velocity(static_cast<Eigen::Index>(n), 6), stats(static_cast<Eigen::Index>(n), 10);
   std::size_t fallbacks = 0, degenerate = 0;
   Progress progress("odometry " + seq.name(), n);
   for (std::size_t f = 0; f < n; ++f) {
@@ -41,7 +41,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
     const auto row = static_cast<Eigen::Index>(f);
     velocity.row(row) = r.velocity.transpose();
     stats.row(row) << r.iterations, static_cast<double>(r.matches), static_cast<double>(r.keypoints), r.inlier_fraction,
-        r.final_cost, r.seconds, r.min_eigenvalue, r.fallback ? 1.0 : 0.0, r.gate;
+        r.final_cost, r.seconds, r.min_eigenvalue, r.fallback ? 1.0 : 0.0, r.gate, r.degeneracy;
     fallbacks += r.fallback ? 1 : 0;
     degenerate += r.degenerate ? 1 : 0;
     progress.advance();
@@ -52,9 +52,9 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
               {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
   store.write(kOdometry + "/velocity", velocity, {"m/s|rad/s", "body", "varpi = [nu; omega] (STEAM)"});
   store.write(kOdometry + "/stats", stats,
-              {"1|1|1|1|1|s|1|1|m", "none",
+              {"1|1|1|1|1|s|1|1|m|1", "none",
                "columns: iterations, matches, keypoints, inlier_fraction, final_cost, seconds, "
-               "min_information_eigenvalue, fallback, gate"});
+               "min_information_eigenvalue, fallback, gate, relative_degeneracy"});
   store.set_attribute(kOdometry, "fallbacks", static_cast<std::int64_t>(fallbacks));
   store.set_attribute(kOdometry, "degenerate_frames", static_cast<std::int64_t>(degenerate));
   store.set_attribute(kOdometry, "seconds", progress.seconds());

@@ -80,6 +80,10 @@ struct OdometryConfig {
   // --- robustness ---
   std::size_t min_matches = 50;         ///< fewer matches: fall back to the motion prior
   double degeneracy_eigenvalue = 1e-6;  ///< smallest information eigenvalue below this warns
+  /// FrameResult::degeneracy below this warns and flags the frame degenerate. The absolute
+  /// eigenvalue above never fires on real scenes (hundreds of matches sum to a large number in
+  /// every direction, results/sim/degenerate.md); this is relative to the total.
+  double degeneracy_ratio = 0.01;
 
   // --- parallelism ---
   std::size_t block_size = 512;  ///< points per TBB block (fixed; makes sums thread-count independent)
@@ -103,10 +107,15 @@ struct FrameResult {
   double final_cost = 0.0;       ///< total cost (measurements + priors) at the solution
   double seconds = 0.0;          ///< wall time of register_frame
   double min_eigenvalue = 0.0;   ///< smallest eigenvalue of the 6x6 measurement information of the pose
-  double gate = 0.0;             ///< metres, the correspondence distance used
-  bool fallback = false;         ///< true when the pose came from the motion prior alone
-  bool degenerate = false;       ///< min_eigenvalue below OdometryConfig::degeneracy_eigenvalue
-  std::string warning;           ///< empty, or why this frame is suspect
+  /// How well the weakest translation direction is constrained, relative to all: the smallest
+  /// eigenvalue of the translation information with the rotation marginalised (Schur
+  /// complement of the pose information), over the trace of the translation block. In [0, 1/3]:
+  /// 1/3 when normals cover the three axes evenly, 0 along a tunnel.
+  double degeneracy = 0.0;
+  double gate = 0.0;        ///< metres, the correspondence distance used
+  bool fallback = false;    ///< true when the pose came from the motion prior alone
+  bool degenerate = false;  ///< min_eigenvalue below degeneracy_eigenvalue or degeneracy below degeneracy_ratio
+  std::string warning;      ///< empty, or why this frame is suspect
 };
 
 }  // namespace debias::odometry
