@@ -2,6 +2,7 @@
 // leave untouched, spread over the ground, upward normals, and off by default.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -110,25 +111,24 @@ TEST(GroundSamples, ThresholdsIgnoreThem) {
   EXPECT_EQ(t0.eps_planarity, t1.eps_planarity);
 }
 
-TEST(GroundSamples, RealSnippetDiagnostic) {
+TEST(GroundSamples, MostRealSamplesGetAPlanarNormal) {
+  // A real road (KITTI snippet 02): the samples reach 50 m, where the rings are metres apart;
+  // their wider neighbour distance still gives most of them a normal that passes eps_p, most facing up.
   const io::KittiSequence seq(std::filesystem::path(DEBIAS_DATA_DIR) / "kitti-snippets", "02");
   std::vector<io::Scan> scans;
   for (std::size_t f = 0; f < seq.size(); f += 3) scans.push_back(seq.read_scan(f));
   cloud::ExtractionConfig config;
   config.set_thresholds(cloud::choose_thresholds(scans, 0.05, config));
   config.ground_samples.count = 1000;
-  const auto g = cloud::compute_geometry(scans[0], config);
-  std::size_t valid = 0, planar = 0;
-  std::vector<float> pl;
-  for (auto i : g.ground_samples) {
-    valid += g.local[i].valid ? 1 : 0;
-    planar += g.local[i].valid && g.local[i].planarity > config.eps_planarity ? 1 : 0;
-    if (g.local[i].valid) pl.push_back(g.local[i].planarity);
+  const auto kp = cloud::extract_keypoints(scans[0], config);
+  std::size_t samples = 0, upward = 0;
+  for (const auto& k : kp.points) {
+    if (k.paper()) continue;
+    ++samples;
+    upward += k.normal.z() > 0.9F ? 1 : 0;
   }
-  std::sort(pl.begin(), pl.end());
-  std::printf("eps_p %.3g samples %zu valid %zu planar %zu planarity q10 %.3g q50 %.3g q90 %.3g\n",
-              config.eps_planarity, g.ground_samples.size(), valid, planar, pl[pl.size() / 10], pl[pl.size() / 2],
-              pl[pl.size() * 9 / 10]);
+  EXPECT_GT(samples, 600U);             // 715 when written; 345 with the default 1 m neighbour distance
+  EXPECT_GT(upward, samples * 8 / 10);  // 88 %: curbs and verges are ground too
 }
 
 }  // namespace
