@@ -31,8 +31,9 @@ struct GpConfig {
   /// Vfe only: if > 0 and < n, the hyperparameters maximize the bound on this many random points
   /// (same inducing inputs); the posterior then uses all n points. 0 = all points.
   int hyper_subset = 4000;
-  /// Vfe only: if > 0, an exact GP is first fitted (one start, fitrgp's) on this many random
-  /// points, and its hyperparameters are an extra start for the bound. 0 = off.
+  /// Vfe only: if > 0, the restarts search the exact LML on this many random points, and the
+  /// bound is maximized from the best of them alone (the bound's own search from fitrgp's start
+  /// can stop at sf -> 0 in 16-D). 0 = the restarts search the bound directly.
   int vfe_init_subset = 500;
   int restarts = 3;          ///< number of starts: MATLAB's default start + (restarts-1) random
   int max_iterations = 300;  ///< LBFGS iterations per start
