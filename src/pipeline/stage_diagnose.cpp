@@ -239,7 +239,7 @@ void run_diagnose(const StageContext& ctx) {
       return rows_from(out, mask_of({0, 1, 2, 3, 4, 5}));
     };
     variants.push_back(
-        {"the cv stage's GP, every DOF corrected (the paper's setting)", stacked(&SequenceInputs::gp_mean)});
+        {"the cv stage's GP, every DOF corrected (no model selection)", stacked(&SequenceInputs::gp_mean)});
     variants.push_back(
         {"the cv stage's correction after model selection (no variance gate)", stacked(&SequenceInputs::applied)});
   }

@@ -85,8 +85,15 @@ void run_report(const StageContext& ctx) {
      << "; corrected DOF:";
   for (Dof d : job.cv.dofs) md << " " << to_string(d) << " (" << job.cv.features.at(d) << ")";
   md << "; GP " << gp::to_string(job.cv.gp.method) << "; model selection: "
-     << (job.cv.select_by_inner_cv ? "inner CV on the training sequences (beyond the paper)"
-                                   : "off (the paper's setting)")
+     << (job.cv.select_by_inner_cv ? fmt::format("inner CV on the training sequences, paired t > {} (beyond the paper)",
+                                                 job.cv.selection_min_t)
+                                   : std::string("off (the paper's setting)"))
+     << "; inputs: "
+     << (job.cv.inputs == InputWindow::kKappa ? "averaged over the kappa window (beyond the paper)"
+                                              : "frame tau's (the paper's)")
+     << "; training errors: "
+     << (job.cv.target_clip > 0 ? fmt::format("clipped at median +- {} MAD (beyond the paper)", job.cv.target_clip)
+                                : std::string("not clipped (the paper's setting)"))
      << ".\n\n";
   md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
         "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
