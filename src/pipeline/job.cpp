@@ -204,6 +204,20 @@ std::string to_string(Dof d) {
   return names[static_cast<int>(d)];
 }
 
+namespace {
+
+/// Every GP setting, so that a changed default in code recomputes the cv stage.
+std::string gp_fingerprint(const gp::GpConfig& g) {
+  std::ostringstream s;
+  s << gp::to_string(g.method) << '|' << g.inducing_points << '|' << g.subset_size << '|'
+    << static_cast<int>(g.subset_predict) << '|' << g.hyper_subset << '|' << g.vfe_init_subset << '|' << g.restarts
+    << '|' << g.max_iterations << '|' << g.seed << '|' << g.standardize << '|' << g.noise_floor << '|'
+    << g.length_prior_sd;
+  return s.str();
+}
+
+}  // namespace
+
 InputWindow input_window_from_string(const std::string& s) {
   if (s == "frame") return InputWindow::kFrame;
   if (s == "window") return InputWindow::kKappa;
@@ -278,6 +292,9 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     er.optional_int("batch_frames", e.batch_frames, 1, 100000);
     er.optional_int("range_image_columns", e.config.image.columns, 64, 65535);
     er.optional_int("column_window", e.config.column_window, 1, 100);
+    // Beyond the paper, on by default: ground samples for the odometry's z, roll and pitch
+    // (cloud::GroundSampleConfig; biased sim-kitti-short 0.70 -> 0.45 %). 0 = the paper's keypoints.
+    e.config.ground_samples.count = kDefaultGroundKeypoints;
     er.optional_int("ground_keypoints", e.config.ground_samples.count, 0, 1000000);
     std::string search = "range_image";
     er.optional_string("neighbour_search", search, {"range_image", "kdtree"});
@@ -358,6 +375,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     gr.optional_int("restarts", c.gp.restarts, 1, 1000);
     gr.optional_int("max_iterations", c.gp.max_iterations, 1, 100000);
     gr.optional_int("seed", c.gp.seed, 0);
+    gr.optional_int("vfe_init_subset", c.gp.vfe_init_subset, 0, 100000);
     gr.optional_bool("standardize", c.gp.standardize);
     gr.finish();
     cr.optional_double("variance_gate", c.variance_gate, 0.0, 1e6);
@@ -395,7 +413,9 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   const std::string base = std::string(kVersion) + dump(root["dataset"]);
   const auto st = root["stages"];
   auto sub = [&](const char* k) { return st ? dump(st[k]) : std::string("~"); };
-  job.stage_hash["extract"] = fnv1a(base + sub("extract"));
+  // The resolved ground-sample count joins the YAML text: its default lives in code.
+  job.stage_hash["extract"] =
+      fnv1a(base + sub("extract") + "|ground_keypoints=" + std::to_string(job.extract.config.ground_samples.count));
   // The resolved odometry settings join the YAML text: their defaults live in code.
   job.stage_hash["odometry"] = fnv1a(job.stage_hash["extract"] + sub("odometry") + "|" + job.odometry.fingerprint());
   job.stage_hash["errors"] = fnv1a(job.stage_hash["odometry"] + std::to_string(job.kappa));
@@ -403,7 +423,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   job.stage_hash["cv"] =
       fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
             to_string(job.cv.inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
-            std::to_string(job.cv.selection_min_t));
+            std::to_string(job.cv.selection_min_t) + "|" + gp_fingerprint(job.cv.gp));
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }
