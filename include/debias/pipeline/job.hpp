@@ -45,6 +45,9 @@ struct DatasetSpec {
   std::vector<SimSequenceSpec> sim_sequences;
 };
 
+/// stages.extract.ground_keypoints when the job does not set it.
+inline constexpr int kDefaultGroundKeypoints = 1000;
+
 struct ExtractStage {
   cloud::ExtractionConfig config;
   bool auto_intensity = true;  ///< eps_I chosen per sequence
