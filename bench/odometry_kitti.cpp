@@ -2,7 +2,8 @@
 // scripts/bench_odometry.sh, results in results/odometry/).
 //
 // Keypoints come from the extract stage (cloud::extract_keypoints, thresholds chosen per
-// sequence for 5 % of the points, as the paper) and are computed once, outside the timing.
+// sequence for 5 % of the points, as the paper, plus up to 1000 ground samples as the pipeline
+// default stages.extract.ground_keypoints) and are computed once, outside the timing.
 // Timed: LidarOdometry::register_frame alone, on one thread (tbb::task_arena(1)).
 // Accuracy: per-frame relative pose error against the ground truth (DESIGN.md error with
 // kappa = 1): T_err = T_gt(k,k-1) T_odom(k,k-1)^-1, mean translation (cm) and rotation (deg)
@@ -50,7 +51,9 @@ const Sequence& sequence(int id) {
   std::vector<io::Scan> scans;
   for (std::size_t k = 0; k < seq.size(); ++k) scans.push_back(seq.read_scan(k));
   cloud::ExtractionConfig ec;
-  // DEBIAS_BENCH_GROUND_KEYPOINTS: ground samples per frame (A/B against the default).
+  // The pipeline's default ground samples (stages.extract.ground_keypoints);
+  // DEBIAS_BENCH_GROUND_KEYPOINTS overrides (0 = the paper's keypoints only).
+  ec.ground_samples.count = 1000;
   if (const char* g = std::getenv("DEBIAS_BENCH_GROUND_KEYPOINTS")) ec.ground_samples.count = std::atoi(g);
   ec.set_thresholds(cloud::choose_thresholds(scans, 0.05, ec));
   Sequence s;

@@ -18,7 +18,8 @@ with open(sys.argv[2], "w") as f:
     f.write("# Odometry on the KITTI snippets 00..05 (10 frames each)\n\n")
     f.write(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, load average "
             f"{ctx.get('load_avg')}; written by scripts/bench_odometry.sh on {ctx.get('date')}.\n\n")
-    f.write("Keypoints: cloud::extract_keypoints, 5 % of the points (thresholds per sequence). "
+    f.write("Keypoints: cloud::extract_keypoints, 5 % of the points (thresholds per sequence) plus up to 1000 ground samples "
+            "(the pipeline default; DEBIAS_BENCH_GROUND_KEYPOINTS=0 for the paper's keypoints only). "
             "Per-frame relative error vs ground truth (kappa = 1), mean over frames 1..9. "
             "One thread. frames/s on wall time and on the registering thread's CPU time "
             "(the machine is shared; CPU time is the fair figure). Medians of 3 repetitions.\n\n")
