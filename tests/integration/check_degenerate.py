@@ -13,12 +13,13 @@ more than half must have flagged degenerate frames (fails today, see results/sim
 """
 import argparse
 import os
+import sys
 
 import h5py
 import numpy as np
 
 THRESHOLD = 1e-6  # OdometryConfig::degeneracy_eigenvalue (default)
-RATIO = 0.01  # OdometryConfig::degeneracy_ratio (default), on stats column 9
+RATIO = 0.02  # OdometryConfig::degeneracy_ratio (default), on stats column 9
 ap = argparse.ArgumentParser()
 ap.add_argument("out")
 ap.add_argument("--metres-per-frame", nargs="*", default=[], help="SEQ=M; default 1.2 (12 m/s at 10 Hz)")

@@ -83,7 +83,7 @@ struct OdometryConfig {
   /// FrameResult::degeneracy below this warns and flags the frame degenerate. The absolute
   /// eigenvalue above never fires on real scenes (hundreds of matches sum to a large number in
   /// every direction, results/sim/degenerate.md); this is relative to the total.
-  double degeneracy_ratio = 0.01;
+  double degeneracy_ratio = 0.02;
 
   // --- parallelism ---
   std::size_t block_size = 512;  ///< points per TBB block (fixed; makes sums thread-count independent)
