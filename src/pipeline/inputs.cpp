@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <utility>
 
 #include "debias/features/registry.hpp"
 #include "debias/io/error.hpp"
@@ -9,8 +10,29 @@
 
 namespace debias::pipeline {
 
+namespace {
+
+/// Odometry feature name -> its dataset in the store (one table, so name and path cannot diverge).
+const std::vector<std::pair<std::string, std::string>>& odometry_features() {
+  static const std::vector<std::pair<std::string, std::string>> table = {{"velocity6", kOdometry + "/velocity"}};
+  return table;
+}
+
+/// The store dataset of an odometry feature, or empty for any other name.
+std::string odometry_feature_path(const std::string& name) {
+  for (const auto& [n, path] : odometry_features())
+    if (n == name) return path;
+  return {};
+}
+
+}  // namespace
+
 const std::vector<std::string>& odometry_feature_names() {
-  static const std::vector<std::string> names = {"velocity6"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : odometry_features()) out.push_back(entry.first);
+    return out;
+  }();
   return names;
 }
 
@@ -19,12 +41,11 @@ std::vector<std::string> feature_parts(const std::string& spec) {
   std::stringstream ss(spec);
   for (std::string p; std::getline(ss, p, '+');) parts.push_back(p);
   if (spec.empty() || spec.back() == '+') parts.push_back("");
-  const auto& odo = odometry_feature_names();
   for (const auto& p : parts) {
-    if (features::feature_registry().contains(p) || std::find(odo.begin(), odo.end(), p) != odo.end()) continue;
+    if (features::feature_registry().contains(p) || !odometry_feature_path(p).empty()) continue;
     std::string known;
     for (const auto& n : features::feature_registry().names()) known += " " + n;
-    for (const auto& n : odo) known += " " + n;
+    for (const auto& n : odometry_feature_names()) known += " " + n;
     throw InputError("feature set '" + p + "' in '" + spec + "' is unknown; known:" + known +
                      " (join several with '+')");
   }
@@ -34,10 +55,11 @@ std::vector<std::string> feature_parts(const std::string& spec) {
 Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq) {
   std::vector<Eigen::MatrixXd> blocks;
   Eigen::Index cols = 0;
-  for (const auto& part : feature_parts(spec)) {
-    const auto& odo = odometry_feature_names();
-    const bool from_odometry = std::find(odo.begin(), odo.end(), part) != odo.end();
-    const std::string path = from_odometry ? kOdometry + "/velocity" : kExtract + "/features/" + part;
+  const std::vector<std::string> parts = feature_parts(spec);
+  for (const auto& part : parts) {
+    const std::string odometry_path = odometry_feature_path(part);
+    const bool from_odometry = !odometry_path.empty();
+    const std::string path = from_odometry ? odometry_path : kExtract + "/features/" + part;
     if (!store.exists(path)) {
       throw InputError("sequence " + seq + ": feature set '" + part + "' is not in " + store.path().string() +
                        (from_odometry ? " (run the odometry stage first)" : ""));
@@ -45,7 +67,7 @@ Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& s
     blocks.push_back(store.read_matrix(path));
     if (blocks.back().rows() != blocks.front().rows()) {
       throw InputError("sequence " + seq + ": feature set '" + part + "' has " + std::to_string(blocks.back().rows()) +
-                       " frames in " + store.path().string() + ", '" + feature_parts(spec).front() + "' " +
+                       " frames in " + store.path().string() + ", '" + parts.front() + "' " +
                        std::to_string(blocks.front().rows()));
     }
     cols += blocks.back().cols();
