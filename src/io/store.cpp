@@ -191,7 +191,7 @@ struct H5Store::Impl {
         chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, row)));
         props.setChunk(static_cast<int>(chunk.size()), chunk.data());
         props.setShuffle();
-        props.setDeflate(4);
+        props.setDeflate(1);
       }
       H5::DataSet ds = f().createDataSet(abs, type, space, props);
       if (total > 0) ds.write(data, type);
@@ -311,6 +311,24 @@ void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
   const std::string abs = impl_->resolve(p);
   if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
+}
+
+void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
+  std::lock_guard lock(hdf5_mutex());
+  if (impl_->mode != Mode::kReadWrite) throw std::logic_error("store opened read-only: " + impl_->path.string());
+  const std::string from = source.impl_->resolve(source_path);
+  const std::string abs = impl_->resolve(p);
+  if (!link_exists(source.impl_->f().getId(), from))
+    throw InputError("HDF5 store '" + source.path().string() + "' has no object '" + from + "'");
+  try {
+    impl_->ensure_group(impl_->parent_of(abs));
+    if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
+  } catch (const H5::Exception& e) {
+    impl_->fail("cannot replace '" + abs + "'", e);
+  }
+  if (H5Ocopy(source.impl_->f().getId(), from.c_str(), impl_->f().getId(), abs.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw InputError("HDF5 store '" + impl_->path.string() + "': cannot copy '" + from + "' from '" +
+                     source.path().string() + "'");
 }
 
 bool H5Store::exists(const std::string& p) const {

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <future>
+#include <memory>
 
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
@@ -164,25 +166,34 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   Progress progress("extract " + seq.name(), seq.size());
   progress.advance(seq.size() - todo.size());
   // Batches bound memory: only batch_frames scans and their keypoints are alive at once.
+  // A batch is written (HDF5 compresses it, serially: HDF5 takes one call at a time) while the
+  // next batch's frames are computed, so the cores do not wait for the file.
   const std::size_t batch = stage.batch_frames;
+  std::future<void> writing;
   for (std::size_t b = 0; b < todo.size(); b += batch) {
     const std::size_t e = std::min(todo.size(), b + batch);
-    std::vector<FrameOutput> outs(e - b);
+    auto outs = std::make_shared<std::vector<FrameOutput>>(e - b);
     tbb::parallel_for(b, e, [&](std::size_t i) {
-      outs[i - b] = process_frame(seq, todo[i], config, names);
+      (*outs)[i - b] = process_frame(seq, todo[i], config, names);
       progress.advance();
     });
-    write_atomically(partial.batch(todo[b]), [&](io::H5Store& s) {
-      for (std::size_t i = b; i < e; ++i) {
-        const std::size_t f = todo[i];
-        auto& o = outs[i - b];
-        s.write(frame_path("keypoints", f), o.keypoints, keypoint_meta());
-        s.set_attribute(frame_path("keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
-        s.write(frame_path("frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
-        s.write(frame_path("frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
-      }
+    if (writing.valid()) writing.get();  // rethrows a failed write
+    std::vector<std::size_t> frames(todo.begin() + static_cast<std::ptrdiff_t>(b),
+                                    todo.begin() + static_cast<std::ptrdiff_t>(e));
+    writing = std::async(std::launch::async, [path = partial.batch(todo[b]), frames = std::move(frames), outs] {
+      write_atomically(path, [&](io::H5Store& s) {
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+          const std::size_t f = frames[i];
+          const auto& o = (*outs)[i];
+          s.write(frame_path("keypoints", f), o.keypoints, keypoint_meta());
+          s.set_attribute(frame_path("keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
+          s.write(frame_path("frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
+          s.write(frame_path("frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
+        }
+      });
     });
   }
+  if (writing.valid()) writing.get();
   progress.finish();
 
   // Publish: keypoints, [N x D] per feature set and [N x 6] stats, in one group of the store.
@@ -195,9 +206,9 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
     io::H5Store s(b, io::H5Store::Mode::kRead);
     for (const auto& name : s.list("frame_features")) {
       const std::size_t f = std::stoul(name);
+      // The keypoints are most of the bytes: copied compressed, with their attributes.
       const std::string kp = frame_path("keypoints", f);
-      store.write(kExtract + "/" + kp, s.read_matrix_f(kp), keypoint_meta());
-      store.set_attribute(kExtract + "/" + kp, "has_times", s.int_attribute(kp, "has_times"));
+      store.copy_from(s, kp, kExtract + "/" + kp);
       const auto row = s.read_matrix(frame_path("frame_features", f));
       stats.row(static_cast<Eigen::Index>(f)) = s.read_matrix(frame_path("frame_stats", f)).row(0);
       Eigen::Index at = 0;

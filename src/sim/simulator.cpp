@@ -52,13 +52,14 @@ double intensity(const Hit& h, const SensorConfig& S) {
 }
 
 // Range at which the cumulative energy of the range-sorted sub-ray returns reaches `target`.
-double leading_edge(const std::vector<Hit>& hits, const std::vector<SubRay>& subs, std::size_t base, std::size_t nsub,
-                    const SensorConfig& S, double target) {
-  std::array<std::pair<double, double>, 64> re{};  // (range, energy)
+// `energy[j]` is sub-ray j's returned energy (0 for a miss), computed once by the caller.
+double leading_edge(const std::vector<Hit>& hits, const double* energy, std::size_t base, std::size_t nsub,
+                    double target) {
+  std::array<std::pair<double, double>, 64> re;  // (range, energy); only the first m are set
   std::size_t m = 0;
   for (std::size_t j = 0; j < nsub && m < re.size(); ++j) {
     const Hit& h = hits[base + j];
-    if (h.valid) re[m++] = {h.t, subs[j].weight * intensity(h, S)};
+    if (h.valid) re[m++] = {h.t, energy[j]};
   }
   std::sort(re.begin(), re.begin() + static_cast<std::ptrdiff_t>(m));
   double c = 0.0;
@@ -185,6 +186,7 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
     std::vector<Hit> hits(rays.size());
     std::vector<Mat4> Tc(static_cast<std::size_t>(nc)), Mc(static_cast<std::size_t>(nc));
     std::vector<double> tau(static_cast<std::size_t>(nc));
+    std::vector<double> energy(nsub);
     for (int ci = 0; ci < nc; ++ci) {
       const int c = c0 + ci;
       const double t = (static_cast<double>(c) / N - 0.5) * period;
@@ -213,9 +215,11 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
         double e_sum = 0.0, er_sum = 0.0, best_e = -1.0, best_r = 0.0, first_r = 1e30;
         for (std::size_t j = 0; j < nsub; ++j) {
           const Hit& h = hits[base + j];
+          energy[j] = 0.0;
           if (!h.valid) continue;
           const double I = intensity(h, S);
           const double e = subs[j].weight * I;
+          energy[j] = e;
           e_sum += e;
           er_sum += e * h.t;
           if (e > best_e) best_e = e, best_r = h.t;
@@ -225,7 +229,7 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
         if (e_sum <= 0.0 || I < S.min_intensity) continue;
         double range = er_sum / e_sum;
         if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kLeadingEdge)
-          range = leading_edge(hits, subs, base, nsub, S, B.footprint.leading_edge_fraction * e_sum);
+          range = leading_edge(hits, energy.data(), base, nsub, B.footprint.leading_edge_fraction * e_sum);
         if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kStrongest) range = best_r;
         if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kFirst) {
           if (first_r > 1e29) continue;

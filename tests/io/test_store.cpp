@@ -100,3 +100,29 @@ TEST(Store, CorruptOrMissingFileGivesOneClearError) {
   H5Store s(tmp.path() / "ok.h5", H5Store::Mode::kReadWrite);
   EXPECT_THROW((void)s.read_matrix("nothing/here"), InputError);
 }
+
+TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
+  TempDir tmp;
+  RowMatrixXf big(20000, 7);  // large enough to be chunked and compressed
+  big.setRandom();
+  {
+    H5Store src(tmp.path() / "src.h5", H5Store::Mode::kReadWrite);
+    src.write("keypoints/000003", big, {"m", "sensor", "x y z"});
+    src.set_attribute("keypoints/000003", "has_times", std::int64_t{1});
+    src.commit_file();
+  }
+  const H5Store src(tmp.path() / "src.h5", H5Store::Mode::kRead);
+  {
+    H5Store dst(tmp.path() / "dst.h5", H5Store::Mode::kReadWrite);
+    dst.begin_group("extract", "extract", "h");
+    dst.write("extract/keypoints/000003", RowMatrixXf(RowMatrixXf::Zero(2, 2)), {});  // replaced by the copy
+    dst.copy_from(src, "keypoints/000003", "extract/keypoints/000003");
+    EXPECT_THROW(dst.copy_from(src, "keypoints/000004", "extract/keypoints/000004"), InputError);
+    dst.commit_group("extract");
+  }
+  const H5Store dst(tmp.path() / "dst.h5", H5Store::Mode::kRead);
+  EXPECT_EQ(dst.read_matrix_f("extract/keypoints/000003"), big);
+  EXPECT_EQ(dst.int_attribute("extract/keypoints/000003", "has_times"), 1);
+  EXPECT_EQ(dst.string_attribute("extract/keypoints/000003", "units"), "m");
+  EXPECT_FALSE(dst.exists("extract/keypoints/000004"));
+}

@@ -67,6 +67,9 @@ class H5Store {
   void write(const std::string& path, const std::vector<std::int64_t>& v, const DatasetMeta& meta);
   /// Poses as [N x 4 x 4] doubles.
   void write(const std::string& path, const geometry::Trajectory& poses, const DatasetMeta& meta);
+  /// Copies a dataset or group, with its attributes, from another store to `path` (replacing what
+  /// is there). The compressed chunks are copied as they are: no decompression, no recompression.
+  void copy_from(const H5Store& source, const std::string& source_path, const std::string& path);
 
   [[nodiscard]] RowMatrixXd read_matrix(const std::string& path) const;
   [[nodiscard]] RowMatrixXf read_matrix_f(const std::string& path) const;
