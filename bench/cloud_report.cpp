@@ -67,7 +67,8 @@ inline void write_png(const std::string& path, int width, int height, const std:
     z.push_back(last ? 1 : 0);
     z.insert(z.end(), {static_cast<std::uint8_t>(n & 0xFFU), static_cast<std::uint8_t>(n >> 8U),
                        static_cast<std::uint8_t>(~n & 0xFFU), static_cast<std::uint8_t>((~n >> 8U) & 0xFFU)});
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(off), raw.begin() + static_cast<std::ptrdiff_t>(off + n));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(off),
+             raw.begin() + static_cast<std::ptrdiff_t>(off + n));
     off += n;
     if (last) break;
   }
@@ -79,7 +80,8 @@ inline void write_png(const std::string& path, int width, int height, const std:
   be32(z, (b << 16U) | a);
   chunk("IDAT", z);
   chunk("IEND", {});
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
 }
 
 }  // namespace png
@@ -123,7 +125,8 @@ void write_bev(const std::string& path, const io::Scan& scan, const cloud::Frame
     const std::uint8_t c = k.planar() ? (std::fabs(k.normal.z()) > 0.9F ? 5 : 3) : 4;
     put(k.position, c, 1);
   }
-  png::write_png(path, kSize, kSize, px, {{0, 0, 0}, {110, 110, 110}, {0, 90, 0}, {255, 40, 40}, {255, 230, 0}, {0, 220, 255}});
+  png::write_png(path, kSize, kSize, px,
+                 {{0, 0, 0}, {110, 110, 110}, {0, 90, 0}, {255, 40, 40}, {255, 230, 0}, {0, 220, 255}});
 }
 
 }  // namespace
@@ -137,11 +140,12 @@ int main(int argc, char** argv) {
      << "Written by `bench_cloud_report` (bench/cloud_report.cpp) from `../shared/data/kitti-snippets` "
      << "(first 10 frames of KITTI odometry 00-05, HDL-64E, motion-compensated, no per-point times). "
      << "Vertical-angle correction: off.\n\n"
-     << "Settings: k = " << base.k << " neighbours (range image: " << (2 * base.ring_window + 1)
-     << " rings, +-" << base.column_window << " columns, <= " << base.max_neighbour_distance << " m), "
+     << "Settings: k = " << base.k << " neighbours (range image: " << (2 * base.ring_window + 1) << " rings, +-"
+     << base.column_window << " columns, <= " << base.max_neighbour_distance << " m), "
      << "ground: sensor height " << base.ground.sensor_height << " m, max slope " << base.ground.max_slope_deg
      << " deg. Thresholds `auto`: chosen per sequence from frames 0, 2, 4, 6, 8 for a kept fraction of "
-     << 100.0 * target << " %, a quarter of the budget to the intensity rule (ThresholdOptions::intensity_share = 0.25).\n\n"
+     << 100.0 * target
+     << " %, a quarter of the budget to the intensity rule (ThresholdOptions::intensity_share = 0.25).\n\n"
      << "Columns: kept = keypoints M / scan points; planar = planar keypoints P / M; bright = intensity keypoints / M; "
      << "ground = ground points / scan points; normals3 = (1/M) sum_P (|n_x|, |n_y|, |n_z|); "
      << "az16 = azimuth16 (planar keypoints with |n_z| > 0.9 per 22.5 deg slice, / M, x 1000); "

@@ -74,7 +74,8 @@ void BM_KittiMetricAllSequences(benchmark::State& state) {
   state.counters["poses"] = static_cast<double>(d.poses);
   state.counters["segments"] = static_cast<double>(totals.pooled.segments);
   state.counters["t_err_pct"] = totals.pooled.t_err_pct;
-  state.counters["poses_per_s"] = benchmark::Counter(static_cast<double>(d.poses), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["poses_per_s"] =
+      benchmark::Counter(static_cast<double>(d.poses), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_KittiMetricAllSequences)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 

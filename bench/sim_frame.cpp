@@ -55,7 +55,12 @@ void BM_SimFrame(benchmark::State& state) {
   state.counters["points_per_frame"] = static_cast<double>(points) / static_cast<double>(std::max<std::size_t>(k, 1));
   state.SetLabel(mode == 0 ? "ideal" : mode == 1 ? "biases, no footprint" : "all biases, footprint 7 rays");
 }
-BENCHMARK(BM_SimFrame)->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"mode", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SimFrame)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->ArgNames({"mode", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 void BM_SimWorldBuild(benchmark::State& state) {
   for (auto _ : state) {

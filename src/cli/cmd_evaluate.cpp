@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <memory>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>

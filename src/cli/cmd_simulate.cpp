@@ -32,7 +32,8 @@ void run_simulate(const SimulateArgs& a) {
   if (a.trajectory.empty() == a.path.empty()) throw InputError("simulate: give exactly one of --trajectory or --path");
   sim::SimTrajectory traj;
   if (!a.trajectory.empty()) {
-    traj = sim::load_kitti_trajectory(a.trajectory, a.calib.empty() ? std::nullopt : std::optional<std::filesystem::path>(a.calib),
+    traj = sim::load_kitti_trajectory(a.trajectory,
+                                      a.calib.empty() ? std::nullopt : std::optional<std::filesystem::path>(a.calib),
                                       a.times.empty() ? std::nullopt : std::optional<std::filesystem::path>(a.times),
                                       a.frames > 0 ? a.first + a.frames : 0);
   } else {
@@ -51,7 +52,8 @@ void run_simulate(const SimulateArgs& a) {
   cfg.sensor.model = sim::parse_sensor_model(a.sensor);
   cfg.sensor.azimuth_steps = a.azimuth_steps;
   if (a.no_noise) cfg.sensor.range_noise_sigma = 0.0, cfg.sensor.dropout_probability = 0.0;
-  if (a.biases == "all") cfg.biases = sim::BiasConfig::all();
+  if (a.biases == "all")
+    cfg.biases = sim::BiasConfig::all();
   else if (a.biases != "none") {
     // Comma list of sources: calibration,footprint,walk,motion
     std::size_t pos = 0;
@@ -59,12 +61,17 @@ void run_simulate(const SimulateArgs& a) {
     while (pos < s.size()) {
       const auto e = s.find(',', pos);
       const std::string name = s.substr(pos, e - pos);
-      if (name == "calibration") cfg.biases.calibration.enabled = true;
-      else if (name == "footprint") cfg.biases.footprint.enabled = true;
-      else if (name == "walk") cfg.biases.range_walk.enabled = true;
-      else if (name == "motion") cfg.biases.motion.enabled = true;
+      if (name == "calibration")
+        cfg.biases.calibration.enabled = true;
+      else if (name == "footprint")
+        cfg.biases.footprint.enabled = true;
+      else if (name == "walk")
+        cfg.biases.range_walk.enabled = true;
+      else if (name == "motion")
+        cfg.biases.motion.enabled = true;
       else if (!name.empty())
-        throw InputError("simulate: unknown bias '" + name + "' (all, none, or a list of calibration,footprint,walk,motion)");
+        throw InputError("simulate: unknown bias '" + name +
+                         "' (all, none, or a list of calibration,footprint,walk,motion)");
       pos = e + 1;
     }
   }
@@ -119,7 +126,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--sensor", args->sensor, "hdl64, hdl32, vlp16")->capture_default_str();
   cmd->add_option("--azimuth-steps", args->azimuth_steps, "firings per revolution (0 = model default)");
   cmd->add_option("--seed", args->seed, "world and noise seed")->capture_default_str();
-  cmd->add_option("--biases", args->biases, "all, none, or a list: calibration,footprint,walk,motion")->capture_default_str();
+  cmd->add_option("--biases", args->biases, "all, none, or a list: calibration,footprint,walk,motion")
+      ->capture_default_str();
   cmd->add_option("--footprint-combine", args->combine, "leading-edge, mean, first, strongest")->capture_default_str();
   cmd->add_flag("--deskew", args->deskew, "write motion-compensated scans (like the KITTI release) instead of raw");
   cmd->add_flag("--no-noise", args->no_noise, "no range noise and no random dropouts");

@@ -33,10 +33,12 @@ void segment_ground(const io::Scan& scan, const RangeImage& image, const GroundC
     for (std::size_t i = 0; i < n; ++i) {
       if (image.valid[i] != 0U) ++row_count[static_cast<std::size_t>(image.rows - 1 - image.row[i]) + 1];
     }
-    for (int r = 0; r < image.rows; ++r) row_count[static_cast<std::size_t>(r) + 1] += row_count[static_cast<std::size_t>(r)];
+    for (int r = 0; r < image.rows; ++r)
+      row_count[static_cast<std::size_t>(r) + 1] += row_count[static_cast<std::size_t>(r)];
     by_row.resize(row_count.back());
     for (std::size_t i = 0; i < n; ++i) {
-      if (image.valid[i] != 0U) by_row[row_count[static_cast<std::size_t>(image.rows - 1 - image.row[i])]++] = static_cast<std::uint32_t>(i);
+      if (image.valid[i] != 0U)
+        by_row[row_count[static_cast<std::size_t>(image.rows - 1 - image.row[i])]++] = static_cast<std::uint32_t>(i);
     }
     fill.assign(count.begin(), count.end() - 1);
     for (const auto i : by_row) order[fill[image.column[i]]++] = i;

@@ -68,7 +68,8 @@ LocalGeometry local_geometry(const Eigen::Vector3f* points, std::size_t count, c
     const double s = std::max(0.0, c2 - l1);
     const double pr = std::max(0.0, c1 - l1 * s);
     const double disc = std::sqrt(std::max(0.0, s * s - 4.0 * pr));
-    g.eigenvalues = Eigen::Vector3f(static_cast<float>(l1), static_cast<float>(0.5 * (s - disc)), static_cast<float>(0.5 * (s + disc)));
+    g.eigenvalues = Eigen::Vector3f(static_cast<float>(l1), static_cast<float>(0.5 * (s - disc)),
+                                    static_cast<float>(0.5 * (s + disc)));
     const double ratio = l1 > 0.0 ? c2 / l1 : static_cast<double>(kMaxPlanarity);
     g.planarity = c2 > 0.0 ? static_cast<float>(std::min(ratio, static_cast<double>(kMaxPlanarity))) : 0.0F;
     return g;

@@ -58,7 +58,8 @@ std::size_t NeighbourFinder::gather(std::size_t i, Eigen::Vector3f* out, std::ve
   return tree_ ? gather_tree(i, out, scratch) : gather_image(i, out);
 }
 
-std::size_t NeighbourFinder::gather_tree(std::size_t i, Eigen::Vector3f* out, std::vector<std::uint32_t>& scratch) const {
+std::size_t NeighbourFinder::gather_tree(std::size_t i, Eigen::Vector3f* out,
+                                         std::vector<std::uint32_t>& scratch) const {
   const auto& p = scan_.points[i];
   const float q[3] = {p.x, p.y, p.z};
   std::vector<float> d2(capacity_);
@@ -109,7 +110,8 @@ std::size_t NeighbourFinder::gather_image(std::size_t i, Eigen::Vector3f* out) c
     // along a ring distances rise away from the nearest return on a surface, so this picks
     // the m nearest in O(width + m) without sorting.
     int best = 0;
-    for (int t = 1; t < width; ++t) best = d2[static_cast<std::size_t>(t)] < d2[static_cast<std::size_t>(best)] ? t : best;
+    for (int t = 1; t < width; ++t)
+      best = d2[static_cast<std::size_t>(t)] < d2[static_cast<std::size_t>(best)] ? t : best;
     int taken = 0;
     if (d2[static_cast<std::size_t>(best)] != kInf) {
       int lo = best - 1;

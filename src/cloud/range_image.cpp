@@ -75,7 +75,7 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
     // NaN ranges fail the comparison, so non-finite points are invalid (and get column 0).
     image.valid[i] = image.range[i] >= config.min_range && std::isfinite(image.range[i]) ? 1 : 0;
     if (image.valid[i] == 0U) continue;
-    const int c = static_cast<int>((fast_atan2(p.y, p.x) + std::numbers::pi_v<float>) * col_scale);
+    const int c = static_cast<int>((fast_atan2(p.y, p.x) + std::numbers::pi_v<float>)*col_scale);
     image.column[i] = static_cast<std::uint16_t>(std::clamp(c, 0, config.columns - 1));
   }
 
@@ -108,7 +108,8 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
       const std::size_t b = starts[static_cast<std::size_t>(r)];
       const std::size_t e = r + 1 < rings ? starts[static_cast<std::size_t>(r) + 1] : n;
       const auto row = static_cast<std::uint16_t>(reverse ? rings - 1 - r : r);
-      std::fill(image.row.begin() + static_cast<std::ptrdiff_t>(b), image.row.begin() + static_cast<std::ptrdiff_t>(e), row);
+      std::fill(image.row.begin() + static_cast<std::ptrdiff_t>(b), image.row.begin() + static_cast<std::ptrdiff_t>(e),
+                row);
     }
   } else {
     image.ring_ordered = false;
@@ -132,10 +133,13 @@ void build_range_image(const io::Scan& scan, const RangeImageConfig& config, Ran
     }
   }
 
-  image.pixels.assign(static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns), RangeImage::Cell{});
+  image.pixels.assign(static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns),
+                      RangeImage::Cell{});
   for (std::size_t i = 0; i < n; ++i) {
     if (image.valid[i] == 0U) continue;
-    auto& px = image.pixels[static_cast<std::size_t>(image.row[i]) * static_cast<std::size_t>(image.columns) + image.column[i]];
+    auto& px =
+        image
+            .pixels[static_cast<std::size_t>(image.row[i]) * static_cast<std::size_t>(image.columns) + image.column[i]];
     if (px.index < 0) px = {pts[i].x, pts[i].y, pts[i].z, static_cast<std::int32_t>(i)};
   }
 }

@@ -10,12 +10,11 @@ using geometry::Mat4;
 Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6>& xi_star, int kappa) {
   const auto n = static_cast<int>(odom_T_w_s.size());
   if (kappa < 1 || kappa >= n)
-    throw InputError("correction: kappa = " + std::to_string(kappa) + " must be in [1, " +
-                     std::to_string(n - 1) + "] for " + std::to_string(n) + " poses");
+    throw InputError("correction: kappa = " + std::to_string(kappa) + " must be in [1, " + std::to_string(n - 1) +
+                     "] for " + std::to_string(n) + " poses");
   if (static_cast<int>(xi_star.size()) != n - kappa)
-    throw InputError("correction: " + std::to_string(xi_star.size()) + " predicted errors for " +
-                     std::to_string(n) + " poses and kappa = " + std::to_string(kappa) +
-                     " (expected " + std::to_string(n - kappa) + ")");
+    throw InputError("correction: " + std::to_string(xi_star.size()) + " predicted errors for " + std::to_string(n) +
+                     " poses and kappa = " + std::to_string(kappa) + " (expected " + std::to_string(n - kappa) + ")");
   Trajectory corrected(odom_T_w_s.begin(), odom_T_w_s.end());
   // Algorithm 1 written on T_w_s = T_{k,0}^-1:
   //   T_w_s_corr(tau) = T_w_s_corr(tau-1) T_odom(tau,tau-1)^-1 exp(-(xi*(tau)/kappa)^).

@@ -7,16 +7,14 @@ namespace debias::correction {
 
 using geometry::Mat4;
 
-std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s,
-                                      int kappa) {
+std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s, int kappa) {
   const auto n = static_cast<int>(gt_T_w_s.size());
   if (odom_T_w_s.size() != gt_T_w_s.size())
     throw InputError("kappa-window errors: ground truth has " + std::to_string(gt_T_w_s.size()) +
                      " poses but odometry has " + std::to_string(odom_T_w_s.size()));
   if (kappa < 1 || kappa >= n)
-    throw InputError("kappa-window errors: kappa = " + std::to_string(kappa) +
-                     " must be in [1, " + std::to_string(n - 1) + "] for " + std::to_string(n) +
-                     " poses");
+    throw InputError("kappa-window errors: kappa = " + std::to_string(kappa) + " must be in [1, " +
+                     std::to_string(n - 1) + "] for " + std::to_string(n) + " poses");
   std::vector<Vec6> xi(static_cast<std::size_t>(n - kappa));
   for (int tau = kappa; tau < n; ++tau) {
     const auto a = static_cast<std::size_t>(tau - kappa);

@@ -98,13 +98,11 @@ std::vector<double> trajectory_distances(const Trajectory& poses, bool float_pre
   return dist;
 }
 
-int last_frame_from_segment_length(const std::vector<double>& dist, int first_frame, double len,
-                                   bool float_precision) {
+int last_frame_from_segment_length(const std::vector<double>& dist, int first_frame, double len, bool float_precision) {
   const auto a = static_cast<std::size_t>(first_frame);
   // The devkit compares float dist[i] against the float sum dist[first] + len.
   const double threshold =
-      float_precision ? static_cast<double>(static_cast<float>(dist[a]) + static_cast<float>(len))
-                      : dist[a] + len;
+      float_precision ? static_cast<double>(static_cast<float>(dist[a]) + static_cast<float>(len)) : dist[a] + len;
   const auto it = std::upper_bound(dist.begin() + static_cast<std::ptrdiff_t>(a), dist.end(), threshold);
   return it == dist.end() ? -1 : static_cast<int>(it - dist.begin());
 }
@@ -136,8 +134,8 @@ std::vector<SegmentError> sequence_segment_errors(const Trajectory& gt_cam, cons
   return errors;
 }
 
-SequenceMetrics evaluate_sequence(const std::string& name, const Trajectory& gt_cam,
-                                  const Trajectory& result_cam, const MetricOptions& options) {
+SequenceMetrics evaluate_sequence(const std::string& name, const Trajectory& gt_cam, const Trajectory& result_cam,
+                                  const MetricOptions& options) {
   check_pair(name, gt_cam, result_cam);
   SequenceMetrics out;
   out.name = name;

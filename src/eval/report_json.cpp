@@ -44,17 +44,14 @@ ordered_json header_json(const ReportMeta& meta) {
   j["schema_version"] = 1;
   j["software"] = {{"name", "debias"}, {"version", kVersion}};
   j["title"] = meta.title;
-  j["metric"] = {{"definition", "KITTI odometry devkit (evaluate_odometry.cpp)"},
-                 {"lengths_m", meta.options.lengths},
-                 {"step_size", meta.options.step_size},
-                 {"float_distances", meta.options.float_distances},
-                 {"total", "mean over all segments of all sequences (segment-weighted, as the devkit)"},
-                 {"total_mean_of_sequences", "unweighted mean of per-sequence values"},
-                 {"units",
-                  {{"t_err_pct", "%"},
-                   {"r_err_deg_per_100m", "deg/100m"},
-                   {"rpe_t_cm", "cm"},
-                   {"rpe_r_deg", "deg"}}}};
+  j["metric"] = {
+      {"definition", "KITTI odometry devkit (evaluate_odometry.cpp)"},
+      {"lengths_m", meta.options.lengths},
+      {"step_size", meta.options.step_size},
+      {"float_distances", meta.options.float_distances},
+      {"total", "mean over all segments of all sequences (segment-weighted, as the devkit)"},
+      {"total_mean_of_sequences", "unweighted mean of per-sequence values"},
+      {"units", {{"t_err_pct", "%"}, {"r_err_deg_per_100m", "deg/100m"}, {"rpe_t_cm", "cm"}, {"rpe_r_deg", "deg"}}}};
   ordered_json notes = ordered_json::object();
   for (const auto& [k, v] : meta.notes) notes[k] = v;
   j["notes"] = notes;
@@ -71,8 +68,8 @@ void write_file(const fs::path& path, const ordered_json& j) {
 
 }  // namespace
 
-void write_metrics_json(const fs::path& path, const std::vector<SequenceMetrics>& sequences,
-                        const Totals& totals, const ReportMeta& meta) {
+void write_metrics_json(const fs::path& path, const std::vector<SequenceMetrics>& sequences, const Totals& totals,
+                        const ReportMeta& meta) {
   ordered_json j = header_json(meta);
   ordered_json seqs = ordered_json::array();
   for (const SequenceMetrics& s : sequences) {

@@ -45,7 +45,8 @@ std::string md_preamble(const ReportMeta& meta) {
       "above. RPE₁: mean one-frame relative pose error. Written by debias {}.\n\n",
       fmt::join(meta.options.lengths, ", "), meta.options.step_size,
       meta.options.float_distances ? "accumulated in single precision as the devkit does"
-                                    : "accumulated in double precision (not the devkit's float)", kVersion);
+                                   : "accumulated in double precision (not the devkit's float)",
+      kVersion);
   for (const auto& [k, v] : meta.notes) s += fmt::format("- {}: {}\n", k, v);
   if (!meta.notes.empty()) s += "\n";
   return s;
@@ -81,8 +82,8 @@ void write_text(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-void write_metrics_md(const fs::path& path, const std::vector<SequenceMetrics>& sequences,
-                      const Totals& totals, const ReportMeta& meta) {
+void write_metrics_md(const fs::path& path, const std::vector<SequenceMetrics>& sequences, const Totals& totals,
+                      const ReportMeta& meta) {
   std::string s = md_preamble(meta) + kMdHeader;
   for (const Row& r : rows_of(sequences, totals)) s += md_row(r.name, *r.m);
   s += "\n";

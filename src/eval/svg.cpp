@@ -69,11 +69,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -82,15 +91,16 @@ std::string escape(const std::string& s) {
 Canvas::Canvas(double width, double height) : w_(width), h_(height) {}
 
 void Canvas::rect(double x, double y, double w, double h, const std::string& fill, const std::string& stroke) {
-  body_ += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" stroke=\"{}\"/>\n",
-                       x, y, w, h, fill, stroke);
+  body_ +=
+      fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" stroke=\"{}\"/>\n", x,
+                  y, w, h, fill, stroke);
 }
 
 void Canvas::line(double x0, double y0, double x1, double y1, const std::string& stroke, double width,
                   const std::string& dash) {
-  body_ += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"{}\"{}/>\n",
-                       x0, y0, x1, y1, stroke, width,
-                       dash.empty() ? "" : fmt::format(" stroke-dasharray=\"{}\"", dash));
+  body_ += fmt::format(
+      "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"{}\"{}/>\n", x0, y0,
+      x1, y1, stroke, width, dash.empty() ? "" : fmt::format(" stroke-dasharray=\"{}\"", dash));
 }
 
 void Canvas::polyline(const std::vector<std::pair<double, double>>& pts, const std::string& stroke, double width,
@@ -114,14 +124,16 @@ void Canvas::polyline(const std::vector<std::pair<double, double>>& pts, const s
 }
 
 void Canvas::circle(double x, double y, double r, const std::string& fill, const std::string& stroke) {
-  body_ += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", x, y, r, fill, stroke);
+  body_ +=
+      fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", x, y, r, fill, stroke);
 }
 
 void Canvas::text(double x, double y, const std::string& s, double size, const std::string& anchor, double rotate,
                   const std::string& weight, const std::string& fill) {
   const std::string rot = rotate == 0 ? "" : fmt::format(" transform=\"rotate({} {:.1f} {:.1f})\"", rotate, x, y);
   body_ += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"{}\" text-anchor=\"{}\" font-weight=\"{}\" fill=\"{}\"{}>{}</text>\n",
+      "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"{}\" text-anchor=\"{}\" font-weight=\"{}\" "
+      "fill=\"{}\"{}>{}</text>\n",
       x, y, size, anchor, weight, fill, rot, escape(s));
 }
 
@@ -154,8 +166,9 @@ std::string Panel::clip_id() const { return fmt::format("clip_{:.0f}_{:.0f}", x,
 
 void Panel::draw_axes(Canvas& c, const std::string& xlabel, const std::string& ylabel, const std::string& title,
                       const std::vector<double>& xticks_given) const {
-  c.raw(fmt::format("<clipPath id=\"{}\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/></clipPath>\n",
-                    clip_id(), x, y, w, h));
+  c.raw(fmt::format(
+      "<clipPath id=\"{}\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/></clipPath>\n",
+      clip_id(), x, y, w, h));
   c.rect(x, y, w, h, "#fbfbfb", "none");
   const int nx = std::max(2, static_cast<int>(w / 90)), ny = std::max(2, static_cast<int>(h / 60));
   // A coarse step can leave a single tick inside a short axis; ask for more until there are three.
@@ -192,9 +205,10 @@ double legend_width(const std::vector<LegendEntry>& entries) {
 
 void legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries) {
   const double w = legend_width(entries), h = 8 + 20.0 * static_cast<double>(entries.size());
-  c.raw(fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" "
-                    "fill-opacity=\"0.9\" stroke=\"#bbb\" rx=\"3\"/>\n",
-                    x, y, w, h));
+  c.raw(
+      fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" "
+                  "fill-opacity=\"0.9\" stroke=\"#bbb\" rx=\"3\"/>\n",
+                  x, y, w, h));
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const double yy = y + 14 + 20.0 * static_cast<double>(i);
     c.line(x + 8, yy, x + 32, yy, entries[i].colour, 2.2, entries[i].dash);

@@ -40,8 +40,8 @@ namespace {
 FeatureRegistry make_builtin() {
   FeatureRegistry r;
   r.add({"normals3", 3, "paper (z, pitch): (1/M) sum over planar keypoints of |n_x|, |n_y|, |n_z|", normals3});
-  r.add({"azimuth16", 16,
-         "paper (roll): per 22.5 deg azimuth slice, planar keypoints with |n_z| > 0.9, divided by M", azimuth16});
+  r.add({"azimuth16", 16, "paper (roll): per 22.5 deg azimuth slice, planar keypoints with |n_z| > 0.9, divided by M",
+         azimuth16});
   r.add({"information6", 6,
          "Gelfand 2003: ascending eigenvalues of the point-to-plane information matrix, points scaled by mean range",
          information6});

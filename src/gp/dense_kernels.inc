@@ -10,12 +10,10 @@ using Mat = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using CMat = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
 Mat view(double* p, long rows, long cols, long ld) { return {p, rows, cols, Eigen::OuterStride<>(ld)}; }
-CMat view(const double* p, long rows, long cols, long ld) {
-  return {p, rows, cols, Eigen::OuterStride<>(ld)};
-}
+CMat view(const double* p, long rows, long cols, long ld) { return {p, rows, cols, Eigen::OuterStride<>(ld)}; }
 
-void gemm(bool ta, bool tb, long m, long n, long k, double alpha, const double* a, long lda,
-          const double* b, long ldb, double beta, double* c, long ldc) {
+void gemm(bool ta, bool tb, long m, long n, long k, double alpha, const double* a, long lda, const double* b, long ldb,
+          double beta, double* c, long ldc) {
   Mat C = view(c, m, n, ldc);
   const CMat A = ta ? view(a, k, m, lda) : view(a, m, k, lda);
   const CMat B = tb ? view(b, n, k, ldb) : view(b, k, n, ldb);
@@ -69,8 +67,7 @@ void se_exp(long m, long n, double* k, long ldk, const double* a2, const double*
   }
 }
 
-const debias::gp::detail::DenseKernels kTable{DEBIAS_GP_ISA_NAME, gemm,  syrk_lower,
-                                              potrf_lower,       trsm_lower, se_exp};
+const debias::gp::detail::DenseKernels kTable{DEBIAS_GP_ISA_NAME, gemm, syrk_lower, potrf_lower, trsm_lower, se_exp};
 
 }  // namespace
 

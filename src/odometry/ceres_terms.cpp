@@ -67,18 +67,15 @@ bool PoseManifold::MinusJacobian(const double* /*x*/, double* jacobian) const {
   return true;
 }
 
-PointToPlaneCost::PointToPlaneCost(const Vec3& p, const Vec3& q, const Vec3& n, double t,
-                                   bool continuous, double sigma)
+PointToPlaneCost::PointToPlaneCost(const Vec3& p, const Vec3& q, const Vec3& n, double t, bool continuous, double sigma)
     : p_(p), q_(q), n_(n / sigma), t_(t), continuous_(continuous) {}
 
-bool PointToPlaneCost::Evaluate(const double* const* parameters, double* residuals,
-                                double** jacobians) const {
+bool PointToPlaneCost::Evaluate(const double* const* parameters, double* residuals, double** jacobians) const {
   const Mat4 T = pose_from_params(parameters[0]);
   const Vec6 w = Eigen::Map<const Vec6>(parameters[1]);
   Mat3x6 Je, Jw;
   const bool want = jacobians != nullptr;
-  const Vec3 e = measurement_error(T, w, p_, q_, t_, continuous_, want ? &Je : nullptr,
-                                   want ? &Jw : nullptr);
+  const Vec3 e = measurement_error(T, w, p_, q_, t_, continuous_, want ? &Je : nullptr, want ? &Jw : nullptr);
   residuals[0] = n_.dot(e);
   if (want) {
     if (jacobians[0] != nullptr) write_pose_jacobian<1>(n_.transpose() * Je, jacobians[0]);
@@ -87,18 +84,15 @@ bool PointToPlaneCost::Evaluate(const double* const* parameters, double* residua
   return true;
 }
 
-PointToPointCost::PointToPointCost(const Vec3& p, const Vec3& q, double t, bool continuous,
-                                   double sigma)
+PointToPointCost::PointToPointCost(const Vec3& p, const Vec3& q, double t, bool continuous, double sigma)
     : p_(p), q_(q), t_(t), continuous_(continuous), inv_sigma_(1.0 / sigma) {}
 
-bool PointToPointCost::Evaluate(const double* const* parameters, double* residuals,
-                                double** jacobians) const {
+bool PointToPointCost::Evaluate(const double* const* parameters, double* residuals, double** jacobians) const {
   const Mat4 T = pose_from_params(parameters[0]);
   const Vec6 w = Eigen::Map<const Vec6>(parameters[1]);
   Mat3x6 Je, Jw;
   const bool want = jacobians != nullptr;
-  const Vec3 e = measurement_error(T, w, p_, q_, t_, continuous_, want ? &Je : nullptr,
-                                   want ? &Jw : nullptr);
+  const Vec3 e = measurement_error(T, w, p_, q_, t_, continuous_, want ? &Je : nullptr, want ? &Jw : nullptr);
   Eigen::Map<Vec3> res(residuals);
   res = inv_sigma_ * e;
   if (want) {
@@ -108,8 +102,7 @@ bool PointToPointCost::Evaluate(const double* const* parameters, double* residua
   return true;
 }
 
-bool MotionPriorCost::Evaluate(const double* const* parameters, double* residuals,
-                               double** jacobians) const {
+bool MotionPriorCost::Evaluate(const double* const* parameters, double* residuals, double** jacobians) const {
   const Mat4 T1 = pose_from_params(parameters[0]);
   const Vec6 w1 = Eigen::Map<const Vec6>(parameters[1]);
   const Mat4 T2 = pose_from_params(parameters[2]);
@@ -117,9 +110,8 @@ bool MotionPriorCost::Evaluate(const double* const* parameters, double* residual
   Mat12x6 J[4];
   const auto want = [&](int i) { return jacobians != nullptr && jacobians[i] != nullptr; };
   Eigen::Map<Vec12> res(residuals);
-  res = motion_prior_residual(T1, w1, T2, w2, dt_, W_, want(0) ? &J[0] : nullptr,
-                            want(1) ? &J[1] : nullptr, want(2) ? &J[2] : nullptr,
-                            want(3) ? &J[3] : nullptr);
+  res = motion_prior_residual(T1, w1, T2, w2, dt_, W_, want(0) ? &J[0] : nullptr, want(1) ? &J[1] : nullptr,
+                              want(2) ? &J[2] : nullptr, want(3) ? &J[3] : nullptr);
   if (want(0)) write_pose_jacobian<12>(J[0], jacobians[0]);
   if (want(1)) write_velocity_jacobian<12>(J[1], jacobians[1]);
   if (want(2)) write_pose_jacobian<12>(J[2], jacobians[2]);
@@ -127,15 +119,13 @@ bool MotionPriorCost::Evaluate(const double* const* parameters, double* residual
   return true;
 }
 
-bool StatePriorCost::Evaluate(const double* const* parameters, double* residuals,
-                              double** jacobians) const {
+bool StatePriorCost::Evaluate(const double* const* parameters, double* residuals, double** jacobians) const {
   const Mat4 T = pose_from_params(parameters[0]);
   const Vec6 w = Eigen::Map<const Vec6>(parameters[1]);
   Mat12x6 Je, Jw;
   const auto want = [&](int i) { return jacobians != nullptr && jacobians[i] != nullptr; };
   Eigen::Map<Vec12> res(residuals);
-  res = state_prior_residual(
-      T, w, T_mean_, w_mean_, W_, want(0) ? &Je : nullptr, want(1) ? &Jw : nullptr);
+  res = state_prior_residual(T, w, T_mean_, w_mean_, W_, want(0) ? &Je : nullptr, want(1) ? &Jw : nullptr);
   if (want(0)) write_pose_jacobian<12>(Je, jacobians[0]);
   if (want(1)) write_velocity_jacobian<12>(Jw, jacobians[1]);
   return true;

@@ -15,8 +15,8 @@ void GemanMcClure::evaluate(double s, double out[3]) const {
 
 Mat4 pose_at(const Mat4& T, const Vec6& varpi, double t) { return se3_exp(t * varpi) * T; }
 
-Vec3 measurement_error(const Mat4& T, const Vec6& varpi, const Vec3& p, const Vec3& q, double t,
-                       bool continuous, Mat3x6* J_eps, Mat3x6* J_varpi) {
+Vec3 measurement_error(const Mat4& T, const Vec6& varpi, const Vec3& p, const Vec3& q, double t, bool continuous,
+                       Mat3x6* J_eps, Mat3x6* J_varpi) {
   const Mat3 C = T.topLeftCorner<3, 3>();
   const Vec3 r = T.topRightCorner<3, 1>();
   Vec3 pp = p;  // p' = exp(-t varpi^) p: the point in the frame of T_k
@@ -57,9 +57,8 @@ Mat12 whitening(const Mat12& information) {
   return llt.matrixU();  // A = U^T U
 }
 
-Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, const Vec6& w2,
-                            double dt, const Mat12& W, Mat12x6* J_eps1, Mat12x6* J_w1,
-                            Mat12x6* J_eps2, Mat12x6* J_w2) {
+Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, const Vec6& w2, double dt, const Mat12& W,
+                            Mat12x6* J_eps1, Mat12x6* J_w1, Mat12x6* J_eps2, Mat12x6* J_w2) {
   const Mat4 T21 = T2 * se3_inverse(T1);
   const Vec6 xi = se3_log(T21);
   const Mat6 Jinv = se3_left_jacobian_inverse(xi);
@@ -74,8 +73,7 @@ Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, cons
     for (int i = 0; i < 6; ++i) {
       Vec6 d = Vec6::Zero();
       d(i) = h;
-      G.col(i) = (se3_left_jacobian_inverse(xi + d) * w2 - se3_left_jacobian_inverse(xi - d) * w2) /
-                 (2.0 * h);
+      G.col(i) = (se3_left_jacobian_inverse(xi + d) * w2 - se3_left_jacobian_inverse(xi - d) * w2) / (2.0 * h);
     }
     Mat12x6 J;
     if (J_eps1 != nullptr) {
@@ -105,8 +103,8 @@ Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, cons
   return W * e;
 }
 
-Vec12 state_prior_residual(const Mat4& T, const Vec6& w, const Mat4& T_mean, const Vec6& w_mean,
-                           const Mat12& W, Mat12x6* J_eps, Mat12x6* J_w) {
+Vec12 state_prior_residual(const Mat4& T, const Vec6& w, const Mat4& T_mean, const Vec6& w_mean, const Mat12& W,
+                           Mat12x6* J_eps, Mat12x6* J_w) {
   const Vec6 xi = se3_log(T * se3_inverse(T_mean));
   Vec12 e;
   e.head<6>() = xi;

@@ -20,13 +20,14 @@ std::size_t block_count(std::size_t n, std::size_t block) { return (n + block - 
 template <typename F>
 void for_blocks(std::size_t n, std::size_t block, const F& f) {
   const std::size_t nb = block_count(n, block);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t b = r.begin(); b != r.end(); ++b) {
-                        f(b * block, std::min(n, (b + 1) * block), b);
-                      }
-                    },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, nb, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+          f(b * block, std::min(n, (b + 1) * block), b);
+        }
+      },
+      tbb::simple_partitioner());
 }
 
 // Adds the motion prior and the marginal prior of x_{k-1} to the 24-dim system over
@@ -36,8 +37,8 @@ double add_priors(const Window& window, const State& prev, const State& cur, con
   double cost = 0.0;
   {
     Mat12x6 Je, Jw;
-    const Vec12 r = state_prior_residual(prev.T, prev.w, window.previous.T, window.previous.w,
-                                         window.previous_W, &Je, &Jw);
+    const Vec12 r =
+        state_prior_residual(prev.T, prev.w, window.previous.T, window.previous.w, window.previous_W, &Je, &Jw);
     Eigen::Matrix<double, 12, 12> J;
     J << Je, Jw;
     H.topLeftCorner<12, 12>() += J.transpose() * J;
@@ -46,8 +47,7 @@ double add_priors(const Window& window, const State& prev, const State& cur, con
   }
   if (use_motion_prior) {
     Mat12x6 J1, J2, J3, J4;
-    const Vec12 r =
-        motion_prior_residual(prev.T, prev.w, cur.T, cur.w, window.dt, W_motion, &J1, &J2, &J3, &J4);
+    const Vec12 r = motion_prior_residual(prev.T, prev.w, cur.T, cur.w, window.dt, W_motion, &J1, &J2, &J3, &J4);
     Eigen::Matrix<double, 12, 24> J;
     J << J1, J2, J3, J4;
     H += J.transpose() * J;
@@ -68,9 +68,8 @@ bool finite_state(const State& x) { return x.T.allFinite() && x.w.allFinite(); }
 
 }  // namespace
 
-std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map,
-                                  const State& x, double gate, bool continuous,
-                                  const OdometryConfig& config) {
+std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map, const State& x, double gate,
+                                  bool continuous, const OdometryConfig& config) {
   const std::size_t n = samples.size();
   const std::size_t block = std::max<std::size_t>(1, config.block_size);
   std::vector<std::vector<Correspondence>> parts(block_count(n, block));
@@ -109,9 +108,8 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
   return all;
 }
 
-NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x,
-                           const GemanMcClure& loss, bool continuous,
-                           const OdometryConfig& config) {
+NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x, const GemanMcClure& loss,
+                           bool continuous, const OdometryConfig& config) {
   const std::size_t n = matches.size();
   const std::size_t block = std::max<std::size_t>(1, config.block_size);
   std::vector<NormalEquations> parts(block_count(n, block));
@@ -160,10 +158,9 @@ NormalEquations accumulate(const std::vector<Correspondence>& matches, const Sta
 namespace {
 
 // Full window information and cost at (prev, cur) for the given matches.
-void evaluate_window(const std::vector<Correspondence>& matches, const Window& window,
-                     const State& prev, const State& cur, const GemanMcClure& loss,
-                     const Mat12& W_motion, bool continuous, const OdometryConfig& config,
-                     RegistrationResult& res) {
+void evaluate_window(const std::vector<Correspondence>& matches, const Window& window, const State& prev,
+                     const State& cur, const GemanMcClure& loss, const Mat12& W_motion, bool continuous,
+                     const OdometryConfig& config, RegistrationResult& res) {
   const NormalEquations ne = accumulate(matches, cur, loss, continuous, config);
   Mat24 H = Mat24::Zero();
   Vec24 g = Vec24::Zero();
@@ -178,13 +175,11 @@ void evaluate_window(const std::vector<Correspondence>& matches, const Window& w
 
 bool converged_step(const Mat4& before, const Mat4& after, const OdometryConfig& config) {
   const Vec6 d = se3_log(after * se3_inverse(before));
-  return d.head<3>().norm() < config.convergence_translation &&
-         d.tail<3>().norm() < config.convergence_rotation;
+  return d.head<3>().norm() < config.convergence_translation && d.tail<3>().norm() < config.convergence_rotation;
 }
 
-void solve_ceres(const std::vector<Correspondence>& matches, const Window& window, State& prev,
-                 State& cur, const RegistrationOptions& options, const Mat12& W_motion,
-                 const OdometryConfig& config) {
+void solve_ceres(const std::vector<Correspondence>& matches, const Window& window, State& prev, State& cur,
+                 const RegistrationOptions& options, const Mat12& W_motion, const OdometryConfig& config) {
   double p1[12], p2[12];
   pose_to_params(prev.T, p1);
   pose_to_params(cur.T, p2);
@@ -200,21 +195,17 @@ void solve_ceres(const std::vector<Correspondence>& matches, const Window& windo
   problem.AddParameterBlock(cur.w.data(), 6);
   for (const Correspondence& c : matches) {
     if (c.planar) {
-      problem.AddResidualBlock(new PointToPlaneCost(c.p, c.q, c.n, c.t, options.continuous,
-                                                    config.plane_sigma),
-                               &loss, p2, cur.w.data());
+      problem.AddResidualBlock(new PointToPlaneCost(c.p, c.q, c.n, c.t, options.continuous, config.plane_sigma), &loss,
+                               p2, cur.w.data());
     } else {
-      problem.AddResidualBlock(
-          new PointToPointCost(c.p, c.q, c.t, options.continuous, config.point_sigma), &loss, p2,
-          cur.w.data());
+      problem.AddResidualBlock(new PointToPointCost(c.p, c.q, c.t, options.continuous, config.point_sigma), &loss, p2,
+                               cur.w.data());
     }
   }
-  problem.AddResidualBlock(
-      new StatePriorCost(window.previous.T, window.previous.w, window.previous_W), nullptr, p1,
-      prev.w.data());
+  problem.AddResidualBlock(new StatePriorCost(window.previous.T, window.previous.w, window.previous_W), nullptr, p1,
+                           prev.w.data());
   if (config.use_motion_prior) {
-    problem.AddResidualBlock(new MotionPriorCost(window.dt, W_motion), nullptr, p1, prev.w.data(),
-                             p2, cur.w.data());
+    problem.AddResidualBlock(new MotionPriorCost(window.dt, W_motion), nullptr, p1, prev.w.data(), p2, cur.w.data());
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
@@ -229,15 +220,13 @@ void solve_ceres(const std::vector<Correspondence>& matches, const Window& windo
 
 }  // namespace
 
-RegistrationResult register_frame_window(const std::vector<Sample>& samples, const VoxelMap& map,
-                                         const Window& window, const RegistrationOptions& options,
-                                         const OdometryConfig& config) {
+RegistrationResult register_frame_window(const std::vector<Sample>& samples, const VoxelMap& map, const Window& window,
+                                         const RegistrationOptions& options, const OdometryConfig& config) {
   RegistrationResult res;
   State prev = window.previous;
   State cur = window.current;
   const GemanMcClure loss(options.gm_scale);
-  const Vec6 qc = (Vec6() << Vec3::Constant(config.qc_translation),
-                   Vec3::Constant(config.qc_rotation)).finished();
+  const Vec6 qc = (Vec6() << Vec3::Constant(config.qc_translation), Vec3::Constant(config.qc_rotation)).finished();
   const Mat12 W_motion = whitening(motion_prior_information(window.dt, qc));
   std::vector<Correspondence> matches;
   for (int it = 0; it < options.max_iterations; ++it) {

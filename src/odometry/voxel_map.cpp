@@ -11,9 +11,7 @@ VoxelMap::VoxelMap(double voxel_size, int max_points_per_voxel, double min_point
       max_points_(max_points_per_voxel),
       min_distance2_(min_point_distance * min_point_distance) {}
 
-Eigen::Vector3i VoxelMap::key(const Eigen::Vector3d& p) const {
-  return (p / voxel_size_).array().floor().cast<int>();
-}
+Eigen::Vector3i VoxelMap::key(const Eigen::Vector3d& p) const { return (p / voxel_size_).array().floor().cast<int>(); }
 
 void VoxelMap::add(const std::vector<MapPoint>& points) {
   for (const MapPoint& mp : points) {

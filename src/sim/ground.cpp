@@ -89,13 +89,15 @@ void add_ground(World& world, const Layout& L) {
     const auto nc = L.index().nearest(center, far + kTile);
     if (!nc.found) return;
     if (nc.dist < fine + kTile) {
-      grid(L, origin, 0.5, fine + 1.0, 0.0,
-           [&](const GroundSample& c, double /*dmin*/) { return c.nearest.dist <= fine; }, meshes[t]);
+      grid(
+          L, origin, 0.5, fine + 1.0, 0.0,
+          [&](const GroundSample& c, double /*dmin*/) { return c.nearest.dist <= fine; }, meshes[t]);
     }
     // Terrain overlaps the fine grid by a 4 m band, 3 cm lower, so there is no crack between them,
     // and it never reaches the curbs (where a coarse cell would cut through the step).
-    grid(L, origin, 2.0, far, -0.03,
-         [&](const GroundSample& c, double dmin) { return dmin >= fine - 4.0 && c.nearest.dist <= far; }, meshes[t]);
+    grid(
+        L, origin, 2.0, far, -0.03,
+        [&](const GroundSample& c, double dmin) { return dmin >= fine - 4.0 && c.nearest.dist <= far; }, meshes[t]);
   });
   for (auto& m : meshes) {
     if (!m.triangles.empty()) world.add_triangles(m.vertices, m.triangles, m.materials);

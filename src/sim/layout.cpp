@@ -13,10 +13,14 @@ Layout::Layout(const WorldConfig& config, const PathIndex& index, std::uint64_t 
 
 District Layout::district(const Eigen::Vector2d& p) const {
   switch (config_.scene) {
-    case Scene::kStreet: break;
-    case Scene::kTunnel: return District::kTunnel;
-    case Scene::kOpenField: return District::kOpen;
-    case Scene::kHighway: return District::kHighway;
+    case Scene::kStreet:
+      break;
+    case Scene::kTunnel:
+      return District::kTunnel;
+    case Scene::kOpenField:
+      return District::kOpen;
+    case Scene::kHighway:
+      return District::kHighway;
   }
   const auto ix = static_cast<std::int64_t>(std::floor(p.x() / config_.district_size));
   const auto iy = static_cast<std::int64_t>(std::floor(p.y() / config_.district_size));
@@ -46,7 +50,8 @@ double Layout::terrain_noise(const Eigen::Vector2d& p) const {
     return rng::Stream(rng::hash(seed_, 0x7E44ULL, rng::cell_key(a, b))).uniform(-1.0, 1.0);
   };
   const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
-  return (1 - sy) * ((1 - sx) * v(ix, iy) + sx * v(ix + 1, iy)) + sy * ((1 - sx) * v(ix, iy + 1) + sx * v(ix + 1, iy + 1));
+  return (1 - sy) * ((1 - sx) * v(ix, iy) + sx * v(ix + 1, iy)) +
+         sy * ((1 - sx) * v(ix, iy + 1) + sx * v(ix + 1, iy + 1));
 }
 
 std::optional<GroundSample> Layout::ground(const Eigen::Vector2d& p, double max_dist) const {
@@ -60,9 +65,10 @@ std::optional<GroundSample> Layout::ground(const Eigen::Vector2d& p, double max_
   const double edge_z = road_z - config_.crown_slope * W;
   if (d <= W) {
     g.z = road_z - config_.crown_slope * d;
-    const bool lane = std::abs(d - 1.75) < 0.25 &&
-                      ((static_cast<std::int64_t>(std::floor(p.x() / 3.0)) +
-                        static_cast<std::int64_t>(std::floor(p.y() / 3.0))) & 1) == 0;
+    const bool lane =
+        std::abs(d - 1.75) < 0.25 &&
+        ((static_cast<std::int64_t>(std::floor(p.x() / 3.0)) + static_cast<std::int64_t>(std::floor(p.y() / 3.0))) &
+         1) == 0;
     const bool edge_line = dist != District::kResidential && d > W - 0.5 && d < W - 0.2;
     g.surface = (lane || edge_line) ? Surface::kLaneMark : Surface::kRoad;
     return g;
@@ -96,11 +102,16 @@ double Layout::ground_z(const Eigen::Vector2d& p) const {
 
 Material Layout::material(Surface s, District d) {
   switch (s) {
-    case Surface::kRoad: return {0.16f, false};
-    case Surface::kLaneMark: return {0.62f, false};
-    case Surface::kCurb: return {0.34f, false};
-    case Surface::kSidewalk: return {0.27f, false};
-    case Surface::kTerrain: return {d == District::kOpen ? 0.38f : 0.30f, false};  // vegetation is bright in NIR
+    case Surface::kRoad:
+      return {0.16f, false};
+    case Surface::kLaneMark:
+      return {0.62f, false};
+    case Surface::kCurb:
+      return {0.34f, false};
+    case Surface::kSidewalk:
+      return {0.27f, false};
+    case Surface::kTerrain:
+      return {d == District::kOpen ? 0.38f : 0.30f, false};  // vegetation is bright in NIR
   }
   return {};
 }

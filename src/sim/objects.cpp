@@ -20,9 +20,9 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
 struct Frame2 {
-  Vec2 pos;   // footprint centre
-  Vec2 along; // unit, parallel to the track
-  Vec2 out;   // unit, away from the track
+  Vec2 pos;    // footprint centre
+  Vec2 along;  // unit, parallel to the track
+  Vec2 out;    // unit, away from the track
 };
 
 class Placer {
@@ -40,7 +40,8 @@ class Placer {
   /// Footprint centre `offset` from the track on this cell's side, `shift` along it.
   [[nodiscard]] std::optional<Frame2> anchor(double offset, double shift = 0.0) const {
     Frame2 f{near_.foot + near_.normal * offset + near_.tangent * shift, near_.tangent, near_.normal};
-    if (std::floor(f.pos.x() / cell_) != static_cast<double>(ix_) || std::floor(f.pos.y() / cell_) != static_cast<double>(iy_))
+    if (std::floor(f.pos.x() / cell_) != static_cast<double>(ix_) ||
+        std::floor(f.pos.y() / cell_) != static_cast<double>(iy_))
       return std::nullopt;
     return f;
   }
@@ -153,7 +154,8 @@ void fence(Placer& P, rng::Stream& s, double off, bool wall) {
     P.box(*f, half, 0.12, z0, z0 + s.uniform(1.0, 2.4), Material{static_cast<float>(s.uniform(0.2, 0.4)), false});
   } else {
     // Picket fence: posts every 2 m and a rail, so lasers see through it in places.
-    for (double a = -half; a <= half + 1e-9; a += 2.0) P.cylinder(f->pos + f->along * a, z0, z0 + 1.2, 0.05, Material{0.3f, false});
+    for (double a = -half; a <= half + 1e-9; a += 2.0)
+      P.cylinder(f->pos + f->along * a, z0, z0 + 1.2, 0.05, Material{0.3f, false});
     Frame2 rail = *f;
     P.box(rail, half, 0.03, z0 + 0.8, z0 + 1.05, Material{0.3f, false});
   }
@@ -218,7 +220,8 @@ void generate_cell(World& w, const Layout& L, std::int64_t ix, std::int64_t iy) 
       if (s_pole.chance(0.2 * dens)) pole(P, s_pole, W + 1.2, s_pole.chance(0.3));
       if (s_tree.chance(0.15 * dens)) tree(P, s_tree, W + s_tree.uniform(8.0, 30.0), 0.0);
       break;
-    case District::kTunnel: break;  // the tunnel's walls come from add_tunnel, not from cells
+    case District::kTunnel:
+      break;  // the tunnel's walls come from add_tunnel, not from cells
   }
 }
 

@@ -17,11 +17,11 @@ class PathIndex {
 
   struct Nearest {
     bool found = false;
-    double dist = 0.0;          ///< horizontal distance to the track [m]
-    Eigen::Vector2d foot;       ///< closest track point (xy)
-    double z = 0.0;             ///< track (sensor) height at the foot
-    Eigen::Vector2d tangent;    ///< unit direction of travel at the foot
-    Eigen::Vector2d normal;     ///< unit vector from the foot towards the query (tangent-left if on it)
+    double dist = 0.0;        ///< horizontal distance to the track [m]
+    Eigen::Vector2d foot;     ///< closest track point (xy)
+    double z = 0.0;           ///< track (sensor) height at the foot
+    Eigen::Vector2d tangent;  ///< unit direction of travel at the foot
+    Eigen::Vector2d normal;   ///< unit vector from the foot towards the query (tangent-left if on it)
   };
   /// Closest point of the track within `max_dist` (found = false if none).
   [[nodiscard]] Nearest nearest(const Eigen::Vector2d& q, double max_dist) const;

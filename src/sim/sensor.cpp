@@ -27,9 +27,12 @@ SensorModel parse_sensor_model(const std::string& name) {
 
 const char* to_string(SensorModel model) {
   switch (model) {
-    case SensorModel::kHdl64: return "hdl64";
-    case SensorModel::kHdl32: return "hdl32";
-    case SensorModel::kVlp16: return "vlp16";
+    case SensorModel::kHdl64:
+      return "hdl64";
+    case SensorModel::kHdl32:
+      return "hdl32";
+    case SensorModel::kVlp16:
+      return "vlp16";
   }
   return "?";
 }

@@ -80,9 +80,11 @@ Eigen::Vector3d beam(double elevation, double azimuth) {
 void check_inputs(const geometry::Trajectory& T, const std::vector<double>& times) {
   if (T.empty()) throw InputError("simulator: empty trajectory");
   if (times.size() != T.size())
-    throw InputError("simulator: " + std::to_string(times.size()) + " time stamps for " + std::to_string(T.size()) + " poses");
+    throw InputError("simulator: " + std::to_string(times.size()) + " time stamps for " + std::to_string(T.size()) +
+                     " poses");
   for (std::size_t k = 1; k < times.size(); ++k)
-    if (!(times[k] > times[k - 1])) throw InputError("simulator: time stamps not increasing at frame " + std::to_string(k));
+    if (!(times[k] > times[k - 1]))
+      throw InputError("simulator: time stamps not increasing at frame " + std::to_string(k));
 }
 
 }  // namespace
@@ -91,7 +93,8 @@ Simulator::Simulator(const SimConfig& config, geometry::Trajectory T_w_s, std::v
     : config_(config), T_w_s_(std::move(T_w_s)), times_(std::move(times)) {
   check_inputs(T_w_s_, times_);
   const auto t0 = std::chrono::steady_clock::now();
-  world_ = std::make_shared<const World>(generate_world(config_.world, T_w_s_, config_.world_seed.value_or(config_.seed)));
+  world_ =
+      std::make_shared<const World>(generate_world(config_.world, T_w_s_, config_.world_seed.value_or(config_.seed)));
   spdlog::info("sim world: {} triangles, {} cylinders, {} spheres ({:.1f} s)", world_->triangle_count(),
                world_->cylinder_count(), world_->sphere_count(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -192,7 +195,8 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
       const double t = (static_cast<double>(c) / N - 0.5) * period;
       tau[static_cast<std::size_t>(ci)] = motion ? t : 0.0;
       Mat4 T = Tk;
-      if (motion) T = t < 0 ? geometry::se3_exp((t / dt_prev) * xi_prev) * Tk : geometry::se3_exp((t / dt_next) * xi_next) * Tk;
+      if (motion)
+        T = t < 0 ? geometry::se3_exp((t / dt_prev) * xi_prev) * Tk : geometry::se3_exp((t / dt_next) * xi_next) * Tk;
       Tc[static_cast<std::size_t>(ci)] = T;
       if (deskew) Mc[static_cast<std::size_t>(ci)] = geometry::se3_inverse(Tk) * T;
       const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
@@ -235,14 +239,19 @@ SimFrame Simulator::frame_detailed(std::size_t k) const {
           if (first_r > 1e29) continue;
           range = first_r;
         }
-        rng::Stream rs(rng::hash(config_.seed, 0x5CA7ULL, k, static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(N) + static_cast<std::uint64_t>(c)));
+        rng::Stream rs(
+            rng::hash(config_.seed, 0x5CA7ULL, k,
+                      static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(N) + static_cast<std::uint64_t>(c)));
         if (rs.chance(S.dropout_probability)) continue;
         const double noise = S.range_noise_sigma * rs.normal();
         range += calib_.d_range[ul] + noise;
-        if (B.range_walk.enabled) range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, I), B.range_walk.exponent);
+        if (B.range_walk.enabled)
+          range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, I), B.range_walk.exponent);
         if (range < S.min_range || range > S.max_range) continue;
         Eigen::Vector3d p = range * nominal_dirs_[static_cast<std::size_t>(c * L + l)].cast<double>();
-        if (deskew) p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p + Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
+        if (deskew)
+          p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p +
+              Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
         const std::size_t slot = ul * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
         const float refl = static_cast<float>(std::round(std::clamp(S.reflectance_gain * I, 0.0, 1.0) * 100.0) / 100.0);
         pts[slot] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), refl};

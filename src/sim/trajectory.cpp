@@ -16,8 +16,8 @@ using geometry::Vec3;
 Mat4 kitti00_Tr() {
   Mat4 Tr = Mat4::Identity();
   Tr << 4.276802385584e-04, -9.999672484946e-01, -8.084491683471e-03, -1.198459927713e-02,  //
-      -7.210626507497e-03, 8.081198471645e-03, -9.999413164504e-01, -5.403984729748e-02,   //
-      9.999738645903e-01, 4.859485810390e-04, -7.206933692422e-03, -2.921968648686e-01,    //
+      -7.210626507497e-03, 8.081198471645e-03, -9.999413164504e-01, -5.403984729748e-02,    //
+      9.999738645903e-01, 4.859485810390e-04, -7.206933692422e-03, -2.921968648686e-01,     //
       0, 0, 0, 1;
   return Tr;
 }
@@ -90,7 +90,9 @@ SimTrajectory builtin_path(const PathConfig& cfg) {
     Vec3 r = Vec3::Zero();
     Mat3 C = Mat3::Identity();
     switch (cfg.kind) {
-      case PathKind::kStraight: r = Vec3(s, 0, 0); break;
+      case PathKind::kStraight:
+        r = Vec3(s, 0, 0);
+        break;
       case PathKind::kLoop: {
         const double R = cfg.length / (2 * pi), a = s / R;
         r = Vec3(R * std::sin(a), R * (1 - std::cos(a)), 0);

@@ -122,7 +122,8 @@ void World::add_box(const geometry::Mat4& pose, const Eigen::Vector3d& half, con
 void World::add_plane(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double half,
                       const Material& material) {
   const Eigen::Vector3d n = normal.normalized();
-  const Eigen::Vector3d a = (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
+  const Eigen::Vector3d a =
+      (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
   const Eigen::Vector3d b = n.cross(a);
   const std::array<Eigen::Vector3f, 4> v = {
       (center - half * a - half * b).cast<float>(), (center + half * a - half * b).cast<float>(),
@@ -137,9 +138,9 @@ void World::add_cylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& top
   if (impl_->committed) throw std::logic_error("sim::World: add after commit");
   auto& I = *impl_;
   const auto r = static_cast<float>(radius);
-  I.cyl_vertices.insert(I.cyl_vertices.end(), {static_cast<float>(base.x()), static_cast<float>(base.y()),
-                                               static_cast<float>(base.z()), r, static_cast<float>(top.x()),
-                                               static_cast<float>(top.y()), static_cast<float>(top.z()), r});
+  I.cyl_vertices.insert(I.cyl_vertices.end(),
+                        {static_cast<float>(base.x()), static_cast<float>(base.y()), static_cast<float>(base.z()), r,
+                         static_cast<float>(top.x()), static_cast<float>(top.y()), static_cast<float>(top.z()), r});
   I.cyl_material.push_back(I.material_id(material));
   ++I.n_cyl;
 }
@@ -166,8 +167,8 @@ void World::commit() {
     auto* vb = static_cast<float*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
     std::copy(I.tri_vertices.begin(), I.tri_vertices.end(), vb);
-    auto* ib = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                   3 * sizeof(std::uint32_t), I.n_tri));
+    auto* ib = static_cast<std::uint32_t*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), I.n_tri));
     std::copy(I.tri_indices.begin(), I.tri_indices.end(), ib);
     I.attach(g, Kind::kTriangles, std::move(I.tri_material));
   }

@@ -30,9 +30,9 @@ struct SceneOptions {
   int rings = 64;
   int columns = 2000;
   float max_range = 80.0F;
-  float ground_slope = 0.0F;  ///< ground z = -height + ground_slope * x (a ramp ahead)
-  float range_noise = 0.0F;   ///< metres, Gaussian, along the ray (seeded, reproducible)
-  float back_wall_x = 0.0F;  ///< < 0: a second wall behind, x = back_wall_x, |y| < 30 m
+  float ground_slope = 0.0F;         ///< ground z = -height + ground_slope * x (a ramp ahead)
+  float range_noise = 0.0F;          ///< metres, Gaussian, along the ray (seeded, reproducible)
+  float back_wall_x = 0.0F;          ///< < 0: a second wall behind, x = back_wall_x, |y| < 30 m
   bool clockwise_from_back = false;  ///< rings start behind and turn clockwise (the simulator's order)
 };
 
@@ -95,8 +95,8 @@ inline SyntheticScan make_scene(const SceneOptions& o = {}) {
       if (best >= o.max_range) continue;
       const Eigen::Vector3d p = (best + static_cast<double>(o.range_noise) * noise(rng)) * d;
       const bool bright = what == Surface::kWall && std::fabs(p.y()) < 0.5;
-      s.scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-                               bright ? 0.95F : 0.3F});
+      s.scan.points.push_back(
+          {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), bright ? 0.95F : 0.3F});
       s.surface.push_back(what);
       s.normal.push_back(n.cast<float>());
     }

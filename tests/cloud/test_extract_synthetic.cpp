@@ -148,7 +148,8 @@ TEST(Extract, SelectionRuleAndFlags) {
 TEST(Extract, TimesAreCarried) {
   auto s = test::make_scene();
   s.scan.times.resize(s.scan.size());
-  for (std::size_t i = 0; i < s.scan.size(); ++i) s.scan.times[i] = 0.1F * static_cast<float>(i) / static_cast<float>(s.scan.size());
+  for (std::size_t i = 0; i < s.scan.size(); ++i)
+    s.scan.times[i] = 0.1F * static_cast<float>(i) / static_cast<float>(s.scan.size());
   const auto kp = cloud::extract_keypoints(s.scan, config(1e9, 50.0));
   ASSERT_TRUE(kp.has_times);
   for (const auto& k : kp.points) EXPECT_EQ(k.time, s.scan.times[k.index]);

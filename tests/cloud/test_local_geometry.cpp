@@ -47,7 +47,8 @@ TEST(LocalGeometry, NoisyPlanePlanarityMatchesNoiseVariance) {
   std::normal_distribution<float> noise(0.0F, 0.002F);
   std::vector<Vector3f> pts;
   for (int i = -10; i <= 10; ++i) {
-    for (int j = -10; j <= 10; ++j) pts.emplace_back(0.01F * static_cast<float>(i), 0.01F * static_cast<float>(j), noise(rng) - 2.0F);
+    for (int j = -10; j <= 10; ++j)
+      pts.emplace_back(0.01F * static_cast<float>(i), 0.01F * static_cast<float>(j), noise(rng) - 2.0F);
   }
   const auto g = local_geometry(pts.data(), pts.size(), Vector3f(0, 0, -2));
   const double var = 0.01 * 0.01 * (10.0 * 11.0 / 3.0);  // (1/21) sum_{-10..10} (0.01 i)^2
@@ -67,7 +68,8 @@ TEST(LocalGeometry, CylinderPatchNormalIsRadialAndPlanarityMatchesTheArc) {
     const double phi = 0.02 * i;
     for (int j = -2; j <= 2; ++j) {
       const double z = 0.05 * j;
-      pts.emplace_back(static_cast<float>(R * std::cos(phi)), static_cast<float>(R * std::sin(phi)), static_cast<float>(z));
+      pts.emplace_back(static_cast<float>(R * std::cos(phi)), static_cast<float>(R * std::sin(phi)),
+                       static_cast<float>(z));
       phis.push_back(phi);
       zs.push_back(z);
     }
@@ -92,10 +94,12 @@ TEST(LocalGeometry, CylinderPatchNormalIsRadialAndPlanarityMatchesTheArc) {
   std::vector<Vector3f> wide;
   for (int i = -5; i <= 5; ++i) {
     for (int j = -2; j <= 2; ++j) {
-      wide.emplace_back(static_cast<float>(R * std::cos(0.1 * i)), static_cast<float>(R * std::sin(0.1 * i)), 0.05F * static_cast<float>(j));
+      wide.emplace_back(static_cast<float>(R * std::cos(0.1 * i)), static_cast<float>(R * std::sin(0.1 * i)),
+                        0.05F * static_cast<float>(j));
     }
   }
-  EXPECT_LT(local_geometry(wide.data(), wide.size(), Vector3f(static_cast<float>(R), 0, 0)).planarity, g.planarity / 10.0F);
+  EXPECT_LT(local_geometry(wide.data(), wide.size(), Vector3f(static_cast<float>(R), 0, 0)).planarity,
+            g.planarity / 10.0F);
 }
 
 TEST(LocalGeometry, CornerIsNotPlanarButItsFacesAre) {

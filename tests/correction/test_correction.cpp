@@ -92,7 +92,8 @@ TEST(KappaWindowErrors, RowIndexing) {
   const Mat4 gt_rel = se3_inverse(f.gt[tau]) * f.gt[i];
   const Mat4 odom_rel = se3_inverse(f.odom[tau]) * f.odom[i];
   EXPECT_LT((xi[i] - se3_log(gt_rel * se3_inverse(odom_rel))).norm(), 1e-10);
-  EXPECT_GT((xi[i] - se3_log(se3_inverse(f.gt[tau - 1]) * f.gt[i] * f.odom[i].inverse() * f.odom[tau - 1])).norm(), 1e-4);
+  EXPECT_GT((xi[i] - se3_log(se3_inverse(f.gt[tau - 1]) * f.gt[i] * f.odom[i].inverse() * f.odom[tau - 1])).norm(),
+            1e-4);
 }
 
 TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
@@ -115,7 +116,8 @@ TEST(Algorithm1, EarlyFramesKeepOdometry) {
   const Fixture& f = fixture();
   const int kappa = 10;
   const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
-  for (int k = 0; k < kappa; ++k) EXPECT_EQ(corrected[static_cast<std::size_t>(k)], f.odom[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < kappa; ++k)
+    EXPECT_EQ(corrected[static_cast<std::size_t>(k)], f.odom[static_cast<std::size_t>(k)]);
   EXPECT_NE(corrected[static_cast<std::size_t>(kappa)], f.odom[static_cast<std::size_t>(kappa)]);
 }
 
@@ -173,8 +175,8 @@ TEST(Algorithm1, PaperDofsOnAVerticalBias) {
     odom.push_back(odom.back() * f.gt[k - 1].inverse() * f.gt[k] * se3_exp(-b));
   using debias::correction::Dof;
   const int kappa = 10;
-  const auto xi = debias::correction::select_dofs(kappa_window_errors(f.gt, odom, kappa),
-                                                  {Dof::kZ, Dof::kRoll, Dof::kPitch});
+  const auto xi =
+      debias::correction::select_dofs(kappa_window_errors(f.gt, odom, kappa), {Dof::kZ, Dof::kRoll, Dof::kPitch});
   const double before = kitti_t_err(f, odom), after = kitti_t_err(f, apply_correction(odom, xi, kappa));
   EXPECT_LT(after, 0.2 * before) << before << " % -> " << after << " %";
 }

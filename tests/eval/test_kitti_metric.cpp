@@ -34,9 +34,9 @@ class PublishedScores : public ::testing::TestWithParam<Published> {};
 
 TEST_P(PublishedScores, ReproducesFourSignificantDigits) {
   const Published& p = GetParam();
-  const auto m = evaluate_sequence(p.result, debias::io::read_poses(kData / p.gt),
-                                   debias::io::read_poses(kRef / p.result))
-                     .metrics;
+  const auto m =
+      evaluate_sequence(p.result, debias::io::read_poses(kData / p.gt), debias::io::read_poses(kRef / p.result))
+          .metrics;
   EXPECT_EQ(m.segments, p.segments);
   // The reference prints 4 decimals (4-5 significant digits): agree to half the last digit.
   EXPECT_NEAR(m.t_err_pct, p.t_err_pct, 0.00005) << m.t_err_pct;
@@ -44,13 +44,13 @@ TEST_P(PublishedScores, ReproducesFourSignificantDigits) {
   EXPECT_NEAR(m.r_err_deg_per_100m / 100.0, p.r_err_deg_per_m, 0.00005) << m.r_err_deg_per_100m;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ReferenceTrajectories, PublishedScores,
-    ::testing::Values(
-        Published{"reference-trajectories/ground_truth_pose_06.txt", "data_06_pred.txt", 0.3373, 0.0008, 570},
-        Published{"reference-trajectories/ground_truth_pose_01.txt", "data_01_pred.txt", 1.5382, 0.0040, 676},
-        Published{"kitti-gt/poses/09.txt", "data_09_pred.txt", 0.7780, 0.0038, 958}),
-    [](const auto& info) { return "seq" + info.param.result.substr(5, 2); });
+INSTANTIATE_TEST_SUITE_P(ReferenceTrajectories, PublishedScores,
+                         ::testing::Values(Published{"reference-trajectories/ground_truth_pose_06.txt",
+                                                     "data_06_pred.txt", 0.3373, 0.0008, 570},
+                                           Published{"reference-trajectories/ground_truth_pose_01.txt",
+                                                     "data_01_pred.txt", 1.5382, 0.0040, 676},
+                                           Published{"kitti-gt/poses/09.txt", "data_09_pred.txt", 0.7780, 0.0038, 958}),
+                         [](const auto& info) { return "seq" + info.param.result.substr(5, 2); });
 
 TEST(KittiMetric, SegmentCountsOfKittiGroundTruth) {
   const std::size_t expected[] = {3283, 676, 3453, 184, 43, 1806, 570, 317, 2813, 958, 464};

@@ -1,11 +1,11 @@
 // metrics.json / metrics.md / SVG writers: contents, the schema's shape, NaN handling.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 #include <string>
 
 #include "../../src/eval/svg.hpp"

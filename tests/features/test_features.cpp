@@ -25,10 +25,10 @@ Keypoint kp(Eigen::Vector3f p, Eigen::Vector3f n, bool planar, bool bright = fal
 KeypointCloud hand_cloud() {
   KeypointCloud c;
   const float nz = 0.95F, ny = std::sqrt(1.0F - 0.95F * 0.95F);
-  c.points = {kp({1, 0, 0}, {0, 0, 1}, true),                  // azimuth 0      -> slice 0
-              kp({0, 2, 0}, {0.6F, 0.8F, 0}, true),            // azimuth 90 deg -> slice 4
-              kp({-3, 0, 0}, {1, 0, 0}, false, true),          // not planar: ignored by normals
-              kp({1, -1, 0}, {0, ny, nz}, true)};              // azimuth 315    -> slice 14
+  c.points = {kp({1, 0, 0}, {0, 0, 1}, true),          // azimuth 0      -> slice 0
+              kp({0, 2, 0}, {0.6F, 0.8F, 0}, true),    // azimuth 90 deg -> slice 4
+              kp({-3, 0, 0}, {1, 0, 0}, false, true),  // not planar: ignored by normals
+              kp({1, -1, 0}, {0, ny, nz}, true)};      // azimuth 315    -> slice 14
   c.input_points = 40;
   c.ground_points = 10;
   return c;
@@ -114,8 +114,8 @@ TEST(Features, NormalHistogramFoldsOppositeNormals) {
   KeypointCloud c;
   c.points = {kp({1, 0, 0}, {1, 0, 0}, true), kp({-1, 0, 0}, {-1, 0, 0}, true),  // both bin 0
               kp({0, 1, 0}, {0, 1, 0}, true),                                    // 90 deg -> bin 4
-              kp({0, 0, 1}, {0, 0.5F, 0.8F}, true),                               // |n_z| = 0.848 -> bin 8
-              kp({0, 0, 1}, {0, 0, 1}, true)};                                    // bin 9
+              kp({0, 0, 1}, {0, 0.5F, 0.8F}, true),                              // |n_z| = 0.848 -> bin 8
+              kp({0, 0, 1}, {0, 0, 1}, true)};                                   // bin 9
   const auto h = features::normal_histogram10(c);
   EXPECT_DOUBLE_EQ(h(0), 0.4);
   EXPECT_DOUBLE_EQ(h(4), 0.2);

@@ -64,7 +64,8 @@ TEST_P(SklearnFixture, GradientMatchesCentralDifferences) {
     a(i) += eps;
     b(i) -= eps;
     const double fd = (*exact_lml(f["X"], f.vec("y"), Hyperparameters::unpack(a)) -
-                       *exact_lml(f["X"], f.vec("y"), Hyperparameters::unpack(b))) / (2 * eps);
+                       *exact_lml(f["X"], f.vec("y"), Hyperparameters::unpack(b))) /
+                      (2 * eps);
     EXPECT_NEAR(g(i), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "component " << i;
   }
 }

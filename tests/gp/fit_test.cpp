@@ -61,10 +61,10 @@ TEST(Fit, StandardizedFitReportsRawUnits) {
   c.method = Method::Exact;
   const GpModel m = fit_gp(X, y, c);
   const Hyperparameters h = m.hyper();
-  EXPECT_NEAR(std::exp(h.log_sn), 0.5, 0.1);       // true noise 0.5 in y units
-  EXPECT_GT(std::exp(h.log_length(0)), 2.0);        // x0 in units of 10: wiggle ~ 5
+  EXPECT_NEAR(std::exp(h.log_sn), 0.5, 0.1);  // true noise 0.5 in y units
+  EXPECT_GT(std::exp(h.log_length(0)), 2.0);  // x0 in units of 10: wiggle ~ 5
   EXPECT_LT(std::exp(h.log_length(0)), 10.0);
-  EXPECT_GT(std::exp(h.log_length(1)), 1e-2);       // irrelevant: much longer than its 1e-3 spread
+  EXPECT_GT(std::exp(h.log_length(1)), 1e-2);         // irrelevant: much longer than its 1e-3 spread
   EXPECT_LT(h.log_length(1), std::log(1e-3) + 20.0);  // ... but the prior keeps it finite
   Eigen::MatrixXd Xt;
   Eigen::VectorXd yt;
@@ -97,9 +97,9 @@ TEST(Fit, VfeAndSubsetPredictSensibly) {
   Eigen::VectorXd y, yt;
   synthetic(1500, X, y, 8);
   synthetic(300, Xt, yt, 9);
-  for (auto [method, sub] : {std::pair{Method::Vfe, SubsetPredict::Subset},
-                             std::pair{Method::SubsetOfData, SubsetPredict::Subset},
-                             std::pair{Method::SubsetOfData, SubsetPredict::FullVfe}}) {
+  for (auto [method, sub] :
+       {std::pair{Method::Vfe, SubsetPredict::Subset}, std::pair{Method::SubsetOfData, SubsetPredict::Subset},
+        std::pair{Method::SubsetOfData, SubsetPredict::FullVfe}}) {
     GpConfig c;
     c.method = method;
     c.subset_predict = sub;

@@ -115,12 +115,22 @@ TEST(MotionPrior, JacobiansMatchNumerical) {
   Mat12x6 J1, J2, J3, J4;
   const Vec12 r = motion_prior_residual(T1, w1, T2, w2, dt, W, &J1, &J2, &J3, &J4);
   // Exact motion gives zero error.
-  EXPECT_LT(motion_prior_residual(T1, w1, Mat4(se3_exp(dt * w1) * T1), w1, dt, W, nullptr, nullptr, nullptr, nullptr).norm(), 1e-8);
+  EXPECT_LT(
+      motion_prior_residual(T1, w1, Mat4(se3_exp(dt * w1) * T1), w1, dt, W, nullptr, nullptr, nullptr, nullptr).norm(),
+      1e-8);
   EXPECT_GT(r.norm(), 0.0);
-  const auto f1 = [&](const Mat4& X) { return motion_prior_residual(X, w1, T2, w2, dt, W, nullptr, nullptr, nullptr, nullptr); };
-  const auto f2 = [&](const Vec6& X) { return motion_prior_residual(T1, X, T2, w2, dt, W, nullptr, nullptr, nullptr, nullptr); };
-  const auto f3 = [&](const Mat4& X) { return motion_prior_residual(T1, w1, X, w2, dt, W, nullptr, nullptr, nullptr, nullptr); };
-  const auto f4 = [&](const Vec6& X) { return motion_prior_residual(T1, w1, T2, X, dt, W, nullptr, nullptr, nullptr, nullptr); };
+  const auto f1 = [&](const Mat4& X) {
+    return motion_prior_residual(X, w1, T2, w2, dt, W, nullptr, nullptr, nullptr, nullptr);
+  };
+  const auto f2 = [&](const Vec6& X) {
+    return motion_prior_residual(T1, X, T2, w2, dt, W, nullptr, nullptr, nullptr, nullptr);
+  };
+  const auto f3 = [&](const Mat4& X) {
+    return motion_prior_residual(T1, w1, X, w2, dt, W, nullptr, nullptr, nullptr, nullptr);
+  };
+  const auto f4 = [&](const Vec6& X) {
+    return motion_prior_residual(T1, w1, T2, X, dt, W, nullptr, nullptr, nullptr, nullptr);
+  };
   const auto check = [](const Mat12x6& a, const Mat12x6& n) { EXPECT_LT((a - n).norm(), 1e-5 * (1.0 + n.norm())); };
   check(J1, numeric_pose<12>(f1, T1));
   check(J2, numeric_vec<12>(f2, w1));

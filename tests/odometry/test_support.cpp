@@ -62,7 +62,9 @@ struct Cloud {
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
   [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i](static_cast<int>(d)); }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
 
@@ -76,8 +78,7 @@ struct KeyHash {
 
 }  // namespace
 
-cloud::KeypointCloud simple_keypoints(const std::vector<Eigen::Vector3f>& points, double voxel,
-                                      int k, double eps_p) {
+cloud::KeypointCloud simple_keypoints(const std::vector<Eigen::Vector3f>& points, double voxel, int k, double eps_p) {
   std::unordered_map<Eigen::Vector3i, std::size_t, KeyHash> first;
   std::vector<std::size_t> chosen;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -156,24 +157,24 @@ bool intersect(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 std::vector<Box> box_world() {
   std::vector<Box> w;
   w.push_back({{-100, -50, -2.73}, {250, 50, -1.73}});  // ground, sensor 1.73 m above
-  w.push_back({{-100, 9, -1.73}, {250, 10, 6}});         // left facade
-  w.push_back({{-100, -10, -1.73}, {250, -9, 6}});       // right facade
-  w.push_back({{150, -10, -1.73}, {151, 10, 6}});        // far end
-  for (int i = -8; i < 30; ++i) {  // posts every 7 m, alternating sides and sizes
+  w.push_back({{-100, 9, -1.73}, {250, 10, 6}});        // left facade
+  w.push_back({{-100, -10, -1.73}, {250, -9, 6}});      // right facade
+  w.push_back({{150, -10, -1.73}, {151, 10, 6}});       // far end
+  for (int i = -8; i < 30; ++i) {                       // posts every 7 m, alternating sides and sizes
     const double x = 7.0 * i + (i % 3) * 1.3;
     const double y = (i % 2 == 0) ? 6.5 : -6.0;
     const double s = 0.3 + 0.1 * (i % 4);
     w.push_back({{x, y, -1.73}, {x + s, y + s, 1.5 + 0.3 * (i % 5)}});
   }
-  w.push_back({{20, 3, -1.73}, {24, 5, 0.5}});   // a parked van
+  w.push_back({{20, 3, -1.73}, {24, 5, 0.5}});    // a parked van
   w.push_back({{45, -5, -1.73}, {49, -3, 0.0}});  // a parked car
   return w;
 }
 
 }  // namespace
 
-cloud::KeypointCloud box_world_scan(const geometry::Mat4& T_w_s, double time_span,
-                                    const geometry::Vec6& velocity, int azimuth_steps) {
+cloud::KeypointCloud box_world_scan(const geometry::Mat4& T_w_s, double time_span, const geometry::Vec6& velocity,
+                                    int azimuth_steps) {
   static const std::vector<Box> world = box_world();
   cloud::KeypointCloud out;
   out.has_times = time_span > 0.0;

@@ -16,14 +16,13 @@ std::vector<Eigen::Vector3f> read_ply_xyz(const std::filesystem::path& path);
 
 /// First point per voxel of `voxel` metres; normal and planarity from the k nearest raw points.
 /// A point is planar when (l1 + l2 + l3) / l1 > eps_p (the paper's rule, l1 smallest).
-cloud::KeypointCloud simple_keypoints(const std::vector<Eigen::Vector3f>& points, double voxel,
-                                      int k = 15, double eps_p = 30.0);
+cloud::KeypointCloud simple_keypoints(const std::vector<Eigen::Vector3f>& points, double voxel, int k = 15,
+                                      double eps_p = 30.0);
 
 /// A synthetic "box world" scan: a street canyon (ground, two walls, posts, boxes) sampled as a
 /// lidar at T_w_s would see it, as keypoints with exact normals. `time_span` > 0 spreads point
 /// times over [-time_span, 0] and applies the motion `velocity` (STEAM body velocity) to them.
 cloud::KeypointCloud box_world_scan(const geometry::Mat4& T_w_s, double time_span = 0.0,
-                                    const geometry::Vec6& velocity = geometry::Vec6::Zero(),
-                                    int azimuth_steps = 720);
+                                    const geometry::Vec6& velocity = geometry::Vec6::Zero(), int azimuth_steps = 720);
 
 }  // namespace debias::odometry::test

@@ -27,7 +27,8 @@ inline std::shared_ptr<const debias::sim::World> flat_ground(float albedo = 0.3f
   return w;
 }
 
-inline debias::sim::Simulator single_pose(const debias::sim::SimConfig& c, std::shared_ptr<const debias::sim::World> w) {
+inline debias::sim::Simulator single_pose(const debias::sim::SimConfig& c,
+                                          std::shared_ptr<const debias::sim::World> w) {
   return debias::sim::Simulator(c, {Eigen::Matrix4d::Identity()}, {0.0}, std::move(w));
 }
 

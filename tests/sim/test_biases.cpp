@@ -79,7 +79,7 @@ TEST(SimBias, RangeWalkGrowsWithDarkness) {
   for (const auto& [slot, p] : walked) {
     const auto& q = ideal.at(slot);
     const double dr = simtest::range_of(p) - simtest::range_of(q);
-    EXPECT_NEAR(dr, c.biases.range_walk.walk_m * std::pow(1.0 - q.reflectance, 2.0), 2.5e-3) ;
+    EXPECT_NEAR(dr, c.biases.range_walk.walk_m * std::pow(1.0 - q.reflectance, 2.0), 2.5e-3);
     (p.x > 0 ? dark : bright) = dr;
     EXPECT_FLOAT_EQ(p.reflectance, q.reflectance);
   }

@@ -9,9 +9,9 @@
 namespace debias::cloud {
 
 struct GroundConfig {
-  float sensor_height = 1.73F;  ///< metres above the ground (KITTI's Velodyne)
-  float max_slope_deg = 10.0F;  ///< steepest ground slope between consecutive ground returns
-  float step_tolerance = 0.05F; ///< metres of height noise allowed on top of the slope
+  float sensor_height = 1.73F;   ///< metres above the ground (KITTI's Velodyne)
+  float max_slope_deg = 10.0F;   ///< steepest ground slope between consecutive ground returns
+  float step_tolerance = 0.05F;  ///< metres of height noise allowed on top of the slope
 };
 
 /// Per-point ground flag (1 = ground).
@@ -23,7 +23,8 @@ struct GroundConfig {
 /// return, not the previous return, lets the road continue behind a car or a curb, and the
 /// local (not global) reference makes ramps and hills ground. Points farther than the last
 /// ground return but too high (cars, walls, trees) are not ground.
-std::vector<std::uint8_t> segment_ground(const io::Scan& scan, const RangeImage& image, const GroundConfig& config = {});
+std::vector<std::uint8_t> segment_ground(const io::Scan& scan, const RangeImage& image,
+                                         const GroundConfig& config = {});
 /// Same, writing into `ground` (resized to the scan) and reusing its memory.
 void segment_ground(const io::Scan& scan, const RangeImage& image, const GroundConfig& config,
                     std::vector<std::uint8_t>& ground);

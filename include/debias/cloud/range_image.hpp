@@ -11,11 +11,11 @@ namespace debias::cloud {
 
 /// How rows are assigned.
 struct RangeImageConfig {
-  int columns = 2048;           ///< azimuth bins over 360 degrees (HDL-64E at 10 Hz: ~2000 points a ring)
-  int min_rings = 8;            ///< ring detection from scan order is trusted for [min_rings, max_rings]
+  int columns = 2048;  ///< azimuth bins over 360 degrees (HDL-64E at 10 Hz: ~2000 points a ring)
+  int min_rings = 8;   ///< ring detection from scan order is trusted for [min_rings, max_rings]
   int max_rings = 256;
-  int fallback_rows = 64;       ///< rows when the scan is not stored ring by ring (elevation bins)
-  float min_range = 0.5F;       ///< metres; closer points are treated as invalid (no geometry, no ground)
+  int fallback_rows = 64;  ///< rows when the scan is not stored ring by ring (elevation bins)
+  float min_range = 0.5F;  ///< metres; closer points are treated as invalid (no geometry, no ground)
 };
 
 /// Row/column of every point plus the image of point indices.

@@ -20,8 +20,7 @@ using geometry::Vec6;
 /// The kappa-window errors of an odometry trajectory against ground truth (both T_w_s, same
 /// frame, same length N). Returns N - kappa rows; row i belongs to frame tau = kappa + i.
 /// Throws InputError when the lengths differ or kappa is not in [1, N-1].
-std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s,
-                                      int kappa);
+std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajectory& odom_T_w_s, int kappa);
 
 /// Algorithm 1 of the paper: distributes a predicted window error xi*(tau) evenly over the
 /// kappa frames of the window by correcting every frame-to-frame step,

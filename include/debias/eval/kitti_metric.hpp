@@ -74,8 +74,8 @@ struct SequenceMetrics {
 };
 
 struct Totals {
-  Metrics pooled;              ///< over all segments / frame pairs of all sequences (devkit total)
-  Metrics mean_of_sequences;   ///< unweighted mean of the per-sequence values (NaN entries skipped)
+  Metrics pooled;                         ///< over all segments / frame pairs of all sequences (devkit total)
+  Metrics mean_of_sequences;              ///< unweighted mean of the per-sequence values (NaN entries skipped)
   std::vector<LengthMetrics> per_length;  ///< pooled per segment length
 };
 
@@ -91,8 +91,8 @@ std::vector<SegmentError> sequence_segment_errors(const Trajectory& gt_cam, cons
 
 /// The metric of one sequence (camera-frame poses, the same number of frames).
 /// Throws InputError, naming `name`, when the lengths differ or a trajectory is empty.
-SequenceMetrics evaluate_sequence(const std::string& name, const Trajectory& gt_cam,
-                                  const Trajectory& result_cam, const MetricOptions& options = {});
+SequenceMetrics evaluate_sequence(const std::string& name, const Trajectory& gt_cam, const Trajectory& result_cam,
+                                  const MetricOptions& options = {});
 
 /// Pools several sequences (segment-weighted total as the devkit, and the mean of sequences).
 Totals pool(const std::vector<SequenceMetrics>& sequences, const MetricOptions& options = {});

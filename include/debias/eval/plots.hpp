@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 enum class PoseFrame { camera, velodyne };
 
 struct LabelledTrajectory {
-  std::string label;   ///< e.g. "ground truth", "odometry", "corrected"
-  Trajectory poses;    ///< T_w_s in the frame given to the plot
+  std::string label;  ///< e.g. "ground truth", "odometry", "corrected"
+  Trajectory poses;   ///< T_w_s in the frame given to the plot
 };
 
 /// Two panels: the top view with equal aspect ratio, and the height profile against the distance

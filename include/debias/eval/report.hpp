@@ -32,11 +32,11 @@ struct Run {
 };
 
 /// metrics.json of a single run. Throws std::runtime_error when the file cannot be written.
-void write_metrics_json(const fs::path& path, const std::vector<SequenceMetrics>& sequences,
-                        const Totals& totals, const ReportMeta& meta = {});
+void write_metrics_json(const fs::path& path, const std::vector<SequenceMetrics>& sequences, const Totals& totals,
+                        const ReportMeta& meta = {});
 /// metrics.md of a single run: one table of sequences and totals, one of errors per length.
-void write_metrics_md(const fs::path& path, const std::vector<SequenceMetrics>& sequences,
-                      const Totals& totals, const ReportMeta& meta = {});
+void write_metrics_md(const fs::path& path, const std::vector<SequenceMetrics>& sequences, const Totals& totals,
+                      const ReportMeta& meta = {});
 /// The same table as plain aligned text (what `debias evaluate` prints).
 std::string format_metrics_table(const std::vector<SequenceMetrics>& sequences, const Totals& totals);
 

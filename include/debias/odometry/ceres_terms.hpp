@@ -45,10 +45,8 @@ void pose_to_params(const Mat4& T, double* x);
 /// Point-to-plane: r = n^T e / sigma (1 residual); blocks (pose, velocity).
 class PointToPlaneCost final : public ceres::SizedCostFunction<1, 12, 6> {
  public:
-  PointToPlaneCost(const Vec3& p, const Vec3& q, const Vec3& n, double t, bool continuous,
-                   double sigma);
-  bool Evaluate(const double* const* parameters, double* residuals,
-                double** jacobians) const override;
+  PointToPlaneCost(const Vec3& p, const Vec3& q, const Vec3& n, double t, bool continuous, double sigma);
+  bool Evaluate(const double* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   Vec3 p_, q_, n_;
@@ -60,8 +58,7 @@ class PointToPlaneCost final : public ceres::SizedCostFunction<1, 12, 6> {
 class PointToPointCost final : public ceres::SizedCostFunction<3, 12, 6> {
  public:
   PointToPointCost(const Vec3& p, const Vec3& q, double t, bool continuous, double sigma);
-  bool Evaluate(const double* const* parameters, double* residuals,
-                double** jacobians) const override;
+  bool Evaluate(const double* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   Vec3 p_, q_;
@@ -74,8 +71,7 @@ class PointToPointCost final : public ceres::SizedCostFunction<3, 12, 6> {
 class MotionPriorCost final : public ceres::SizedCostFunction<12, 12, 6, 12, 6> {
  public:
   MotionPriorCost(double dt, const Mat12& W) : dt_(dt), W_(W) {}
-  bool Evaluate(const double* const* parameters, double* residuals,
-                double** jacobians) const override;
+  bool Evaluate(const double* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   double dt_;
@@ -85,10 +81,8 @@ class MotionPriorCost final : public ceres::SizedCostFunction<12, 12, 6, 12, 6> 
 /// Gaussian prior on one state (the marginal of the previous frame); blocks (pose, velocity).
 class StatePriorCost final : public ceres::SizedCostFunction<12, 12, 6> {
  public:
-  StatePriorCost(const Mat4& T_mean, const Vec6& w_mean, const Mat12& W)
-      : T_mean_(T_mean), w_mean_(w_mean), W_(W) {}
-  bool Evaluate(const double* const* parameters, double* residuals,
-                double** jacobians) const override;
+  StatePriorCost(const Mat4& T_mean, const Vec6& w_mean, const Mat12& W) : T_mean_(T_mean), w_mean_(w_mean), W_(W) {}
+  bool Evaluate(const double* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   Mat4 T_mean_;

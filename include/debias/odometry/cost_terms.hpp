@@ -54,8 +54,8 @@ struct GemanMcClure {
 /// continuous = false, T(t) = T and J_varpi is zero. Either Jacobian pointer may be null.
 ///   de/deps   = C^T [I, -p'^],                p' = exp(-t varpi^) p,  C the rotation of T
 ///   de/ddelta = t C^T [I, -p'^] J(-t varpi)  (J the left Jacobian of SE(3))
-Vec3 measurement_error(const Mat4& T, const Vec6& varpi, const Vec3& p, const Vec3& q, double t,
-                       bool continuous, Mat3x6* J_eps, Mat3x6* J_varpi);
+Vec3 measurement_error(const Mat4& T, const Vec6& varpi, const Vec3& p, const Vec3& q, double t, bool continuous,
+                       Mat3x6* J_eps, Mat3x6* J_varpi);
 
 /// Q(dt)^-1 for the white-noise-on-acceleration prior (see the file comment), closed form:
 /// [12/dt^3 Qc^-1, -6/dt^2 Qc^-1; -6/dt^2 Qc^-1, 4/dt Qc^-1].
@@ -68,15 +68,14 @@ Mat12 whitening(const Mat12& information);
 /// derivative of J^-1(xi) varpi_2 w.r.t. xi is taken by central differences (6x6, once per call),
 /// everything else is closed form:
 ///   dxi/deps_1 = -J^-1(xi) Ad(T_2 T_1^-1),  dxi/deps_2 = J^-1(xi).
-Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, const Vec6& w2,
-                            double dt, const Mat12& W, Mat12x6* J_eps1, Mat12x6* J_w1, Mat12x6* J_eps2,
-                            Mat12x6* J_w2);
+Vec12 motion_prior_residual(const Mat4& T1, const Vec6& w1, const Mat4& T2, const Vec6& w2, double dt, const Mat12& W,
+                            Mat12x6* J_eps1, Mat12x6* J_w1, Mat12x6* J_eps2, Mat12x6* J_w2);
 
 /// Whitened Gaussian prior on one state around (T_mean, w_mean): r = W [ln(T T_mean^-1)^vee;
 /// w - w_mean]; used for the marginal of the previous frame in the sliding window.
 /// J_eps = W [J^-1(xi); 0], J_w = W [0; I].
-Vec12 state_prior_residual(const Mat4& T, const Vec6& w, const Mat4& T_mean, const Vec6& w_mean,
-                           const Mat12& W, Mat12x6* J_eps, Mat12x6* J_w);
+Vec12 state_prior_residual(const Mat4& T, const Vec6& w, const Mat4& T_mean, const Vec6& w_mean, const Mat12& W,
+                           Mat12x6* J_eps, Mat12x6* J_w);
 
 /// T(t) = exp(t varpi^) T: the pose of a point at time t (relative to the frame stamp).
 Mat4 pose_at(const Mat4& T, const Vec6& varpi, double t);

@@ -13,9 +13,9 @@
 //   4. add the keypoints to the map (world frame, normals rotated), drop voxels beyond max_range.
 // Robustness: the first frame's velocity has a weak prior (initial_velocity_sigma), so frame 1's
 // registration sets it; the first frames iterate longer; in continuous time frame 0 is put into
-// the map again, de-skewed with the velocity frame 1 estimated, and frame 1 re-registered. A frame with too few matches or a
-// non-finite solve takes the motion-prior prediction (FrameResult::fallback, counted and logged).
-// A pose is never NaN.
+// the map again, de-skewed with the velocity frame 1 estimated, and frame 1 re-registered. A frame with too few matches
+// or a non-finite solve takes the motion-prior prediction (FrameResult::fallback, counted and logged). A pose is never
+// NaN.
 #include <cstddef>
 
 #include "debias/cloud/keypoint.hpp"
@@ -50,10 +50,10 @@ class LidarOdometry {
   OdometryConfig config_;
   VoxelMap map_;
   geometry::Trajectory poses_;
-  State last_;                                // x_{k-1}
-  Mat12 last_W_ = Mat12::Identity();          // whitening of its marginal
+  State last_;                        // x_{k-1}
+  Mat12 last_W_ = Mat12::Identity();  // whitening of its marginal
   double last_time_ = 0.0;
-  std::vector<Sample> first_samples_;         // frame 0, re-deskewed once varpi_0 is known
+  std::vector<Sample> first_samples_;  // frame 0, re-deskewed once varpi_0 is known
   std::size_t fallbacks_ = 0;
   double model_sse_ = 0.0;
   std::size_t model_samples_ = 0;

@@ -48,16 +48,16 @@ struct Correspondence {
 
 /// The sliding window of two states.
 struct Window {
-  State previous;                 ///< x_{k-1}: initial value and mean of its marginal prior
+  State previous;                        ///< x_{k-1}: initial value and mean of its marginal prior
   Mat12 previous_W = Mat12::Identity();  ///< whitening of that marginal prior (W^T W = information)
-  State current;                  ///< x_k: initial guess (the constant-velocity prediction)
-  double dt = 0.1;                ///< seconds between the two frame stamps
+  State current;                         ///< x_k: initial guess (the constant-velocity prediction)
+  double dt = 0.1;                       ///< seconds between the two frame stamps
 };
 
 struct RegistrationOptions {
-  double gate = 1.0;              ///< metres, max correspondence distance
-  double gm_scale = 1.0;          ///< Geman-McClure c, whitened units
-  bool continuous = false;        ///< per-point poses T(t) (needs sample times)
+  double gate = 1.0;        ///< metres, max correspondence distance
+  double gm_scale = 1.0;    ///< Geman-McClure c, whitened units
+  bool continuous = false;  ///< per-point poses T(t) (needs sample times)
   int max_iterations = 30;
 };
 
@@ -65,19 +65,18 @@ struct RegistrationResult {
   State previous, current;
   int iterations = 0;
   std::size_t matches = 0;
-  std::size_t inliers = 0;        ///< matches with u^2 < c^2
-  double cost = 0.0;              ///< F at the solution
+  std::size_t inliers = 0;               ///< matches with u^2 < c^2
+  double cost = 0.0;                     ///< F at the solution
   Mat6 pose_information = Mat6::Zero();  ///< measurement-only information of eps_k (IRLS weights)
   Mat24 information = Mat24::Zero();     ///< full window information at the solution
   bool converged = false;
-  bool ok = false;                ///< false: too few matches or a non-finite step
+  bool ok = false;  ///< false: too few matches or a non-finite step
 };
 
 /// Nearest-neighbour matches of the samples under state x (parallel over fixed blocks; output
 /// order is the sample order, independent of the thread count).
-std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map,
-                                  const State& x, double gate, bool continuous,
-                                  const OdometryConfig& config);
+std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map, const State& x, double gate,
+                                  bool continuous, const OdometryConfig& config);
 
 /// The measurement part of the normal equations at x_k: H = sum w J^T J, g = sum w J^T r over
 /// [eps_k, delta_k] (12), cost = sum rho(u^2). Deterministic block reduction.
@@ -87,13 +86,11 @@ struct NormalEquations {
   double cost = 0.0;
   std::size_t inliers = 0;
 };
-NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x,
-                           const GemanMcClure& loss, bool continuous,
-                           const OdometryConfig& config);
+NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x, const GemanMcClure& loss,
+                           bool continuous, const OdometryConfig& config);
 
 /// Registers one frame. The solver is OdometryConfig::solver.
-RegistrationResult register_frame_window(const std::vector<Sample>& samples, const VoxelMap& map,
-                                         const Window& window, const RegistrationOptions& options,
-                                         const OdometryConfig& config);
+RegistrationResult register_frame_window(const std::vector<Sample>& samples, const VoxelMap& map, const Window& window,
+                                         const RegistrationOptions& options, const OdometryConfig& config);
 
 }  // namespace debias::odometry

@@ -24,10 +24,10 @@ struct SensorConfig {
   /// Firings per revolution per laser; 0 = model default (HDL-64E: 2000, which gives ~120k
   /// returns a frame in a street scene, as in KITTI; HDL-32E: 1800; VLP-16: 1800).
   int azimuth_steps = 0;
-  double rate_hz = 10.0;          ///< revolutions per second (KITTI: 10 Hz)
-  double min_range = 2.0;         ///< returns closer than this are discarded [m]
-  double max_range = 120.0;       ///< HDL-64E nominal maximum range [m]
-  double range_noise_sigma = 0.02;  ///< zero-mean Gaussian range noise [m] (HDL-64E spec: < 2 cm)
+  double rate_hz = 10.0;               ///< revolutions per second (KITTI: 10 Hz)
+  double min_range = 2.0;              ///< returns closer than this are discarded [m]
+  double max_range = 120.0;            ///< HDL-64E nominal maximum range [m]
+  double range_noise_sigma = 0.02;     ///< zero-mean Gaussian range noise [m] (HDL-64E spec: < 2 cm)
   double dropout_probability = 0.005;  ///< random loss of a return, independent of the scene
   /// A return whose received intensity (see reflectance model) is below this is lost, which is
   /// why dark surfaces far away and grazing hits thin out as on the real sensor.
@@ -49,7 +49,7 @@ struct SensorConfig {
 struct CalibrationBias {
   bool enabled = false;
   double elevation_sigma_deg = 0.15;
-  double range_sigma = 0.015;  ///< [m]
+  double range_sigma = 0.015;      ///< [m]
   double azimuth_sigma_deg = 0.0;  ///< per-laser azimuth offset (off by default)
 };
 
@@ -121,18 +121,18 @@ const char* to_string(Scene scene);
 /// The procedural world built around the trajectory.
 struct WorldConfig {
   Scene scene = Scene::kStreet;
-  double sensor_height = 1.73;      ///< velodyne above the road [m] (KITTI car)
-  double road_half_width = 4.5;     ///< kept free of objects [m]
-  double crown_slope = 0.02;        ///< road cross-slope, falling off both sides of the centre
-  double curb_height = 0.12;        ///< sidewalk above the road edge [m]
-  double sidewalk_width = 3.0;      ///< [m]
-  double ground_fine_extent = 24.0; ///< half-width of the 0.5 m ground grid around the path [m]
-  double ground_extent = 90.0;      ///< half-width of the coarse terrain around the path [m]
-  double district_size = 160.0;     ///< size of the cells that pick urban/residential/open/highway
-  double object_cell = 8.0;         ///< cell of the spatial hash that places objects [m]
-  double density = 1.0;             ///< scales object counts
-  double tunnel_height = 5.0;       ///< ceiling above the road centre [m] (Scene::kTunnel)
-  double tunnel_walkway = 1.0;      ///< raised walkway between road edge and wall [m] (Scene::kTunnel)
+  double sensor_height = 1.73;       ///< velodyne above the road [m] (KITTI car)
+  double road_half_width = 4.5;      ///< kept free of objects [m]
+  double crown_slope = 0.02;         ///< road cross-slope, falling off both sides of the centre
+  double curb_height = 0.12;         ///< sidewalk above the road edge [m]
+  double sidewalk_width = 3.0;       ///< [m]
+  double ground_fine_extent = 24.0;  ///< half-width of the 0.5 m ground grid around the path [m]
+  double ground_extent = 90.0;       ///< half-width of the coarse terrain around the path [m]
+  double district_size = 160.0;      ///< size of the cells that pick urban/residential/open/highway
+  double object_cell = 8.0;          ///< cell of the spatial hash that places objects [m]
+  double density = 1.0;              ///< scales object counts
+  double tunnel_height = 5.0;        ///< ceiling above the road centre [m] (Scene::kTunnel)
+  double tunnel_walkway = 1.0;       ///< raised walkway between road edge and wall [m] (Scene::kTunnel)
 };
 
 /// Everything the simulator needs besides the trajectory.

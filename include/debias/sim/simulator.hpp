@@ -34,9 +34,9 @@ namespace debias::sim {
 
 /// One simulated sweep with what a test needs to check the model.
 struct SimFrame {
-  io::Scan scan;                    ///< points (times filled for raw motion-distorted output)
-  std::vector<std::uint16_t> laser; ///< laser index per point
-  std::vector<std::uint32_t> column;///< firing column per point
+  io::Scan scan;                      ///< points (times filled for raw motion-distorted output)
+  std::vector<std::uint16_t> laser;   ///< laser index per point
+  std::vector<std::uint32_t> column;  ///< firing column per point
 };
 
 class Simulator {
@@ -77,8 +77,8 @@ class Simulator {
 };
 
 struct WriteOptions {
-  io::Calibration calib;         ///< written as calib.txt (Tr converts the poses to camera-0)
-  std::size_t first = 0;         ///< frames [first, last) are written; poses/times cover them
+  io::Calibration calib;  ///< written as calib.txt (Tr converts the poses to camera-0)
+  std::size_t first = 0;  ///< frames [first, last) are written; poses/times cover them
   std::size_t last = static_cast<std::size_t>(-1);
   /// Called after each frame with (frames done, total); from worker threads, serialized.
   std::function<void(std::size_t, std::size_t)> progress;

@@ -40,9 +40,9 @@ PathKind parse_path_kind(const std::string& name);
 
 struct PathConfig {
   PathKind kind = PathKind::kStraight;
-  double length = 200.0;     ///< [m]
-  double speed = 10.0;       ///< [m/s]
-  double rate_hz = 10.0;     ///< frame rate
+  double length = 200.0;  ///< [m]
+  double speed = 10.0;    ///< [m/s]
+  double rate_hz = 10.0;  ///< frame rate
   double hill_amplitude = 3.0;
   double hill_wavelength = 120.0;
 };
