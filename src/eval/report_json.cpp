@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "debias/eval/report.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/version.hpp"
 
 namespace debias::eval {
@@ -58,13 +59,7 @@ ordered_json header_json(const ReportMeta& meta) {
   return j;
 }
 
-void write_file(const fs::path& path, const ordered_json& j) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << j.dump(2) << '\n';
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-}
+void write_file(const fs::path& path, const ordered_json& j) { io::write_file_atomically(path, j.dump(2) + "\n"); }
 
 }  // namespace
 

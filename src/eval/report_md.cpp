@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "debias/eval/report.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/version.hpp"
 
 namespace debias::eval {
@@ -72,13 +73,7 @@ std::string md_per_length(const std::vector<std::pair<std::string, const std::ve
   return s;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << text;
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-}
+void write_text(const fs::path& path, const std::string& text) { io::write_file_atomically(path, text); }
 
 }  // namespace
 

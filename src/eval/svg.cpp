@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "debias/io/text_file.hpp"
+
 namespace debias::eval::svg {
 
 const std::string& colour(std::size_t i) {
@@ -145,12 +147,7 @@ std::string Canvas::str() const {
          body_ + "</svg>\n";
 }
 
-void Canvas::save(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << str();
-  if (!out) throw std::runtime_error("failed writing " + path);
-}
+void Canvas::save(const std::string& path) const { io::write_file_atomically(path, str()); }
 
 void Panel::equal_aspect() {
   const double sx = w / xr.span(), sy = h / yr.span();

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "debias/io/error.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/map/topdown.hpp"
 
 namespace debias::map {
@@ -108,10 +109,11 @@ void write_png(const std::filesystem::path& path, const RgbImage& image) {
   chunk(out, "IHDR", ihdr);
   chunk(out, "IDAT", z);
   chunk(out, "IEND", {});
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
-  if (!f) throw InputError("png: cannot write " + path.string());
+  try {
+    io::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(out.data()), out.size()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("png: ") + e.what());
+  }
 }
 
 }  // namespace debias::map

@@ -1,4 +1,5 @@
 #include "debias/pipeline/bench.hpp"
+#include "debias/io/text_file.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -123,8 +124,8 @@ std::string run_bench(const Job& job, const BenchOptions& options) {
       ex + od, combined);
   const auto out = options.out.empty() ? std::filesystem::path("results") / "bench" / job.name : options.out;
   std::filesystem::create_directories(out);
-  std::ofstream(out / ("bench_" + seq->name() + ".json")) << j.dump(2) << "\n";
-  std::ofstream(out / ("bench_" + seq->name() + ".md")) << md;
+  io::write_file_atomically(out / ("bench_" + seq->name() + ".json"), j.dump(2) + "\n");
+  io::write_file_atomically(out / ("bench_" + seq->name() + ".md"), md);
   return md;
 }
 

@@ -52,6 +52,14 @@ std::vector<std::string> feature_parts(const std::string& spec) {
   return parts;
 }
 
+bool has_frame_inputs(const io::H5Store& store, const std::string& spec) {
+  for (const auto& part : feature_parts(spec)) {
+    const std::string odometry_path = odometry_feature_path(part);
+    if (!store.exists(odometry_path.empty() ? kExtract + "/features/" + part : odometry_path)) return false;
+  }
+  return true;
+}
+
 Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq) {
   std::vector<Eigen::MatrixXd> blocks;
   Eigen::Index cols = 0;

@@ -19,6 +19,10 @@ const std::vector<std::string>& odometry_feature_names();
 /// unknown name (naming it and the known ones).
 std::vector<std::string> feature_parts(const std::string& spec);
 
+/// True when every part of `spec` is in `store` (a store extracted before a set was registered
+/// lacks it).
+bool has_frame_inputs(const io::H5Store& store, const std::string& spec);
+
 /// Per-frame inputs of `spec` for every frame of the sequence in `store` (N x sum of dimensions).
 Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq);
 

@@ -9,8 +9,10 @@
 // Writes diagnosis.md and diagnosis.json beside the report.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -21,7 +23,9 @@
 #include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "inputs.hpp"
 #include "model_selection.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
@@ -132,7 +136,6 @@ Eigen::VectorXd linear_prediction(const std::vector<SequenceInputs>& seqs, const
 
 std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std::string>& feature_names) {
   const Job& job = ctx.job;
-  const auto kappa = static_cast<Eigen::Index>(job.kappa);
   std::vector<SequenceInputs> seqs;
   const fs::path cv_path = cv_store_path(job);
   std::optional<io::H5Store> cv;
@@ -152,10 +155,9 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
     q.Tr = seq->Tr();
     q.xi = store.read_matrix(kErrors + "/xi");
     for (const auto& f : feature_names) {
-      const std::string path = kExtract + "/features/" + f;
-      if (!store.exists(path)) continue;  // a store extracted before the feature was registered
-      const io::RowMatrixXd all = store.read_matrix(path);
-      q.inputs[f] = all.bottomRows(all.rows() - kappa);
+      if (!has_frame_inputs(store, f)) continue;  // a store extracted before the feature was registered
+      // Scored as the cv stage sees them: averaged over the window when stages.cv.inputs says so.
+      q.inputs[f] = window_inputs(read_frame_inputs(store, f, q.name), job.kappa, job.cv.inputs);
     }
     if (cv) {
       for (Dof d : job.cv.dofs) {
@@ -177,7 +179,11 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
 
 void run_diagnose(const StageContext& ctx) {
   const Job& job = ctx.job;
-  const auto feature_names = features::feature_registry().names();
+  // Every registered set, the odometry's own inputs, and the job's joined specs ("a+b").
+  std::vector<std::string> feature_names = features::feature_registry().names();
+  for (const auto& f : odometry_feature_names()) feature_names.push_back(f);
+  for (const auto& [dof, spec] : job.cv.features)
+    if (std::ranges::find(feature_names, spec) == feature_names.end()) feature_names.push_back(spec);
   const auto seqs = load(ctx, feature_names);
   if (seqs.size() < 2) throw InputError("diagnose needs at least two sequences with ground truth");
   const int kappa = job.kappa;
@@ -245,7 +251,7 @@ void run_diagnose(const StageContext& ctx) {
   }
   const double base = total_after(seqs, {}, kappa).t_err_pct;
 
-  std::ofstream md(job.output / "diagnosis.md");
+  std::ostringstream md;
   md << "# debias diagnosis: " << job.name << "\n\n";
   md << fmt::format(
       "Written by `debias diagnose` from the store: {} sequences with ground truth, {} error windows, kappa = {}.\n\n",
@@ -273,7 +279,10 @@ void run_diagnose(const StageContext& ctx) {
   // 3. What the inputs explain.
   md << "## What the features explain: out-of-sample R^2 per DOF\n\n";
   md << "Leave-one-sequence-out, pooled over folds, against predicting the training mean (0 = no better than\n"
-        "a constant, < 0 = worse). Linear: ridge regression on the standardised feature set.\n\n";
+        "a constant, < 0 = worse). Linear: ridge regression on the standardised feature set. Inputs as the cv\n"
+     << fmt::format("stage sees them (stages.cv.inputs = {}{}); the job's joined specs are scored as one set.\n\n",
+                    to_string(job.cv.inputs),
+                    job.cv.inputs == InputWindow::kKappa ? ": each averaged over the kappa frames of the window" : "");
   md << "| inputs | x | y | z | roll | pitch | yaw |\n|---|---|---|---|---|---|---|\n";
   for (const auto& f : feature_names) {
     if (!seqs[0].inputs.count(f)) continue;
@@ -298,7 +307,8 @@ void run_diagnose(const StageContext& ctx) {
     }
     md << " |\n";
   }
-  std::ofstream(job.output / "diagnosis.json") << js.dump(2) << "\n";
+  io::write_file_atomically(job.output / "diagnosis.md", md.str());
+  io::write_file_atomically(job.output / "diagnosis.json", js.dump(2) + "\n");
   spdlog::info("diagnose: {} and diagnosis.json written", (job.output / "diagnosis.md").string());
 }
 

@@ -7,6 +7,7 @@
 // trajectory keeps the figures of the others (so `--trajectory gt` can be added later).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/map/build.hpp"
 #include "debias/map/topdown.hpp"
 #include "debias/pipeline/progress.hpp"
@@ -259,9 +261,9 @@ void write_report(const StageContext& ctx) {
   }
   const fs::path dir = job.output / "maps";
   fs::create_directories(dir);
-  std::ofstream(dir / "map_quality.json") << report.dump(2) << "\n";
+  io::write_file_atomically(dir / "map_quality.json", report.dump(2) + "\n");
 
-  std::ofstream md(dir / "map_quality.md");
+  std::ostringstream md;
   md << "# Map quality: " << job.name << "\n\n";
   md << fmt::format(
       "OctoMap occupancy maps (resolution {} m; returns within {} - {} m; every {} frame(s); {}) of each sequence "
@@ -296,6 +298,7 @@ void write_report(const StageContext& ctx) {
   for (auto& [name, s] : report["sequences"].items())
     if (s.contains("picture")) md << " `" << s["picture"].get<std::string>() << "`";
   md << "\n";
+  io::write_file_atomically(dir / "map_quality.md", md.str());
   spdlog::info("map: {}", (dir / "map_quality.md").string());
 }
 

@@ -1,6 +1,7 @@
 // report: the KITTI metric of the odometry and of its correction, as the paper's Table I.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <cmath>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
+#include "debias/io/text_file.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
@@ -74,7 +76,7 @@ void run_report(const StageContext& ctx) {
   eval::write_runs_json(job.output / "report.json", runs, meta);
 
   // report.md: the paper's Table I, then what a reader needs to trust it.
-  std::ofstream md(job.output / "report.md");
+  std::ostringstream md;
   md << "# " << meta.title << "\n\n";
   md << "Dataset: "
      << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
@@ -169,6 +171,7 @@ void run_report(const StageContext& ctx) {
   }
   md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "
         "`poses/odometry/`, `poses/corrected/`.\n";
+  io::write_file_atomically(job.output / "report.md", md.str());
   spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(), pct(ta.t_err_pct),
                corrected ? pct(cor.totals.pooled.t_err_pct) : "n/a");
 }
