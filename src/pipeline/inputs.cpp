@@ -89,7 +89,21 @@ Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& s
   return out;
 }
 
-Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window) {
+Eigen::MatrixXd centred_moving_average(const Eigen::MatrixXd& per_frame, int width) {
+  if (width <= 1 || per_frame.rows() == 0) return per_frame;
+  const Eigen::Index n = per_frame.rows(), half = width / 2;
+  Eigen::MatrixXd prefix = Eigen::MatrixXd::Zero(n + 1, per_frame.cols());
+  for (Eigen::Index i = 0; i < n; ++i) prefix.row(i + 1) = prefix.row(i) + per_frame.row(i);
+  Eigen::MatrixXd out(n, per_frame.cols());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index lo = std::max<Eigen::Index>(0, i - half), hi = std::min<Eigen::Index>(n, i + half + 1);
+    out.row(i) = (prefix.row(hi) - prefix.row(lo)) / static_cast<double>(hi - lo);
+  }
+  return out;
+}
+
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& raw, int kappa, InputWindow window, int smoothing) {
+  const Eigen::MatrixXd per_frame = centred_moving_average(raw, smoothing);
   const Eigen::Index n = per_frame.rows(), k = kappa;
   if (window == InputWindow::kFrame) return per_frame.bottomRows(n - k);
   Eigen::MatrixXd out(n - k, per_frame.cols());

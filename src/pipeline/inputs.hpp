@@ -26,9 +26,13 @@ bool has_frame_inputs(const io::H5Store& store, const std::string& spec);
 /// Per-frame inputs of `spec` for every frame of the sequence in `store` (N x sum of dimensions).
 Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& spec, const std::string& seq);
 
+/// Each row replaced by the mean of rows i-w/2..i+w/2 (w = width, truncated at the ends); width
+/// <= 1 returns the input.
+Eigen::MatrixXd centred_moving_average(const Eigen::MatrixXd& per_frame, int width);
+
 /// Rows tau = kappa..N-1 of what the GP sees: row tau of `per_frame` (kFrame) or the mean of
-/// rows tau-kappa+1..tau (kKappa).
-Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window);
+/// rows tau-kappa+1..tau (kKappa), after centred_moving_average(per_frame, smoothing).
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window, int smoothing);
 
 /// y clipped to median +- c * 1.4826 MAD (c <= 0 or a zero MAD: unchanged).
 Eigen::VectorXd clip_targets(const Eigen::VectorXd& y, double c);

@@ -95,6 +95,7 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "features", feats);
     store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
     store.set_attribute("/", "inputs", to_string(job.cv.inputs));
+    store.set_attribute("/", "input_smoothing", static_cast<std::int64_t>(job.cv.input_smoothing));
     for (std::size_t k = 0; k < models.size(); ++k) {
       store.set_attribute("/", "correction_" + to_string(job.cv.dofs[k]), to_string(selections[k].choice));
       spdlog::info("train {}: correction {} (inner-CV slow residual: gp {:.3e}, constant {:.3e}, none {:.3e})",
@@ -119,6 +120,7 @@ void run_apply(const StageContext& ctx) {
   std::vector<Correction> choices;
   int kappa = 0;
   InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
+  int smoothing = 0;                         // ... or smoothed ones
   {
     io::H5Store meta(model_path, io::H5Store::Mode::kRead);
     std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
@@ -126,6 +128,8 @@ void run_apply(const StageContext& ctx) {
     for (std::string s; std::getline(fs_, s, ',');) feats.push_back(s);
     kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
     if (meta.has_attribute("/", "inputs")) window = input_window_from_string(meta.string_attribute("/", "inputs"));
+    if (meta.has_attribute("/", "input_smoothing"))
+      smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
     for (Dof d : dofs) {
       // Models written before model selection existed carry no choice: the GP, as then.
       const std::string key = "correction_" + to_string(d);
@@ -142,8 +146,8 @@ void run_apply(const StageContext& ctx) {
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
     const auto t0 = std::chrono::steady_clock::now();
-    const SequenceData data =
-        load_sequence_data(job, seq->name(), false, std::set<std::string>(feats.begin(), feats.end()), window);
+    const SequenceData data = load_sequence_data(job, seq->name(), false,
+                                                 std::set<std::string>(feats.begin(), feats.end()), window, smoothing);
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {

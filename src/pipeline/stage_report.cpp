@@ -93,6 +93,10 @@ void run_report(const StageContext& ctx) {
      << "; inputs: "
      << (job.cv.inputs == InputWindow::kKappa ? "averaged over the kappa window (beyond the paper)"
                                               : "frame tau's (the paper's)")
+     << (job.cv.input_smoothing > 1
+             ? fmt::format(", each first smoothed over {} frames centred on it (beyond the paper)",
+                           job.cv.input_smoothing)
+             : std::string())
      << "; training errors: "
      << (job.cv.target_clip > 0 ? fmt::format("clipped at median +- {} MAD (beyond the paper)", job.cv.target_clip)
                                 : std::string("not clipped (the paper's setting)"))

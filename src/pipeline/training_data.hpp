@@ -24,10 +24,11 @@ struct SequenceData {
 };
 
 /// Reads what the GP needs for `seq` from its store (errors only when with_errors): the inputs
-/// of every feature spec in `features` (default: the job's cv features), windowed as `window`.
+/// of every feature spec in `features` (default: the job's cv features), smoothed over `smoothing`
+/// frames and windowed as `window` (default: the job's).
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors);
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
-                                const std::set<std::string>& features, InputWindow window);
+                                const std::set<std::string>& features, InputWindow window, int smoothing);
 
 /// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);

@@ -25,11 +25,11 @@ TEST(Inputs, FrameInputsAreRowTauAndWindowInputsTheMeanOfTheLastKappaRows) {
   const int kappa = 3;
   Eigen::MatrixXd per_frame(7, 2);
   for (int r = 0; r < 7; ++r) per_frame.row(r) << r, r * r;
-  const Eigen::MatrixXd frame = window_inputs(per_frame, kappa, InputWindow::kFrame);
+  const Eigen::MatrixXd frame = window_inputs(per_frame, kappa, InputWindow::kFrame, 0);
   ASSERT_EQ(frame.rows(), 4);
   EXPECT_EQ(frame(0, 0), 3);
   EXPECT_EQ(frame(3, 1), 36);
-  const Eigen::MatrixXd window = window_inputs(per_frame, kappa, InputWindow::kKappa);
+  const Eigen::MatrixXd window = window_inputs(per_frame, kappa, InputWindow::kKappa, 0);
   ASSERT_EQ(window.rows(), 4);
   for (int tau = kappa; tau < 7; ++tau) {
     // rows tau-2, tau-1, tau: the frames whose motion the window error xi(tau) accumulates
@@ -50,4 +50,24 @@ TEST(Inputs, ClipTargetsBoundsOutliersAtMedianPlusMinusCMads) {
   for (int i = 0; i < 7; ++i) EXPECT_EQ(c(i), y(i));
   EXPECT_EQ(clip_targets(y, 0.0), y);                                                                  // off
   EXPECT_EQ(clip_targets(Eigen::VectorXd::Constant(5, 2.0), 3.0), Eigen::VectorXd::Constant(5, 2.0));  // MAD 0
+}
+
+TEST(Inputs, CentredMovingAverageTruncatesAtTheEndsAndKeepsALinearRampInside) {
+  Eigen::MatrixXd ramp(9, 1);
+  for (int r = 0; r < 9; ++r) ramp(r, 0) = 2.0 * r;
+  const Eigen::MatrixXd s = centred_moving_average(ramp, 5);
+  ASSERT_EQ(s.rows(), 9);
+  for (int r = 2; r < 7; ++r) EXPECT_NEAR(s(r, 0), ramp(r, 0), 1e-12) << r;  // a ramp is its own centred mean
+  EXPECT_NEAR(s(0, 0), (0.0 + 2.0 + 4.0) / 3.0, 1e-12);                      // rows 0..2 only
+  EXPECT_NEAR(s(8, 0), (12.0 + 14.0 + 16.0) / 3.0, 1e-12);
+  EXPECT_EQ(centred_moving_average(ramp, 1), ramp);  // off
+  EXPECT_EQ(centred_moving_average(ramp, 0), ramp);
+  // The window mean is taken of the smoothed frames.
+  Eigen::MatrixXd spike = Eigen::MatrixXd::Zero(9, 1);
+  spike(4, 0) = 3.0;
+  const Eigen::MatrixXd w = window_inputs(spike, 1, InputWindow::kFrame, 3);
+  ASSERT_EQ(w.rows(), 8);
+  EXPECT_NEAR(w(2, 0), 1.0, 1e-12);  // frame 3 = mean of frames 2..4
+  EXPECT_NEAR(w(4, 0), 1.0, 1e-12);  // frame 5
+  EXPECT_NEAR(w(5, 0), 0.0, 1e-12);  // frame 6
 }

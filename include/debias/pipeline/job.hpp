@@ -82,6 +82,11 @@ struct CvStage {
   bool select_by_inner_cv = true;
   /// Beyond the paper: inputs averaged over the window (see InputWindow); kFrame is the paper's.
   InputWindow inputs = InputWindow::kKappa;
+  /// Beyond the paper: before the window, each per-frame input is replaced by its centred moving
+  /// average over this many frames (0 or 1 = off, the paper's setting). The slow part of the
+  /// errors follows the slow part of the inputs (diagnosis.md); a correction is applied offline,
+  /// so the odometry's later frames are known.
+  int input_smoothing = 0;
   /// Beyond the paper: training targets are clipped to median +- target_clip * 1.4826 MAD of
   /// the pooled training errors per DOF, so that transient registration failures (the errors'
   /// heavy tails) do not become the "bias" the GP learns. 0 = off, the paper's setting.
