@@ -8,6 +8,7 @@
 #include "debias/gp/vfe.hpp"
 #include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
+#include "inputs.hpp"
 
 namespace debias::pipeline {
 
@@ -31,16 +32,7 @@ Correction correction_from_string(const std::string& s) {
 }
 
 Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
-  const Eigen::Index n = v.size(), h = window / 2;
-  Eigen::VectorXd prefix(n + 1);
-  prefix(0) = 0;
-  for (Eigen::Index i = 0; i < n; ++i) prefix(i + 1) = prefix(i) + v(i);
-  Eigen::VectorXd out(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index a = std::max<Eigen::Index>(0, i - h), b = std::min<Eigen::Index>(n, i + h + 1);
-    out(i) = (prefix(b) - prefix(a)) / static_cast<double>(b - a);
-  }
-  return out;
+  return centred_moving_average(v, static_cast<int>(window)).col(0);
 }
 
 Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean) {
