@@ -171,6 +171,8 @@ odometry::OdometryConfig config_for(int solver) {
   env("DEBIAS_ODOM_MIN_RANGE", c.min_range);
   env("DEBIAS_ODOM_CONV_T", c.convergence_translation);
   env("DEBIAS_ODOM_CONV_R", c.convergence_rotation);
+  env("DEBIAS_ODOM_REMATCH_T", c.rematch_translation);
+  env("DEBIAS_ODOM_REMATCH_R", c.rematch_rotation);
   double mpv = c.max_points_per_voxel;
   env("DEBIAS_ODOM_MAX_PTS", mpv);
   c.max_points_per_voxel = static_cast<int>(mpv);

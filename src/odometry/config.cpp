@@ -43,6 +43,9 @@ void OdometryConfig::validate() const {
           "first_frame_refine", first_frame_refine, "in [0, 1]");
   require(positive(convergence_translation), "convergence_translation", convergence_translation, "> 0");
   require(positive(convergence_rotation), "convergence_rotation", convergence_rotation, "> 0");
+  require(std::isfinite(rematch_translation) && rematch_translation >= 0.0, "rematch_translation", rematch_translation,
+          ">= 0");
+  require(std::isfinite(rematch_rotation) && rematch_rotation >= 0.0, "rematch_rotation", rematch_rotation, ">= 0");
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
   require(std::isfinite(degeneracy_ratio) && degeneracy_ratio >= 0.0, "degeneracy_ratio", degeneracy_ratio, ">= 0");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
@@ -77,6 +80,8 @@ std::string OdometryConfig::fingerprint() const {
                            first_frame_refine,
                            convergence_translation,
                            convergence_rotation,
+                           rematch_translation,
+                           rematch_rotation,
                            static_cast<double>(ceres_inner_iterations),
                            static_cast<double>(min_matches),
                            degeneracy_eigenvalue,

@@ -173,9 +173,13 @@ void evaluate_window(const std::vector<Correspondence>& matches, const Window& w
   res.matches = matches.size();
 }
 
-bool converged_step(const Mat4& before, const Mat4& after, const OdometryConfig& config) {
+bool small_step(const Mat4& before, const Mat4& after, double translation, double rotation) {
   const Vec6 d = se3_log(after * se3_inverse(before));
-  return d.head<3>().norm() < config.convergence_translation && d.tail<3>().norm() < config.convergence_rotation;
+  return d.head<3>().norm() < translation && d.tail<3>().norm() < rotation;
+}
+
+bool converged_step(const Mat4& before, const Mat4& after, const OdometryConfig& config) {
+  return small_step(before, after, config.convergence_translation, config.convergence_rotation);
 }
 
 void solve_ceres(const std::vector<Correspondence>& matches, const Window& window, State& prev, State& cur,
@@ -229,8 +233,11 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
   const Vec6 qc = (Vec6() << Vec3::Constant(config.qc_translation), Vec3::Constant(config.qc_rotation)).finished();
   const Mat12 W_motion = whitening(motion_prior_information(window.dt, qc));
   std::vector<Correspondence> matches;
+  const bool may_skip =
+      config.solver == SolverKind::kGaussNewton && config.rematch_translation > 0.0 && config.rematch_rotation > 0.0;
+  bool rematch = true;
   for (int it = 0; it < options.max_iterations; ++it) {
-    matches = match(samples, map, cur, options.gate, options.continuous, config);
+    if (rematch) matches = match(samples, map, cur, options.gate, options.continuous, config);
     res.iterations = it + 1;
     if (matches.size() < config.min_matches) {
       res.matches = matches.size();
@@ -258,9 +265,11 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
       res.converged = true;
       break;
     }
+    rematch = !may_skip || !small_step(before, cur.T, config.rematch_translation, config.rematch_rotation);
   }
-  // Report cost and information at the solution with matches of the final estimate.
-  matches = match(samples, map, cur, options.gate, options.continuous, config);
+  // Report cost and information at the solution with matches of the final estimate (those of
+  // the last iteration when it moved the pose by less than the re-match threshold).
+  if (!(may_skip && res.converged)) matches = match(samples, map, cur, options.gate, options.continuous, config);
   if (matches.size() < config.min_matches) {
     res.matches = matches.size();
     return res;

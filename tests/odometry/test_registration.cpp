@@ -74,6 +74,9 @@ TEST(Registration, GicpPairRecoversRelativePose) {
 
 TEST(Registration, CeresAndGaussNewtonAgree) {
   OdometryConfig c = pair_config();
+  // Ceres re-matches every outer iteration; give Gauss-Newton the same schedule.
+  c.rematch_translation = 0.0;
+  c.rematch_rotation = 0.0;
   const FrameResult gn = register_pair(c);
   c.solver = SolverKind::kCeres;
   const FrameResult ce = register_pair(c);
@@ -83,6 +86,29 @@ TEST(Registration, CeresAndGaussNewtonAgree) {
   EXPECT_LT(rad2deg(rotation_angle(d)), 0.02);
   // The two solvers stop at slightly different points of the same cost.
   EXPECT_NEAR(gn.final_cost, ce.final_cost, 1e-2 * std::abs(gn.final_cost));
+}
+
+TEST(Registration, KeepingMatchesAfterSmallStepsKeepsThePose) {
+  OdometryConfig c = pair_config();
+  const FrameResult skip = register_pair(c);
+  c.rematch_translation = 0.0;
+  c.rematch_rotation = 0.0;
+  const FrameResult every = register_pair(c);
+  const auto& pair = gicp_pair();
+  for (const FrameResult* r : {&skip, &every}) {
+    ASSERT_FALSE(r->fallback) << r->warning;
+    const Mat4 err = se3_inverse(pair.T_target_source) * r->T_w_s;
+    EXPECT_LT(err.block(0, 3, 3, 1).norm(), 0.05);
+    EXPECT_LT(rad2deg(rotation_angle(err)), 0.2);
+  }
+  // Measured: kept matches 7.5 mm / 0.186 deg from the reference in 6 iterations, re-matching
+  // every iteration 8.2 mm / 0.198 deg in 8; the two answers 3.1 mm / 0.020 deg apart.
+  const Mat4 d = se3_inverse(every.T_w_s) * skip.T_w_s;
+  EXPECT_GT(d.block(0, 3, 3, 1).norm(), 0.0);  // the option does something
+  EXPECT_LT(d.block(0, 3, 3, 1).norm(), 5e-3);
+  EXPECT_LT(rad2deg(rotation_angle(d)), 0.03);
+  EXPECT_LE(skip.iterations, every.iterations);
+  EXPECT_NEAR(skip.final_cost, every.final_cost, 1e-2 * std::abs(every.final_cost));
 }
 
 TEST(Registration, ThreadCountDoesNotChangeTheResult) {

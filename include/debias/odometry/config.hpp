@@ -74,7 +74,14 @@ struct OdometryConfig {
   double first_frame_refine = 0.0;
   double convergence_translation = 1e-3;  ///< metres; stop when the update is smaller ...
   double convergence_rotation =
-      1e-4;                        ///< ... and the rotation update (rad) too (tighter: same KITTI error, 1.6x slower)
+      1e-4;  ///< ... and the rotation update (rad) too (tighter: same KITTI error, 1.6x slower)
+  /// Gauss-Newton: after a step smaller than this (metres) and rematch_rotation (rad), the next
+  /// iteration keeps the correspondences instead of re-matching (matching was ~2/3 of the
+  /// odometry's time), and a converged solve reports cost and information on the last matches.
+  /// 0 = re-match every iteration and once more at the solution. KITTI snippets: 1.9x the
+  /// frames/s, error 3.45 -> 3.43 cm, 0.070 -> 0.069 deg (results/odometry/summary.md).
+  double rematch_translation = 0.01;
+  double rematch_rotation = 1e-3;
   int ceres_inner_iterations = 5;  ///< LM iterations per outer iteration (Ceres solver)
 
   // --- robustness ---
