@@ -46,6 +46,9 @@ void OdometryConfig::validate() const {
   require(std::isfinite(rematch_translation) && rematch_translation >= 0.0, "rematch_translation", rematch_translation,
           ">= 0");
   require(std::isfinite(rematch_rotation) && rematch_rotation >= 0.0, "rematch_rotation", rematch_rotation, ">= 0");
+  for (const double v : initial_speeds) {
+    require(std::isfinite(v), "initial_speeds", v, "finite");
+  }
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
   require(std::isfinite(degeneracy_ratio) && degeneracy_ratio >= 0.0, "degeneracy_ratio", degeneracy_ratio, ">= 0");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
@@ -88,6 +91,8 @@ std::string OdometryConfig::fingerprint() const {
                            degeneracy_ratio,
                            static_cast<double>(block_size)};
   for (const double f : fields) out << f << ' ';
+  out << "speeds";
+  for (const double v : initial_speeds) out << ' ' << v;
   return out.str();
 }
 

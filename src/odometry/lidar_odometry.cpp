@@ -112,6 +112,64 @@ void LidarOdometry::update_threshold(const Mat4& predicted, const Mat4& register
   }
 }
 
+RegistrationResult LidarOdometry::register_from_speeds(const std::vector<Sample>& samples, Window& window,
+                                                       const RegistrationOptions& opt, const OdometryConfig& config) {
+  struct Candidate {
+    RegistrationResult reg;
+    Window window;
+  };
+  std::vector<Candidate> candidates;
+  std::size_t most_matches = 0;
+  int iterations = 0;
+  // Standing still is solved in full; the other guesses get a few iterations each (enough to
+  // show whether they lead somewhere better), and a winner among them is then solved in full.
+  RegistrationOptions probe = opt;
+  probe.max_iterations = std::min(opt.max_iterations, 10);
+  for (const double v : config_.initial_speeds) {
+    Window w = window;
+    w.current.w = Vec6::Zero();
+    w.current.w(0) = -v;  // STEAM body velocity: forward motion has nu_x < 0
+    w.current.T = se3_exp(window.dt * w.current.w) * window.previous.T;
+    RegistrationResult r = register_frame_window(samples, map_, w, v == 0.0 ? opt : probe, config);
+    iterations += r.iterations;
+    spdlog::debug("odometry: frame 1 from {} m/s: cost {:.6g}, {} matches, {} inliers", v, r.cost, r.matches,
+                  r.inliers);
+    if (!r.ok || r.matches == 0) continue;
+    most_matches = std::max(most_matches, r.matches);
+    candidates.push_back({r, w});
+  }
+  // The cost per match decides: the right guess aligns more tightly, but a scan moved forward
+  // also sees more that frame 0 did not, so it has fewer matches and the plain sum (or a penalty
+  // per unmatched keypoint) would favour staying put. A guess that slid off the map (under half
+  // the matches of the best) is out.
+  // A moving guess must beat standing still clearly (by kMargin), so that a near-tie keeps the
+  // plain start.
+  constexpr double kMargin = 0.8;
+  const auto per_match = [](const RegistrationResult& r) { return r.cost / static_cast<double>(r.matches); };
+  const Candidate* best = nullptr;
+  double best_score = 0.0;
+  for (const Candidate& c : candidates) {
+    if (2 * c.reg.matches < most_matches) continue;
+    const double score = per_match(c.reg) / (c.window.current.w(0) == 0.0 ? kMargin : 1.0);
+    if (best == nullptr || score < best_score) {
+      best = &c;
+      best_score = score;
+    }
+  }
+  if (best == nullptr) return register_frame_window(samples, map_, window, opt, config);
+  window = best->window;
+  RegistrationResult out = best->reg;
+  if (best->window.current.w(0) != 0.0) {
+    Window w = best->window;
+    w.current = best->reg.current;
+    out = register_frame_window(samples, map_, w, opt, config);
+    if (!out.ok) out = best->reg;
+    iterations += out.iterations;
+  }
+  out.iterations = iterations;
+  return out;
+}
+
 FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints, double timestamp) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t k = poses_.size();
@@ -170,7 +228,13 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     }
   }
 
-  RegistrationResult reg = register_frame_window(samples, map_, window, opt, frame_config);
+  const Mat4 predicted = window.current.T;
+  RegistrationResult reg;
+  if (k == 1 && !config_.initial_speeds.empty()) {
+    reg = register_from_speeds(samples, window, opt, frame_config);
+  } else {
+    reg = register_frame_window(samples, map_, window, opt, frame_config);
+  }
   for (int pass = 0; pass < 3 && k == 1 && continuous && reg.ok; ++pass) {
     // Frame 0 entered the map with an unknown (zero) velocity, so its points were not
     // de-skewed. Frame 1's window has now estimated varpi_0: rebuild the map from frame 0 with it
@@ -219,7 +283,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
                                    k, out.min_eigenvalue, out.degeneracy));
     }
     spdlog::debug("odometry: frame {} degeneracy {:.4g}", k, out.degeneracy);
-    update_threshold(window.current.T, cur.T);
+    update_threshold(predicted, cur.T);
   } else {
     // Matching failed: trust the motion prior alone; keep the previous marginal's confidence.
     cur = window.current;

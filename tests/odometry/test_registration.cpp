@@ -122,9 +122,10 @@ TEST(Registration, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(one.iterations, many.iterations);
 }
 
-// A straight drive at 10 m/s through the box world, frames every 0.1 s.
-void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r) {
-  OdometryConfig c;
+// A straight drive (10 m/s unless told) through the box world, frames every 0.1 s; the odometry
+// starts, as always, from standing still.
+void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r, double speed = 10.0,
+                    OdometryConfig c = {}) {
   c.continuous_time = continuous;
   // Exact synthetic data: converge tightly so the check measures the estimator, not the stopping
   // rule (the default 1 mm stopping step leaves ~2 mm per frame here).
@@ -132,8 +133,8 @@ void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r)
   c.convergence_rotation = 1e-5;
   LidarOdometry odo(c);
   Vec6 w = Vec6::Zero();
-  w(0) = -10.0;  // STEAM body velocity for 10 m/s forward
-  w(5) = -0.05;  // a gentle left curve
+  w(0) = -speed;  // STEAM body velocity for forward motion
+  w(5) = -0.05;   // a gentle left curve
   const double dt = 0.1;
   Mat4 T_k0 = Mat4::Identity();
   for (int k = 0; k < 8; ++k) {
@@ -153,6 +154,13 @@ void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r)
 
 TEST(Odometry, SyntheticStraightDriveDiscrete) { straight_drive(false, false, 0.01, 0.05); }
 TEST(Odometry, SyntheticDistortedDriveContinuousTime) { straight_drive(true, true, 0.02, 0.05); }
+// Frame 1 from standing still alone (the default) ends 2.7 m off: the 27-voxel search cannot
+// reach 2.5 m. Trying moving guesses finds it.
+TEST(Odometry, SyntheticDriveStartingAtHighwaySpeedWithSpeedGuesses) {
+  OdometryConfig c;
+  c.initial_speeds = {0.0, 5.0, 10.0, 20.0, 30.0};
+  straight_drive(false, false, 0.02, 0.05, 25.0, c);
+}
 
 TEST(Odometry, FewKeypointsFallBackToThePriorWithoutNaN) {
   OdometryConfig c;
@@ -204,6 +212,9 @@ TEST(Odometry, FingerprintSeesEveryChange) {
   EXPECT_NE(a.fingerprint(), b.fingerprint());
   b = a;
   b.qc_rotation *= 1.0 + 1e-12;
+  EXPECT_NE(a.fingerprint(), b.fingerprint());
+  b = a;
+  b.initial_speeds.push_back(25.0);
   EXPECT_NE(a.fingerprint(), b.fingerprint());
 }
 

@@ -3,6 +3,7 @@
 // "Trajectory Estimation"). Plain structs with defaults; validated once by validate().
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "debias/geometry/se3.hpp"
 
@@ -58,6 +59,15 @@ struct OdometryConfig {
   double qc_translation = 1.0;
   double qc_rotation = 0.1;
   double initial_velocity_sigma = 100.0;  ///< prior sigma on the first frame's velocity (unknown)
+  /// Forward speeds (m/s, along the sensor's x axis) tried as frame 1's initial velocity, for a
+  /// sequence that starts at full speed (2.5 m a frame at 25 m/s lies beyond the 27-voxel
+  /// search, so standing still converges 2.7 m off in the box-world test). Standing still is
+  /// solved in full, the others for 10 iterations; a moving guess wins with a cost per match
+  /// below 0.8 times standing still's (and at least half its matches), and is then solved in
+  /// full. Empty (default) = standing only. On the KITTI snippets {0, 5, 10, 20, 30} a moving
+  /// guess won on all six, for 3.428 -> 3.442 cm, 0.0695 -> 0.0694 deg and ~30 more iterations
+  /// on frame 1 (10-frame snippets: 129 -> 73 frames/s), so it is not the default.
+  std::vector<double> initial_speeds;
   bool use_motion_prior = true;
 
   // --- continuous time ---

@@ -45,6 +45,10 @@ class LidarOdometry {
  private:
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;
   void update_map(const std::vector<Sample>& samples, const State& x, bool continuous);
+  /// Frame 1 registered from each of OdometryConfig::initial_speeds; the best result, with
+  /// window.current set to the guess it came from.
+  RegistrationResult register_from_speeds(const std::vector<Sample>& samples, Window& window,
+                                          const RegistrationOptions& opt, const OdometryConfig& config);
   void update_threshold(const Mat4& predicted, const Mat4& registered);
 
   OdometryConfig config_;
