@@ -1,6 +1,5 @@
 // metrics.json writers; the shape is schemas/report.schema.json.
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 

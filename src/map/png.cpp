@@ -4,7 +4,6 @@
 
 #include <array>
 #include <cctype>
-#include <fstream>
 
 #include "debias/io/error.hpp"
 #include "debias/io/text_file.hpp"

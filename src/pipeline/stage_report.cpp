@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include <cmath>
-#include <fstream>
 
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
@@ -130,11 +129,19 @@ void run_report(const StageContext& ctx) {
     md << "| Mean of sequences | | " << pct(odo.totals.mean_of_sequences.t_err_pct) << " | "
        << pct(cor.totals.mean_of_sequences.t_err_pct) << " | " << pct(odo.totals.mean_of_sequences.r_err_deg_per_100m)
        << " | " << pct(cor.totals.mean_of_sequences.r_err_deg_per_100m) << " | | |\n\n";
-    md << fmt::format(
-        "Relative change of the total translational error: {:+.2f} % ({} of {} sequences improved). "
-        "Rotational: {:+.2f} %.\n\n",
-        relative_change(ta.t_err_pct, tb.t_err_pct), improved, odo.sequences.size(),
-        relative_change(ta.r_err_deg_per_100m, tb.r_err_deg_per_100m));
+    if (std::isfinite(ta.t_err_pct)) {
+      md << fmt::format(
+          "Relative change of the total translational error: {:+.2f} % ({} of {} sequences improved). "
+          "Rotational: {:+.2f} %.\n\n",
+          relative_change(ta.t_err_pct, tb.t_err_pct), improved, odo.sequences.size(),
+          relative_change(ta.r_err_deg_per_100m, tb.r_err_deg_per_100m));
+    } else {
+      // Too short for the devkit: say so, and what the one-frame error did instead.
+      md << fmt::format(
+          "No sequence is long enough for a 100 m segment, so there is no KITTI drift to compare; the one-frame "
+          "RPE changes by {:+.2f} %.\n\n",
+          relative_change(ta.rpe_t_cm, tb.rpe_t_cm));
+    }
   } else {
     md << "- | " << pct(ta.r_err_deg_per_100m) << " | - | " << pct(ta.rpe_t_cm) << " | - |\n\n";
   }
