@@ -328,6 +328,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     orr.optional_int("max_iterations", o.max_iterations, 1, 10000);
     orr.optional_int("min_matches", o.min_matches, 0);
     orr.optional_double("first_frame_refine", o.first_frame_refine, 0.0, 1.0);
+    orr.optional_doubles("initial_speeds", o.initial_speeds, -100.0, 100.0);
     orr.finish();
   }
   {

@@ -95,6 +95,21 @@ class YamlReader {
     return false;
   }
 
+  /// A list of numbers, each in [min, max].
+  void optional_doubles(const std::string& key, std::vector<double>& out, double min, double max) {
+    if (!take(key)) return;
+    const auto n = node_[key];
+    if (!n.IsSequence()) fail(n, key, "expected a list of numbers, got " + show(n));
+    out.clear();
+    for (const auto& e : n) {
+      double v = 0;
+      if (!e.IsScalar() || !YAML::convert<double>::decode(e, v) || !std::isfinite(v) || v < min || v > max) {
+        fail(e, key, "expected a list of numbers in [" + fmt_num(min) + ", " + fmt_num(max) + "], got " + show(e));
+      }
+      out.push_back(v);
+    }
+  }
+
   void optional_strings(const std::string& key, std::vector<std::string>& out) {
     if (!take(key)) return;
     const auto n = node_[key];

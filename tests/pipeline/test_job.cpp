@@ -98,6 +98,14 @@ TEST(Job, UnknownKeysWrongTypesAndBadEnumsAreRejected) {
   EXPECT_NE(error_of(write_job(tmp, inputs)).find("stages.cv.inputs: expected one of frame, window, got 'mean'"),
             std::string::npos)
       << error_of(write_job(tmp, inputs));
+  std::string speeds = kGood;
+  speeds.replace(speeds.find("max_iterations: 12"), 18, "max_iterations: 12\n    initial_speeds: [0, fast]");
+  EXPECT_NE(error_of(write_job(tmp, speeds)).find("stages.odometry.initial_speeds: expected a list of numbers"),
+            std::string::npos)
+      << error_of(write_job(tmp, speeds));
+  speeds = kGood;
+  speeds.replace(speeds.find("max_iterations: 12"), 18, "max_iterations: 12\n    initial_speeds: [0, 10, 25.5]");
+  EXPECT_EQ(load_job(write_job(tmp, speeds)).odometry.initial_speeds, (std::vector<double>{0, 10, 25.5}));
   std::string kind = kGood;
   kind.replace(kind.find("kind: sim"), 9, "kind: lidar");
   EXPECT_NE(error_of(write_job(tmp, kind)).find("dataset.kind: expected one of kitti, sim, got 'lidar'"),
