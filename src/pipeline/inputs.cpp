@@ -25,6 +25,12 @@ std::string odometry_feature_path(const std::string& name) {
   return {};
 }
 
+/// The store dataset that holds feature set `part` frame by frame.
+std::string frame_input_path(const std::string& part) {
+  const std::string odometry_path = odometry_feature_path(part);
+  return odometry_path.empty() ? kExtract + "/features/" + part : odometry_path;
+}
+
 }  // namespace
 
 const std::vector<std::string>& odometry_feature_names() {
@@ -53,10 +59,8 @@ std::vector<std::string> feature_parts(const std::string& spec) {
 }
 
 bool has_frame_inputs(const io::H5Store& store, const std::string& spec) {
-  for (const auto& part : feature_parts(spec)) {
-    const std::string odometry_path = odometry_feature_path(part);
-    if (!store.exists(odometry_path.empty() ? kExtract + "/features/" + part : odometry_path)) return false;
-  }
+  for (const auto& part : feature_parts(spec))
+    if (!store.exists(frame_input_path(part))) return false;
   return true;
 }
 
@@ -65,9 +69,8 @@ Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& s
   Eigen::Index cols = 0;
   const std::vector<std::string> parts = feature_parts(spec);
   for (const auto& part : parts) {
-    const std::string odometry_path = odometry_feature_path(part);
-    const bool from_odometry = !odometry_path.empty();
-    const std::string path = from_odometry ? odometry_path : kExtract + "/features/" + part;
+    const std::string path = frame_input_path(part);
+    const bool from_odometry = !odometry_feature_path(part).empty();
     if (!store.exists(path)) {
       throw InputError("sequence " + seq + ": feature set '" + part + "' is not in " + store.path().string() +
                        (from_odometry ? " (run the odometry stage first)" : ""));
