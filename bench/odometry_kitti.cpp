@@ -8,7 +8,16 @@
 // Accuracy: per-frame relative pose error against the ground truth (DESIGN.md error with
 // kappa = 1): T_err = T_gt(k,k-1) T_odom(k,k-1)^-1, mean translation (cm) and rotation (deg)
 // over frames 1..9. Targets: <= 3 cm, <= 0.1 deg, >= 40 frames/s.
+//
+// A peer on the same scans and the same metric: PCL's Generalized-ICP frame to frame
+// (BM_PclGicpKitti), an implementation independent of ours. On snippet 00 both find the same
+// accelerating motion (0.68 -> 0.82 m a frame) where the ground truth steps a constant 0.86 m:
+// KITTI's ground truth for frames 0..13 of sequence 00 repeats one relative motion to 1e-4 deg
+// (scripts/check_ground_truth.py), a constant-velocity fill, not a measurement.
 #include <benchmark/benchmark.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/gicp.h>
 #include <spdlog/spdlog.h>
 #include <tbb/task_arena.h>
 
@@ -88,6 +97,29 @@ struct Score {
   double keypoints = 0.0, iterations = 0.0;
 };
 
+// The per-frame relative error of poses (velodyne frame, T_w_s) against the ground truth.
+void score_against_ground_truth(const std::vector<Mat4>& poses, const geometry::Trajectory& gt, int id, Score& sc) {
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Mat4 rel_gt = geometry::se3_inverse(gt[k]) * gt[k - 1];
+    const Mat4 rel_odo = geometry::se3_inverse(poses[k]) * poses[k - 1];
+    const Mat4 err = rel_gt * geometry::se3_inverse(rel_odo);
+    sc.trans_cm += 100.0 * err.topRightCorner<3, 1>().norm();
+    sc.rot_deg += geometry::rotation_angle(err) * 180.0 / M_PI;
+    if (std::getenv("DEBIAS_BENCH_VERBOSE") != nullptr) {
+      const Eigen::Vector3d e = err.topRightCorner<3, 1>();
+      const Eigen::Vector3d phi = geometry::se3_log(err).tail<3>() * 180.0 / M_PI;
+      std::fprintf(
+          stderr,
+          "seq %02d frame %zu: err %.2f cm (%.1f %.1f %.1f) %.3f deg (%.3f %.3f %.3f), gt step %.3f m, odo %.3f m\n",
+          id, k, 100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(), geometry::rotation_angle(err) * 180.0 / M_PI,
+          phi.x(), phi.y(), phi.z(), rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
+    }
+  }
+  const double n = static_cast<double>(poses.size() - 1);
+  sc.trans_cm /= n;
+  sc.rot_deg /= n;
+}
+
 Score run(const odometry::OdometryConfig& config, int id) {
   const Sequence& s = sequence(id);
   odometry::LidarOdometry odo(config);
@@ -109,24 +141,7 @@ Score run(const odometry::OdometryConfig& config, int id) {
       ++sc.frames;
     }
   }
-  for (std::size_t k = 1; k < poses.size(); ++k) {
-    const Mat4 rel_gt = geometry::se3_inverse(s.gt[k]) * s.gt[k - 1];
-    const Mat4 rel_odo = geometry::se3_inverse(poses[k]) * poses[k - 1];
-    const Mat4 err = rel_gt * geometry::se3_inverse(rel_odo);
-    sc.trans_cm += 100.0 * err.topRightCorner<3, 1>().norm();
-    sc.rot_deg += geometry::rotation_angle(err) * 180.0 / M_PI;
-    if (std::getenv("DEBIAS_BENCH_VERBOSE") != nullptr) {
-      const Eigen::Vector3d e = err.topRightCorner<3, 1>();
-      const Eigen::Vector3d phi = geometry::se3_log(err).tail<3>() * 180.0 / M_PI;
-      std::fprintf(
-          stderr,
-          "seq %02d frame %zu: err %.2f cm (%.1f %.1f %.1f) %.3f deg (%.3f %.3f %.3f), gt step %.3f m, odo %.3f m\n",
-          id, k, 100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(), geometry::rotation_angle(err) * 180.0 / M_PI,
-          phi.x(), phi.y(), phi.z(), rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
-    }
-  }
-  sc.trans_cm /= sc.frames;
-  sc.rot_deg /= sc.frames;
+  score_against_ground_truth(poses, s.gt, id, sc);
   sc.keypoints /= sc.frames;
   sc.iterations /= sc.frames;
   return sc;
@@ -224,6 +239,60 @@ void BM_OdometryKittiAll(benchmark::State& state) {
   report(state, scores);
 }
 BENCHMARK(BM_OdometryKittiAll)->Arg(0)->Arg(1)->ArgName("ceres")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The peer: PCL Generalized-ICP, each scan against the one before, from the last step (constant
+// velocity; identity for frame 1), on 0.3 m voxel-grid centroids of the points within 2..80 m.
+// One thread (PCL's GICP is single-threaded; the k-d trees are built inside the timing).
+void BM_PclGicpKitti(benchmark::State& state) {
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+  const int id = static_cast<int>(state.range(0));
+  const std::string name = fmt::format("{:02d}", id);
+  const char* root = std::getenv("DEBIAS_BENCH_ROOT");
+  const io::KittiSequence seq(root != nullptr ? root : kRoot, name);
+  std::vector<Cloud::Ptr> clouds;
+  for (std::size_t k = 0; k < seq.size(); ++k) {
+    Cloud::Ptr raw(new Cloud);
+    for (const auto& p : seq.read_scan(k).points) {
+      const float r2 = p.x * p.x + p.y * p.y + p.z * p.z;
+      if (r2 > 4.0F && r2 < 6400.0F) raw->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    }
+    Cloud::Ptr down(new Cloud);
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(raw);
+    grid.setLeafSize(0.3F, 0.3F, 0.3F);
+    grid.filter(*down);
+    clouds.push_back(down);
+  }
+  const geometry::Trajectory gt = seq.ground_truth_velodyne();
+  Score sc;
+  for (auto _ : state) {
+    sc = Score{};
+    std::vector<Mat4> poses{Mat4::Identity()};
+    Eigen::Matrix4f step = Eigen::Matrix4f::Identity();  // T_{k-1,k}
+    for (std::size_t k = 1; k < clouds.size(); ++k) {
+      timespec c0{}, c1{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+      pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+      gicp.setInputSource(clouds[k]);
+      gicp.setInputTarget(clouds[k - 1]);
+      gicp.setMaxCorrespondenceDistance(2.0);
+      gicp.setMaximumIterations(100);
+      gicp.setTransformationEpsilon(1e-8);
+      Cloud aligned;
+      gicp.align(aligned, step);
+      step = gicp.getFinalTransformation();
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+      sc.cpu_seconds +=
+          static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
+      poses.push_back(poses.back() * step.cast<double>());
+      ++sc.frames;
+    }
+    sc.seconds = sc.cpu_seconds;
+    score_against_ground_truth(poses, gt, id, sc);
+  }
+  report(state, {sc});
+}
+BENCHMARK(BM_PclGicpKitti)->DenseRange(0, 5)->ArgName("seq")->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Diagnostic (DEBIAS_BENCH_PAIRS=1): each pair (k-1, k) registered scan to scan, no motion prior,
 // from the identity and from the ground-truth step, to tell a local minimum of the odometry from a

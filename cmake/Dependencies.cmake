@@ -23,13 +23,21 @@ set(DEBIAS_HDF5_TARGETS debias_hdf5)
 
 # Known trap on Debian: PCL's VTK config needs MPI::MPI_C to exist first.
 find_package(MPI COMPONENTS C QUIET)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters kdtree search registration)
 if(NOT TARGET debias_pcl_io)
   add_library(debias_pcl_io INTERFACE IMPORTED)
   target_include_directories(debias_pcl_io INTERFACE ${PCL_INCLUDE_DIRS})
   target_link_libraries(debias_pcl_io INTERFACE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 endif()
 set(DEBIAS_PCL_IO debias_pcl_io)
+# PCL's registration (Generalized-ICP): only the odometry benchmark's peer uses it.
+if(NOT TARGET debias_pcl_registration)
+  add_library(debias_pcl_registration INTERFACE IMPORTED)
+  target_include_directories(debias_pcl_registration INTERFACE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(debias_pcl_registration INTERFACE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
+                                                          ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
+                                                          ${PCL_REGISTRATION_LIBRARIES})
+endif()
 
 if(NOT TARGET debias_octomap)
   add_library(debias_octomap INTERFACE IMPORTED)
