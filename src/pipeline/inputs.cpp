@@ -105,8 +105,9 @@ Eigen::MatrixXd centred_moving_average(const Eigen::MatrixXd& per_frame, int wid
   return out;
 }
 
-Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& raw, int kappa, InputWindow window, int smoothing) {
-  const Eigen::MatrixXd per_frame = centred_moving_average(raw, smoothing);
+namespace {
+
+Eigen::MatrixXd windowed(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window) {
   const Eigen::Index n = per_frame.rows(), k = kappa;
   if (window == InputWindow::kFrame) return per_frame.bottomRows(n - k);
   Eigen::MatrixXd out(n - k, per_frame.cols());
@@ -116,6 +117,20 @@ Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& raw, int kappa, InputWindow
     if (tau > k) sum += per_frame.row(tau) - per_frame.row(tau - k);
     out.row(tau - k) = sum / static_cast<double>(k);
   }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& raw, int kappa, InputWindow window, int smoothing,
+                              int slow_average) {
+  const Eigen::MatrixXd fast = windowed(centred_moving_average(raw, smoothing), kappa, window);
+  if (slow_average <= 1) return fast;
+  // The slow copy is centred on frame tau; over hundreds of frames, centring it on the window
+  // instead would move it by kappa/2 frames, which changes nothing measurable.
+  const Eigen::Index n = raw.rows();
+  Eigen::MatrixXd out(fast.rows(), 2 * fast.cols());
+  out << fast, centred_moving_average(raw, slow_average).bottomRows(n - kappa);
   return out;
 }
 

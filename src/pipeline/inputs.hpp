@@ -31,8 +31,11 @@ Eigen::MatrixXd read_frame_inputs(const io::H5Store& store, const std::string& s
 Eigen::MatrixXd centred_moving_average(const Eigen::MatrixXd& per_frame, int width);
 
 /// Rows tau = kappa..N-1 of what the GP sees: row tau of `per_frame` (kFrame) or the mean of
-/// rows tau-kappa+1..tau (kKappa), after centred_moving_average(per_frame, smoothing).
-Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window, int smoothing);
+/// rows tau-kappa+1..tau (kKappa), after centred_moving_average(per_frame, smoothing). With
+/// slow_average > 1, each row is followed by the same features' centred moving average over
+/// slow_average frames around frame tau (twice the columns).
+Eigen::MatrixXd window_inputs(const Eigen::MatrixXd& per_frame, int kappa, InputWindow window, int smoothing,
+                              int slow_average = 0);
 
 /// y clipped to median +- c * 1.4826 MAD (c <= 0 or a zero MAD: unchanged).
 Eigen::VectorXd clip_targets(const Eigen::VectorXd& y, double c);

@@ -387,6 +387,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     cr.optional_string("inputs", inputs, {"frame", "window"});
     c.inputs = input_window_from_string(inputs);
     cr.optional_int("input_smoothing", c.input_smoothing, 0, 100000);
+    cr.optional_int("slow_inputs", c.slow_inputs, 0, 100000);
     cr.optional_double("target_clip", c.target_clip, 0.0, 1e6);
     cr.optional_double("selection_min_t", c.selection_min_t, 0.0, 1e6);
     cr.finish();
@@ -425,8 +426,8 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   job.stage_hash["cv"] =
       fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
             to_string(job.cv.inputs) + "|" + std::to_string(job.cv.input_smoothing) + "|" +
-            std::to_string(job.cv.target_clip) + "|" + std::to_string(job.cv.selection_min_t) + "|" +
-            gp_fingerprint(job.cv.gp));
+            std::to_string(job.cv.slow_inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
+            std::to_string(job.cv.selection_min_t) + "|" + gp_fingerprint(job.cv.gp));
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }

@@ -96,6 +96,7 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "kappa", static_cast<std::int64_t>(job.kappa));
     store.set_attribute("/", "inputs", to_string(job.cv.inputs));
     store.set_attribute("/", "input_smoothing", static_cast<std::int64_t>(job.cv.input_smoothing));
+    store.set_attribute("/", "slow_inputs", static_cast<std::int64_t>(job.cv.slow_inputs));
     for (std::size_t k = 0; k < models.size(); ++k) {
       store.set_attribute("/", "correction_" + to_string(job.cv.dofs[k]), to_string(selections[k].choice));
       spdlog::info("train {}: correction {} (inner-CV slow residual: gp {:.3e}, constant {:.3e}, none {:.3e})",
@@ -121,6 +122,7 @@ void run_apply(const StageContext& ctx) {
   int kappa = 0;
   InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
   int smoothing = 0;                         // ... or smoothed ones
+  int slow_average = 0;                      // ... or slow copies
   {
     io::H5Store meta(model_path, io::H5Store::Mode::kRead);
     std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
@@ -130,6 +132,7 @@ void run_apply(const StageContext& ctx) {
     if (meta.has_attribute("/", "inputs")) window = input_window_from_string(meta.string_attribute("/", "inputs"));
     if (meta.has_attribute("/", "input_smoothing"))
       smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
+    if (meta.has_attribute("/", "slow_inputs")) slow_average = static_cast<int>(meta.int_attribute("/", "slow_inputs"));
     for (Dof d : dofs) {
       // Models written before model selection existed carry no choice: the GP, as then.
       const std::string key = "correction_" + to_string(d);
@@ -146,8 +149,8 @@ void run_apply(const StageContext& ctx) {
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
     const auto t0 = std::chrono::steady_clock::now();
-    const SequenceData data = load_sequence_data(job, seq->name(), false,
-                                                 std::set<std::string>(feats.begin(), feats.end()), window, smoothing);
+    const SequenceData data = load_sequence_data(
+        job, seq->name(), false, std::set<std::string>(feats.begin(), feats.end()), window, smoothing, slow_average);
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {

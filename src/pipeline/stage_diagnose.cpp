@@ -156,8 +156,8 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
     for (const auto& f : feature_names) {
       if (!has_frame_inputs(store, f)) continue;  // a store extracted before the feature was registered
       // Scored as the cv stage sees them: averaged over the window when stages.cv.inputs says so.
-      q.inputs[f] =
-          window_inputs(read_frame_inputs(store, f, q.name), job.kappa, job.cv.inputs, job.cv.input_smoothing);
+      q.inputs[f] = window_inputs(read_frame_inputs(store, f, q.name), job.kappa, job.cv.inputs, job.cv.input_smoothing,
+                                  job.cv.slow_inputs);
     }
     if (cv) {
       for (Dof d : job.cv.dofs) {
@@ -281,11 +281,11 @@ void run_diagnose(const StageContext& ctx) {
   md << "Leave-one-sequence-out, pooled over folds, against predicting the training mean (0 = no better than\n"
         "a constant, < 0 = worse). Linear: ridge regression on the standardised feature set. Inputs as the cv\n"
      << fmt::format(
-            "stage sees them (stages.cv.inputs = {}{}, input_smoothing = {}); the job's joined specs are scored as "
-            "one set.\n\n",
+            "stage sees them (stages.cv.inputs = {}{}, input_smoothing = {}, slow_inputs = {}); the job's joined "
+            "specs are scored as one set.\n\n",
             to_string(job.cv.inputs),
             job.cv.inputs == InputWindow::kKappa ? ": each averaged over the kappa frames of the window" : "",
-            job.cv.input_smoothing);
+            job.cv.input_smoothing, job.cv.slow_inputs);
   md << "| inputs | x | y | z | roll | pitch | yaw |\n|---|---|---|---|---|---|---|\n";
   for (const auto& f : feature_names) {
     if (!seqs[0].inputs.count(f)) continue;

@@ -96,6 +96,10 @@ void run_report(const StageContext& ctx) {
              ? fmt::format(", each first smoothed over {} frames centred on it (beyond the paper)",
                            job.cv.input_smoothing)
              : std::string())
+     << (job.cv.slow_inputs > 1
+             ? fmt::format(", followed by their average over {} frames centred on the window (beyond the paper)",
+                           job.cv.slow_inputs)
+             : std::string())
      << "; training errors: "
      << (job.cv.target_clip > 0 ? fmt::format("clipped at median +- {} MAD (beyond the paper)", job.cv.target_clip)
                                 : std::string("not clipped (the paper's setting)"))

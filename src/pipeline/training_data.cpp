@@ -11,11 +11,12 @@ namespace debias::pipeline {
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors) {
   std::set<std::string> needed;
   for (const auto& [dof, feature] : job.cv.features) needed.insert(feature);
-  return load_sequence_data(job, seq, with_errors, needed, job.cv.inputs, job.cv.input_smoothing);
+  return load_sequence_data(job, seq, with_errors, needed, job.cv.inputs, job.cv.input_smoothing, job.cv.slow_inputs);
 }
 
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
-                                const std::set<std::string>& features, InputWindow window, int smoothing) {
+                                const std::set<std::string>& features, InputWindow window, int smoothing,
+                                int slow_average) {
   io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
   if (!store.is_complete(kExtract, job.hash("extract"))) {
     throw InputError("sequence " + seq + ": " + store.path().string() + " has no complete extract stage for this job");
@@ -29,7 +30,7 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
       throw InputError("sequence " + seq + ": " + std::to_string(all.rows()) +
                        " frames, fewer than kappa + 1 = " + std::to_string(job.kappa + 1));
     }
-    d.inputs[f] = window_inputs(all, job.kappa, window, smoothing);
+    d.inputs[f] = window_inputs(all, job.kappa, window, smoothing, slow_average);
   }
   if (with_errors) {
     if (!store.is_complete(kErrors, job.hash("errors"))) {

@@ -28,7 +28,8 @@ struct SequenceData {
 /// frames and windowed as `window` (default: the job's).
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors);
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
-                                const std::set<std::string>& features, InputWindow window, int smoothing);
+                                const std::set<std::string>& features, InputWindow window, int smoothing,
+                                int slow_average);
 
 /// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);

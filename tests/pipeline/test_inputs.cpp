@@ -71,3 +71,24 @@ TEST(Inputs, CentredMovingAverageTruncatesAtTheEndsAndKeepsALinearRampInside) {
   EXPECT_NEAR(w(4, 0), 1.0, 1e-12);  // frame 5
   EXPECT_NEAR(w(5, 0), 0.0, 1e-12);  // frame 6
 }
+
+TEST(Inputs, SlowInputsFollowTheWindowColumnsWithTheirCentredAverageAtFrameTau) {
+  const int kappa = 2;
+  Eigen::MatrixXd per_frame(11, 2);
+  for (int r = 0; r < 11; ++r) per_frame.row(r) << r, (r == 5 ? 10.0 : 0.0);
+  const Eigen::MatrixXd w = window_inputs(per_frame, kappa, InputWindow::kKappa, 0, 5);
+  ASSERT_EQ(w.rows(), 9);
+  ASSERT_EQ(w.cols(), 4);
+  // The first columns are exactly what the window alone gives ...
+  EXPECT_EQ(w.leftCols(2), window_inputs(per_frame, kappa, InputWindow::kKappa, 0));
+  // ... the others the mean of frames tau-2..tau+2 (truncated at the ends).
+  for (int tau = kappa; tau < 11; ++tau) {
+    const int lo = std::max(0, tau - 2), hi = std::min(10, tau + 2);
+    const double ramp = 0.5 * (lo + hi);
+    const double spike = (lo <= 5 && 5 <= hi) ? 10.0 / (hi - lo + 1) : 0.0;
+    EXPECT_NEAR(w(tau - kappa, 2), ramp, 1e-12) << tau;
+    EXPECT_NEAR(w(tau - kappa, 3), spike, 1e-12) << tau;
+  }
+  EXPECT_EQ(window_inputs(per_frame, kappa, InputWindow::kKappa, 0, 1),
+            window_inputs(per_frame, kappa, InputWindow::kKappa, 0));
+}

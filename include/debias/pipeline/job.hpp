@@ -87,6 +87,13 @@ struct CvStage {
   /// errors follows the slow part of the inputs (diagnosis.md); a correction is applied offline,
   /// so the odometry's later frames are known.
   int input_smoothing = 0;
+  /// Beyond the paper: each window's inputs are followed by the same features averaged over this
+  /// many frames centred on the window's last frame (0 or 1 = off, the paper's setting). Unlike
+  /// input_smoothing the short-scale inputs stay, so the ARD kernel can use both: the window
+  /// errors' slow part follows the slow part of the odometry's velocity (scripts/lowpass_r2.py),
+  /// their fast part the rates. Offline, like input_smoothing: later frames are known.
+  /// sim-kitti: -47.3 -> -49.4 % (41 frames: -47.4, 301: -48.8); sim-kitti-short: -56.2 -> -66.8 %.
+  int slow_inputs = 101;
   /// Beyond the paper: training targets are clipped to median +- target_clip * 1.4826 MAD of
   /// the pooled training errors per DOF, so that transient registration failures (the errors'
   /// heavy tails) do not become the "bias" the GP learns. 0 = off, the paper's setting.
