@@ -289,6 +289,12 @@ void H5Store::commit_group(const std::string& name) {
   impl_->publish();
 }
 
+bool H5Store::is_complete_on_disk(const std::filesystem::path& path, const std::string& name,
+                                  const std::string& job_hash) {
+  if (!std::filesystem::exists(path)) return false;
+  return H5Store(path, Mode::kRead).is_complete(name, job_hash);
+}
+
 bool H5Store::is_complete(const std::string& name, const std::string& job_hash) const {
   std::lock_guard lock(hdf5_mutex());
   // Looks at the published group itself, even while a newer partial one is being written.

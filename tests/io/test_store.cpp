@@ -126,3 +126,22 @@ TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
   EXPECT_EQ(dst.string_attribute("extract/keypoints/000003", "units"), "m");
   EXPECT_FALSE(dst.exists("extract/keypoints/000004"));
 }
+
+TEST(Store, IsCompleteOnDiskReadsWithoutAWorkingCopyAndIsFalseWithoutAFile) {
+  TempDir tmp;
+  const auto file = tmp.path() / "00.h5";
+  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "odometry", "h1"));
+  EXPECT_FALSE(fs::exists(file));  // asking creates nothing
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("odometry", "odometry", "h1");
+    s.write("odometry/v", std::vector<double>{1.0}, {});
+    s.commit_group("odometry");
+  }
+  const auto before = fs::last_write_time(file);
+  EXPECT_TRUE(H5Store::is_complete_on_disk(file, "odometry", "h1"));
+  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "odometry", "h2"));
+  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "errors", "h1"));
+  EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // no copy of the store was made
+  EXPECT_EQ(fs::last_write_time(file), before);
+}
