@@ -130,3 +130,19 @@ TEST(Job, OverridesApplyBeforeValidationAndChangeTheHash) {
   EXPECT_NE(error_of(p, {"stages.odometry.max_iterations=0"}).find("expected a positive integer"), std::string::npos);
   EXPECT_NE(error_of(p, {"novalue"}).find("expected key.path=value"), std::string::npos);
 }
+
+TEST(Job, CvInputShapingKeysAreReadAndChangeOnlyTheCvHash) {
+  TempDir tmp;
+  const auto p = write_job(tmp, kGood);
+  const Job a = load_job(p);
+  EXPECT_EQ(a.cv.slow_inputs, 101);  // the default
+  EXPECT_EQ(a.cv.input_smoothing, 0);
+  const Job off = load_job(p, {"stages.cv.slow_inputs=0"});
+  EXPECT_EQ(off.cv.slow_inputs, 0);
+  EXPECT_EQ(a.hash("errors"), off.hash("errors"));
+  EXPECT_NE(a.hash("cv"), off.hash("cv"));  // a changed input shape refits the models
+  const Job smooth = load_job(p, {"stages.cv.input_smoothing=5"});
+  EXPECT_NE(a.hash("cv"), smooth.hash("cv"));
+  EXPECT_NE(error_of(p, {"stages.cv.slow_inputs=-3"}).find("stages.cv.slow_inputs"), std::string::npos)
+      << error_of(p, {"stages.cv.slow_inputs=-3"});
+}
