@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "debias/eval/ground_truth_check.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
 #include "debias/eval/report.hpp"
@@ -32,6 +33,7 @@ void run_report(const StageContext& ctx) {
   eval::Run odo{"odometry", {}, {}}, cor{"corrected", {}, {}};
   std::vector<std::size_t> frames;
   double extract_s = 0, odometry_s = 0, total_frames = 0;
+  std::string fills;  // measured ground truth only: a simulator's is exact wherever its path came from
   const fs::path plots = job.output / "plots";
   for (const auto& seq : ctx.with_ground_truth()) {
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
@@ -39,6 +41,16 @@ void run_report(const StageContext& ctx) {
       throw InputError("report: sequence " + seq->name() + " has no complete odometry in " + store.path().string());
     }
     const auto gt_cam = io::velodyne_to_camera(seq->ground_truth_velodyne(), seq->Tr());
+    if (job.dataset.kind == DatasetSpec::Kind::kKitti) {
+      for (const auto& r : eval::find_repeated_motion(gt_cam)) {
+        spdlog::warn(
+            "report: the ground truth of sequence {} repeats one motion over frames {}..{} (a "
+            "constant-velocity fill, not a measurement); errors there are errors against the fill",
+            seq->name(), r.first_frame, r.last_frame);
+        fills +=
+            fmt::format("{}{}: frames {}..{}", fills.empty() ? "" : "; ", seq->name(), r.first_frame, r.last_frame);
+      }
+    }
     // The ground truth beside the results, so `debias evaluate` can rescore them alone.
     io::write_poses(job.output / "poses" / "ground_truth" / (seq->name() + ".txt"), gt_cam);
     const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
@@ -72,6 +84,7 @@ void run_report(const StageContext& ctx) {
   meta.notes.push_back({"kappa", std::to_string(job.kappa)});
   meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
   meta.notes.push_back({"dataset", job.dataset.kind == DatasetSpec::Kind::kSim ? "sim" : "kitti"});
+  if (!fills.empty()) meta.notes.push_back({"ground_truth_fills", fills});
   eval::write_runs_json(job.output / "report.json", runs, meta);
 
   // report.md: the paper's Table I, then what a reader needs to trust it.
@@ -151,6 +164,13 @@ void run_report(const StageContext& ctx) {
   }
   md << "Totals are the devkit's: the mean over all segments of all sequences (segment-weighted). "
         "Sequences shorter than 100 m have no segments (n/a); the one-frame RPE still scores them.\n\n";
+  if (!fills.empty()) {
+    md << "Ground truth check: the ground truth repeats one frame-to-frame motion (to 0.02 deg and 5 mm, while "
+          "moving) over "
+       << fills
+       << ". That is a constant-velocity fill, not a measurement (measured ground truth changes its motion by "
+          "~0.1 deg a frame); errors in those frames are errors against the fill.\n\n";
+  }
 
   // Per-DOF hyperparameters of the cross-validation folds.
   if (fs::exists(cv_store_path(job))) {

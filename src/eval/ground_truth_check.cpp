@@ -1,0 +1,46 @@
+#include "debias/eval/ground_truth_check.hpp"
+
+#include <cmath>
+
+namespace debias::eval {
+
+namespace {
+
+// From sine and cosine together: acos of the trace alone loses the 0.001-degree angles this
+// check is about to rounding.
+double rotation_angle_deg(const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  return std::atan2(0.5 * s.norm(), 0.5 * (R.trace() - 1.0)) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+std::vector<RepeatedMotion> find_repeated_motion(const geometry::Trajectory& poses,
+                                                 const RepeatedMotionOptions& options) {
+  std::vector<RepeatedMotion> out;
+  if (poses.size() < 3) return out;
+  std::vector<geometry::Mat4> rel;
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) rel.push_back(geometry::se3_inverse(poses[k]) * poses[k + 1]);
+  // same(i): rel[i] ~ rel[i + 1]. A run same(a .. b - 1) makes rel[a .. b] alike: poses a .. b + 1.
+  const auto same = [&](std::size_t i) {
+    const Eigen::Matrix3d dR = rel[i].topLeftCorner<3, 3>().transpose() * rel[i + 1].topLeftCorner<3, 3>();
+    const double dt = (rel[i + 1].topRightCorner<3, 1>() - rel[i].topRightCorner<3, 1>()).norm();
+    return rel[i + 1].topRightCorner<3, 1>().norm() > options.min_step_m &&
+           rotation_angle_deg(dR) < options.max_rotation_change_deg && dt < options.max_translation_change_m;
+  };
+  std::size_t i = 0;
+  while (i + 1 < rel.size()) {
+    if (!same(i)) {
+      ++i;
+      continue;
+    }
+    std::size_t b = i;
+    while (b + 1 < rel.size() && same(b)) ++b;
+    const RepeatedMotion r{i, b + 1};
+    if (r.last_frame - r.first_frame + 1 >= options.min_frames) out.push_back(r);
+    i = b;
+  }
+  return out;
+}
+
+}  // namespace debias::eval
