@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "debias/eval/ground_truth_check.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
 #include "debias/eval/report.hpp"
@@ -106,12 +107,20 @@ void run_evaluate(const EvaluateArgs& a) {
   options.float_distances = !a.double_distances;
   std::vector<eval::SequenceMetrics> metrics;
   std::vector<std::pair<Trajectory, Trajectory>> trajectories;
+  std::string fills;
   for (const Pair& p : collect_pairs(a)) {
     Trajectory gt = load(p.gt, a.gt_frame, p.calib);
     Trajectory result = load(p.result, a.result_frame, p.calib);
     if (gt.size() != result.size())
       throw InputError(fmt::format("sequence {}: ground truth {} has {} poses but result {} has {}", p.name,
                                    in_quotes(p.gt), gt.size(), in_quotes(p.result), result.size()));
+    for (const auto& r : eval::find_repeated_motion(gt)) {
+      spdlog::warn(
+          "evaluate: ground truth {} repeats one motion over frames {}..{} (a constant-velocity fill, not "
+          "a measurement)",
+          in_quotes(p.gt), r.first_frame, r.last_frame);
+      fills += fmt::format("{}{}: frames {}..{}", fills.empty() ? "" : "; ", p.name, r.first_frame, r.last_frame);
+    }
     metrics.push_back(eval::evaluate_sequence(p.name, gt, result, options));
     spdlog::debug("evaluate: {} ({} frames, {} segments)", p.name, gt.size(), metrics.back().segments.size());
     if (!a.out.empty() && !a.no_plots) trajectories.emplace_back(std::move(gt), std::move(result));
@@ -128,6 +137,7 @@ void run_evaluate(const EvaluateArgs& a) {
   meta.notes.emplace_back("result", a.result.empty() ? a.result_dir : a.result);
   meta.notes.emplace_back("pose frames", "ground truth " + a.gt_frame + ", result " + a.result_frame +
                                              " (evaluated in the camera-0 frame)");
+  if (!fills.empty()) meta.notes.emplace_back("ground truth fills (one motion repeated)", fills);
   eval::write_metrics_json(out / "metrics.json", metrics, totals, meta);
   eval::write_metrics_md(out / "metrics.md", metrics, totals, meta);
   if (!a.no_plots) {
