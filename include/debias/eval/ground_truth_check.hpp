@@ -3,9 +3,10 @@
 // not a measurement. A GPS/INS trajectory changes its relative motion by a median 0.08-0.18
 // degree from one frame to the next (KITTI 00..10); KITTI 00's frames 0..14 and 06's 2..12
 // agree to 0.0002 degree, and 00 has three more such stretches (346..361, 2274..2289,
-// 2943..2960; at 346 the step jumps from 0.816 to a constant 0.707 m and back to 0.649 m). Odometry scored there is scored against the fill (KITTI 00: our
-// odometry and PCL's GICP both read the scans as accelerating where the fill is constant).
-// scripts/check_ground_truth.py is the same check for any pose file.
+// 2943..2960; at 346 the step jumps from 0.816 to a constant 0.707 m and back to 0.649 m).
+// Odometry scored there is scored against the fill (KITTI 00: our odometry and PCL's GICP both
+// read the scans as accelerating where the fill is constant). scripts/check_ground_truth.py is
+// the same check for any pose file, with the jitter statistics.
 #include <cstddef>
 #include <vector>
 
