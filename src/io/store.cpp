@@ -52,6 +52,7 @@ struct H5Store::Impl {
   H5::H5File file;
   Mode mode;
   bool is_open = false;
+  bool writing = false;                  // file is the working copy (kReadWrite, from the first write on)
   std::vector<std::string> open_groups;  // groups begun and not yet committed
 
   // Writers work on a private copy that replaces the file only when a group is committed, so
@@ -65,11 +66,26 @@ struct H5Store::Impl {
   }
   const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
 
+  /// The working copy, made at the first write: until then a writer reads the published file,
+  /// so a stage that only finds its group complete and returns copies nothing (a full
+  /// sequence's store is gigabytes).
+  H5::H5File& w() {
+    if (mode == Mode::kRead) throw std::logic_error("store opened read-only: " + path.string());
+    if (!writing) {
+      if (is_open) file.close();
+      is_open = false;
+      writing = true;
+      open();
+    }
+    return file;
+  }
+
   void open() {
     try {
-      if (mode == Mode::kRead) {
+      if (mode == Mode::kRead || (!writing && std::filesystem::exists(path))) {
         file = H5::H5File(path.string(), H5F_ACC_RDONLY);
       } else {
+        writing = true;
         std::filesystem::remove(working_path());
         if (std::filesystem::exists(path)) {
           std::filesystem::copy_file(path, working_path());
@@ -89,10 +105,11 @@ struct H5Store::Impl {
 
   /// Publishes the working copy as the store file (atomic rename).
   void publish() {
-    if (mode == Mode::kRead || !is_open) return;
+    if (!writing || !is_open) return;
     file.flush(H5F_SCOPE_GLOBAL);
     file.close();
     is_open = false;
+    writing = false;
     std::filesystem::rename(working_path(), path);
   }
 
@@ -104,7 +121,7 @@ struct H5Store::Impl {
     } catch (...) {
     }
     is_open = false;
-    if (mode != Mode::kRead) {
+    if (writing) {
       std::error_code ec;
       std::filesystem::remove(working_path(), ec);
     }
@@ -175,7 +192,7 @@ struct H5Store::Impl {
   void write_array(const std::string& p, const T* data, const std::vector<hsize_t>& dims, const H5::PredType& type,
                    const DatasetMeta& meta) {
     std::lock_guard lock(hdf5_mutex());
-    if (mode != Mode::kReadWrite) throw std::logic_error("store opened read-only: " + path.string());
+    w();
     const std::string abs = resolve(p);
     try {
       ensure_group(parent_of(abs));
@@ -229,17 +246,7 @@ H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make
   } else {
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     const bool fresh = !std::filesystem::exists(path);
-    if (!fresh) {
-      // Fail now, naming the file, rather than at the first write.
-      try {
-        H5::H5File probe(path.string(), H5F_ACC_RDONLY);
-      } catch (const H5::Exception& e) {
-        throw InputError("HDF5 store '" + path.string() +
-                         "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
-                         "or rerun with --force) [" +
-                         e.getDetailMsg() + "]");
-      }
-    }
+    // An existing file is opened read-only now, so a corrupt one fails here, naming the file.
     impl_->open();
     if (fresh) {
       set_attribute("/", "software_version", std::string(kVersion));
@@ -261,6 +268,7 @@ const std::filesystem::path& H5Store::path() const { return impl_->path; }
 
 void H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   const std::string partial = "/" + name + kPartialSuffix;
   // A partial group can only come from an older file layout or a commit_file() mid-stage;
   // unfinished work is never continued, it is redone.
@@ -275,6 +283,7 @@ void H5Store::begin_group(const std::string& name, const std::string& stage, con
 
 void H5Store::commit_group(const std::string& name) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   const std::string partial = "/" + name + kPartialSuffix;
   const std::string final_name = "/" + name;
   if (!link_exists(impl_->f().getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
@@ -287,12 +296,6 @@ void H5Store::commit_group(const std::string& name) {
   std::erase(impl_->open_groups, name);
   set_attribute(final_name, "complete", std::int64_t{1});
   impl_->publish();
-}
-
-bool H5Store::is_complete_on_disk(const std::filesystem::path& path, const std::string& name,
-                                  const std::string& job_hash) {
-  if (!std::filesystem::exists(path)) return false;
-  return H5Store(path, Mode::kRead).is_complete(name, job_hash);
 }
 
 bool H5Store::is_complete(const std::string& name, const std::string& job_hash) const {
@@ -315,13 +318,14 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   const std::string abs = impl_->resolve(p);
   if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
 }
 
 void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
-  if (impl_->mode != Mode::kReadWrite) throw std::logic_error("store opened read-only: " + impl_->path.string());
+  impl_->w();
   const std::string from = source.impl_->resolve(source_path);
   const std::string abs = impl_->resolve(p);
   if (!link_exists(source.impl_->f().getId(), from))
@@ -461,6 +465,7 @@ std::vector<std::size_t> H5Store::shape(const std::string& p) const {
 
 void H5Store::set_attribute(const std::string& p, const std::string& name, const std::string& value) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   auto obj = impl_->open_object(impl_->resolve(p));
   if (obj->attrExists(name)) obj->removeAttr(name);
   H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, value.size()));
@@ -468,6 +473,7 @@ void H5Store::set_attribute(const std::string& p, const std::string& name, const
 }
 void H5Store::set_attribute(const std::string& p, const std::string& name, double value) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   auto obj = impl_->open_object(impl_->resolve(p));
   if (obj->attrExists(name)) obj->removeAttr(name);
   obj->createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
@@ -475,6 +481,7 @@ void H5Store::set_attribute(const std::string& p, const std::string& name, doubl
 }
 void H5Store::set_attribute(const std::string& p, const std::string& name, std::int64_t value) {
   std::lock_guard lock(hdf5_mutex());
+  impl_->w();
   auto obj = impl_->open_object(impl_->resolve(p));
   if (obj->attrExists(name)) obj->removeAttr(name);
   obj->createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))

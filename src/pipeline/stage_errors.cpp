@@ -13,9 +13,9 @@ void run_errors(const StageContext& ctx) {
   const Job& job = ctx.job;
   for (const auto& seq : ctx.selected()) {
     if (!seq->has_ground_truth()) continue;
-    const std::string hash = job.hash("errors");
-    if (!ctx.options.force && io::H5Store::is_complete_on_disk(job.store_path(seq->name()), kErrors, hash)) continue;
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kReadWrite);
+    const std::string hash = job.hash("errors");
+    if (!ctx.options.force && store.is_complete(kErrors, hash)) continue;
     if (!store.is_complete(kOdometry, job.hash("odometry"))) {
       throw InputError("errors " + seq->name() + ": no complete odometry in " + store.path().string() +
                        "; run `debias odometry` first");

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
@@ -129,18 +128,13 @@ nlohmann::json read_figures(const io::H5Store& store, const std::string& t) {
 
 void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
+  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
   const std::string hash = job.hash("map");
-  // Decided on a read-only view: opening for writing copies the whole store, wasted when skipped.
-  if (!fs::exists(job.store_path(seq.name()))) {
-    throw InputError("map " + seq.name() + ": no store " + job.store_path(seq.name()).string() +
-                     "; run `debias extract` and `debias odometry` first");
-  }
-  std::optional<io::H5Store> view(std::in_place, job.store_path(seq.name()), io::H5Store::Mode::kRead);
-  const bool had = view->is_complete(kMap, hash);
+  const bool had = store.is_complete(kMap, hash);
   std::vector<Source> todo;
-  for (auto& s : sources(ctx, seq, *view)) {
-    const bool fresh = had && view->has_attribute(kMap, s.name + "_poses_hash") &&
-                       view->string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
+  for (auto& s : sources(ctx, seq, store)) {
+    const bool fresh = had && store.has_attribute(kMap, s.name + "_poses_hash") &&
+                       store.string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
                        fs::exists(bt_path(job, seq.name(), s.name));
     if (fresh && !ctx.options.force) {
       spdlog::info("map {} {}: complete for this job, skipped", seq.name(), s.name);
@@ -149,8 +143,6 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
     }
   }
   if (todo.empty()) return;
-  view.reset();
-  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
 
   // Figures of trajectories not remapped now survive the rewrite of the group.
   std::map<std::string, std::pair<nlohmann::json, std::string>> kept;

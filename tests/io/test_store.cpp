@@ -127,11 +127,9 @@ TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
   EXPECT_FALSE(dst.exists("extract/keypoints/000004"));
 }
 
-TEST(Store, IsCompleteOnDiskReadsWithoutAWorkingCopyAndIsFalseWithoutAFile) {
+TEST(Store, AWriterThatOnlyReadsMakesNoWorkingCopy) {
   TempDir tmp;
   const auto file = tmp.path() / "00.h5";
-  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "odometry", "h1"));
-  EXPECT_FALSE(fs::exists(file));  // asking creates nothing
   {
     H5Store s(file, H5Store::Mode::kReadWrite);
     s.begin_group("odometry", "odometry", "h1");
@@ -139,9 +137,18 @@ TEST(Store, IsCompleteOnDiskReadsWithoutAWorkingCopyAndIsFalseWithoutAFile) {
     s.commit_group("odometry");
   }
   const auto before = fs::last_write_time(file);
-  EXPECT_TRUE(H5Store::is_complete_on_disk(file, "odometry", "h1"));
-  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "odometry", "h2"));
-  EXPECT_FALSE(H5Store::is_complete_on_disk(file, "errors", "h1"));
-  EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // no copy of the store was made
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+    EXPECT_FALSE(s.is_complete("odometry", "h2"));
+    EXPECT_FALSE(s.is_complete("errors", "h1"));
+    EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // no copy of the store was made
+    // The first write makes it; what was read stays readable from the copy.
+    s.begin_group("errors", "errors", "h1");
+    EXPECT_TRUE(fs::exists(file.string() + ".writing"));
+    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+  }
+  EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // dropped uncommitted
   EXPECT_EQ(fs::last_write_time(file), before);
+  EXPECT_FALSE(H5Store(file, H5Store::Mode::kRead).exists("errors"));
 }

@@ -36,7 +36,9 @@ class H5Store {
   enum class Mode { kRead, kReadWrite };
 
   /// Opens (kReadWrite: creates when missing) an HDF5 file. A file that HDF5 cannot open is
-  /// reported as an InputError naming it.
+  /// reported as an InputError naming it. kReadWrite reads the published file until the first
+  /// write, which makes the private working copy (so a stage that finds its group complete and
+  /// returns copies nothing).
   H5Store(const std::filesystem::path& path, Mode mode);
   ~H5Store();
   H5Store(H5Store&&) noexcept;
@@ -53,11 +55,6 @@ class H5Store {
   /// True when `name` exists, is marked complete and (if job_hash is not empty) was written
   /// for that job hash.
   [[nodiscard]] bool is_complete(const std::string& name, const std::string& job_hash = "") const;
-  /// is_complete on the file at `path` opened read-only (false when there is no file). A stage
-  /// asks this before opening a store for writing: kReadWrite copies the whole file (gigabytes
-  /// for a full sequence) to its working copy, which a stage that is then skipped throws away.
-  [[nodiscard]] static bool is_complete_on_disk(const std::filesystem::path& path, const std::string& name,
-                                                const std::string& job_hash = "");
   void remove(const std::string& path);
   [[nodiscard]] bool exists(const std::string& path) const;
   /// Names of the members of a group ("/" for the root).
