@@ -97,32 +97,25 @@ struct Score {
   double keypoints = 0.0, iterations = 0.0;
 };
 
-// Rotation angle from the sine (skew part) and the cosine (trace) together. acos of the trace
-// alone, as the devkit does for its drift metric, loses angles of a few 0.01 degree: the ground
-// truth is printed to 7 digits and PCL's transform is float, and an R that is orthonormal only to
-// 1e-7 moves 1 - cos(0.03 deg) = 1.4e-7 by as much as it is worth.
-double small_rotation_angle(const Mat4& T) {
-  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-  const Eigen::Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * s.norm(), 0.5 * (R.trace() - 1.0));
-}
-
-// The per-frame relative error of poses (velodyne frame, T_w_s) against the ground truth.
+// The per-frame relative error of poses (velodyne frame, T_w_s) against the ground truth. The
+// rotation error is geometry::accurate_rotation_angle: the devkit's acos of the trace loses a few
+// 0.01 degree to the 7-digit ground truth and PCL's float transform.
 void score_against_ground_truth(const std::vector<Mat4>& poses, const geometry::Trajectory& gt, int id, Score& sc) {
   for (std::size_t k = 1; k < poses.size(); ++k) {
     const Mat4 rel_gt = geometry::se3_inverse(gt[k]) * gt[k - 1];
     const Mat4 rel_odo = geometry::se3_inverse(poses[k]) * poses[k - 1];
     const Mat4 err = rel_gt * geometry::se3_inverse(rel_odo);
     sc.trans_cm += 100.0 * err.topRightCorner<3, 1>().norm();
-    sc.rot_deg += small_rotation_angle(err) * 180.0 / M_PI;
+    sc.rot_deg += geometry::accurate_rotation_angle(err.topLeftCorner<3, 3>()) * 180.0 / M_PI;
     if (std::getenv("DEBIAS_BENCH_VERBOSE") != nullptr) {
       const Eigen::Vector3d e = err.topRightCorner<3, 1>();
       const Eigen::Vector3d phi = geometry::se3_log(err).tail<3>() * 180.0 / M_PI;
       std::fprintf(
           stderr,
           "seq %02d frame %zu: err %.2f cm (%.1f %.1f %.1f) %.3f deg (%.3f %.3f %.3f), gt step %.3f m, odo %.3f m\n",
-          id, k, 100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(), small_rotation_angle(err) * 180.0 / M_PI,
-          phi.x(), phi.y(), phi.z(), rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
+          id, k, 100.0 * e.norm(), 100 * e.x(), 100 * e.y(), 100 * e.z(),
+          geometry::accurate_rotation_angle(err.topLeftCorner<3, 3>()) * 180.0 / M_PI, phi.x(), phi.y(), phi.z(),
+          rel_gt.topRightCorner<3, 1>().norm(), rel_odo.topRightCorner<3, 1>().norm());
     }
   }
   const double n = static_cast<double>(poses.size() - 1);

@@ -4,17 +4,6 @@
 
 namespace debias::eval {
 
-namespace {
-
-// From sine and cosine together: acos of the trace alone loses the 0.001-degree angles this
-// check is about to rounding.
-double rotation_angle_deg(const Eigen::Matrix3d& R) {
-  const Eigen::Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * s.norm(), 0.5 * (R.trace() - 1.0)) * 180.0 / M_PI;
-}
-
-}  // namespace
-
 std::vector<RepeatedMotion> find_repeated_motion(const geometry::Trajectory& poses,
                                                  const RepeatedMotionOptions& options) {
   std::vector<RepeatedMotion> out;
@@ -26,7 +15,8 @@ std::vector<RepeatedMotion> find_repeated_motion(const geometry::Trajectory& pos
     const Eigen::Matrix3d dR = rel[i].topLeftCorner<3, 3>().transpose() * rel[i + 1].topLeftCorner<3, 3>();
     const double dt = (rel[i + 1].topRightCorner<3, 1>() - rel[i].topRightCorner<3, 1>()).norm();
     return rel[i + 1].topRightCorner<3, 1>().norm() > options.min_step_m &&
-           rotation_angle_deg(dR) < options.max_rotation_change_deg && dt < options.max_translation_change_m;
+           geometry::accurate_rotation_angle(dR) * 180.0 / M_PI < options.max_rotation_change_deg &&
+           dt < options.max_translation_change_m;
   };
   std::size_t i = 0;
   while (i + 1 < rel.size()) {

@@ -198,4 +198,9 @@ double rotation_angle(const Mat4& T) {
   return std::acos(std::max(std::min(d, 1.0), -1.0));
 }
 
+double accurate_rotation_angle(const Mat3& C) {
+  const Vec3 s(C(2, 1) - C(1, 2), C(0, 2) - C(2, 0), C(1, 0) - C(0, 1));
+  return std::atan2(0.5 * s.norm(), 0.5 * (C.trace() - 1.0));
+}
+
 }  // namespace debias::geometry

@@ -120,3 +120,18 @@ TEST(SE3, RotationAngleAndOrthonormalize) {
   const Mat3 C = fixed.topLeftCorner<3, 3>();
   EXPECT_NEAR((C * C.transpose() - Mat3::Identity()).norm(), 0.0, 1e-12);
 }
+
+TEST(SE3, AccurateRotationAngleKeepsSmallAnglesThatTheTraceLoses) {
+  using namespace debias::geometry;
+  const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+  for (double deg : {0.0, 0.01, 1.0, 90.0, 179.0}) {
+    const Mat3 C = Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix();
+    EXPECT_NEAR(accurate_rotation_angle(C) * 180.0 / M_PI, deg, 1e-9) << deg;
+  }
+  // 0.02 degree, with the matrix scaled by 1 + 1e-7 as a 7-digit pose file leaves it: acos of
+  // the trace reads 0 (the clamp), the sine and cosine together still 0.02.
+  Mat4 T = Mat4::Identity();
+  T.topLeftCorner<3, 3>() = (1.0 + 1e-7) * Eigen::AngleAxisd(0.02 * M_PI / 180.0, axis).toRotationMatrix();
+  EXPECT_NEAR(accurate_rotation_angle(T.topLeftCorner<3, 3>()) * 180.0 / M_PI, 0.02, 1e-5);
+  EXPECT_GT(std::abs(rotation_angle(T) * 180.0 / M_PI - 0.02), 0.01);
+}

@@ -58,5 +58,9 @@ Mat4 make_pose(const Mat3& C, const Vec3& r);
 Mat4 orthonormalize(const Mat4& T);
 /// Rotation angle of the rotation block of T, in radians, as the devkit computes it.
 double rotation_angle(const Mat4& T);
+/// Rotation angle of C in radians from sine (skew part) and cosine (trace) together. acos of the
+/// trace alone, as the devkit does, loses angles of a few 0.01 degree when C is orthonormal only
+/// to ~1e-7 (poses printed to 7 digits, float transforms).
+double accurate_rotation_angle(const Mat3& C);
 
 }  // namespace debias::geometry
