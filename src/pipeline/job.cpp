@@ -206,6 +206,12 @@ std::string to_string(Dof d) {
 
 namespace {
 
+std::string scales_fingerprint(const std::vector<double>& scales) {
+  std::string out;
+  for (double v : scales) out += std::to_string(v) + ",";
+  return out;
+}
+
 /// Every GP setting, so that a changed default in code recomputes the cv stage.
 std::string gp_fingerprint(const gp::GpConfig& g) {
   std::ostringstream s;
@@ -390,6 +396,10 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     cr.optional_int("slow_inputs", c.slow_inputs, 0, 100000);
     cr.optional_double("target_clip", c.target_clip, 0.0, 1e6);
     cr.optional_double("selection_min_t", c.selection_min_t, 0.0, 1e6);
+    cr.optional_double("selection_max_harm", c.selection_max_harm, 0.0, 1e6);
+    cr.optional_doubles("selection_scales", c.selection_scales, 0.0, 2.0);
+    if (c.selection_scales.empty()) cr.fail(cr.node()["selection_scales"], "selection_scales", "expected at least one factor");
+    cr.optional_int("selection_min_sequences", c.selection_min_sequences, 2, 100000);
     cr.finish();
   }
   {
@@ -427,7 +437,15 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
       fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
             to_string(job.cv.inputs) + "|" + std::to_string(job.cv.input_smoothing) + "|" +
             std::to_string(job.cv.slow_inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
-            std::to_string(job.cv.selection_min_t) + "|" + gp_fingerprint(job.cv.gp));
+            std::to_string(job.cv.selection_min_t) + "|" + std::to_string(job.cv.selection_max_harm) + "|" +
+            scales_fingerprint(job.cv.selection_scales) + "|" + std::to_string(job.cv.selection_min_sequences) + "|" +
+            gp_fingerprint(job.cv.gp));
+  // What a cv fit depends on (not the model selection, which reuses the fits: stage_cv.cpp).
+  std::string fit = job.stage_hash["errors"] + "|" + to_string(job.cv.inputs) + "|" +
+                    std::to_string(job.cv.input_smoothing) + "|" + std::to_string(job.cv.slow_inputs) + "|" +
+                    std::to_string(job.cv.target_clip) + "|" + gp_fingerprint(job.cv.gp);
+  for (const auto& [dof, feature] : job.cv.features) fit += "|" + to_string(dof) + "=" + feature;
+  job.stage_hash["cv_fit"] = fnv1a(fit);
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }

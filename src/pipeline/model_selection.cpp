@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
 
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
@@ -35,12 +38,13 @@ Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
   return centred_moving_average(v, static_cast<int>(window)).col(0);
 }
 
-Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean) {
+Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean,
+                                     double scale) {
   switch (choice) {
     case Correction::kGp:
-      return gp_mean;
+      return scale * gp_mean;
     case Correction::kConstant:
-      return Eigen::VectorXd::Constant(gp_mean.size(), model.y_mean);
+      return Eigen::VectorXd::Constant(gp_mean.size(), scale * model.y_mean);
     case Correction::kNone:
       return Eigen::VectorXd::Zero(gp_mean.size());
   }
@@ -48,6 +52,8 @@ Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice
 }
 
 namespace {
+
+std::string fmt_number(double v) { return fmt::format("{:.3g}", v); }
 
 /// KITTI t_err (%) of each sequence after correcting DOF `dof` with `xi` (one vector per
 /// sequence, rows tau = kappa..); NaN for a sequence without a 100 m segment.
@@ -66,20 +72,37 @@ std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs, co
   return out;
 }
 
-/// Mean and paired t statistic of the improvement `none - candidate` over the sequences where
-/// both are defined ({0, 0} with fewer than two).
-std::pair<double, double> paired_improvement(const std::vector<double>& none, const std::vector<double>& candidate) {
-  std::vector<double> d;
-  for (std::size_t j = 0; j < none.size(); ++j)
-    if (std::isfinite(none[j]) && std::isfinite(candidate[j])) d.push_back(none[j] - candidate[j]);
-  if (d.size() < 2) return {0.0, 0.0};
-  double mean = 0, var = 0;
-  for (double v : d) mean += v;
-  mean /= static_cast<double>(d.size());
-  for (double v : d) var += (v - mean) * (v - mean);
-  var /= static_cast<double>(d.size() - 1);
-  const double se = std::sqrt(var / static_cast<double>(d.size()));
-  return {mean, se > 0 ? mean / se : (mean > 0 ? 1e9 : 0.0)};
+/// Mean and paired t statistic of the relative drift gain `1 - candidate / none` over the
+/// sequences where both are defined and the uncorrected drift is positive, and the worst relative
+/// change `candidate / none - 1` among them ({0, 0, 0, 0} with fewer than two such sequences).
+struct RelativeGain {
+  double mean = 0, t = 0, worst = 0;
+  std::size_t sequences = 0;
+};
+RelativeGain relative_gain(const std::vector<double>& none, const std::vector<double>& candidate) {
+  std::vector<double> g;
+  RelativeGain out;
+  for (std::size_t j = 0; j < none.size(); ++j) {
+    if (!std::isfinite(none[j]) || !std::isfinite(candidate[j]) || none[j] <= 0) continue;
+    g.push_back(1.0 - candidate[j] / none[j]);
+    out.worst = g.size() == 1 ? -g.back() : std::max(out.worst, -g.back());
+  }
+  out.sequences = g.size();
+  if (g.size() < 2) return {};
+  double var = 0;
+  for (double v : g) out.mean += v;
+  out.mean /= static_cast<double>(g.size());
+  for (double v : g) var += (v - out.mean) * (v - out.mean);
+  var /= static_cast<double>(g.size() - 1);
+  const double se = std::sqrt(var / static_cast<double>(g.size()));
+  out.t = se > 0 ? out.mean / se : (out.mean > 0 ? 1e9 : 0.0);
+  return out;
+}
+
+std::vector<Eigen::VectorXd> scaled(const std::vector<Eigen::VectorXd>& pred, double scale) {
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& p : pred) out.push_back(scale * p);
+  return out;
 }
 
 }  // namespace
@@ -87,7 +110,13 @@ std::pair<double, double> paired_improvement(const std::vector<double>& none, co
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                             const std::string& feature, int dof, int kappa, const CvStage& cv) {
   Selection s;
-  if (train.size() < 2) return s;
+  if (train.size() < static_cast<std::size_t>(std::max(2, cv.selection_min_sequences))) {
+    // Refuse rather than guess: too few training sequences to show a correction does no harm.
+    s.choice = Correction::kNone;
+    s.reason = std::to_string(train.size()) + " training sequences, fewer than stages.cv.selection_min_sequences = " +
+               std::to_string(cv.selection_min_sequences) + ": left uncorrected";
+    return s;
+  }
   // The inducing inputs the inner posteriors use: the model's own for VFE; for exact and subset
   // fits a k-means++ selection of their basis (the gate needs a cheap posterior, not the exact one).
   const Eigen::MatrixXd Z = model.method == gp::Method::Vfe || model.basis.rows() <= 256
@@ -124,20 +153,52 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
   s.choice = Correction::kNone;
   if (have_trajectories) {
     const auto none = drift_after(train, pred_none, dof, kappa);
-    const auto constant = drift_after(train, pred_constant, dof, kappa);
-    const auto gp = drift_after(train, pred_gp, dof, kappa);
-    const auto [gain_constant, t_constant] = paired_improvement(none, constant);
-    const auto [gain_gp, t_gp] = paired_improvement(none, gp);
-    s.scored_by_drift = std::any_of(none.begin(), none.end(), [](double v) { return std::isfinite(v); });
+    struct Kind {
+      Correction choice;
+      const std::vector<Eigen::VectorXd>* pred;
+      double *score, *t, *worst, *scale;
+    };
+    const Kind kinds[] = {
+        {Correction::kConstant, &pred_constant, &s.score_constant, &s.t_constant, &s.worst_constant, &s.scale_constant},
+        {Correction::kGp, &pred_gp, &s.score_gp, &s.t_gp, &s.worst_gp, &s.scale_gp}};
+    double best = 0.0;
+    std::size_t scored = 0;
+    for (const Kind& k : kinds) {
+      struct Scored {
+        RelativeGain gain;
+        double scale;
+      };
+      std::optional<Scored> best_admissible, best_any;
+      for (double scale : cv.selection_scales) {
+        const RelativeGain g = relative_gain(none, drift_after(train, scaled(*k.pred, scale), dof, kappa));
+        scored = std::max(scored, g.sequences);
+        if (g.sequences < 2) continue;
+        // Do no harm: every inner held-out sequence within selection_max_harm of its uncorrected
+        // drift, and a gain larger than its own uncertainty (paired t above selection_min_t).
+        const bool admissible = g.worst <= cv.selection_max_harm && g.t > cv.selection_min_t && g.mean > 0;
+        if (!best_any || g.mean > best_any->gain.mean) best_any = Scored{g, scale};
+        if (admissible && (!best_admissible || g.mean > best_admissible->gain.mean)) best_admissible = Scored{g, scale};
+      }
+      // Recorded: the admissible candidate of this kind, else its best one (so the store says why not).
+      if (const auto& rec = best_admissible ? best_admissible : best_any) {
+        *k.score = rec->gain.mean, *k.t = rec->gain.t, *k.worst = rec->gain.worst, *k.scale = rec->scale;
+      }
+      if (best_admissible && best_admissible->gain.mean > best) {
+        best = best_admissible->gain.mean, s.choice = k.choice, s.scale = best_admissible->scale;
+      }
+    }
+    s.scored_by_drift = scored >= 2;
     if (s.scored_by_drift) {
-      s.score_none = 0.0, s.score_constant = gain_constant, s.score_gp = gain_gp;
-      s.t_constant = t_constant, s.t_gp = t_gp;
-      // A candidate must beat no correction by more than its own uncertainty (paired t above
-      // selection_min_t; 1 is the one-standard-error rule); of those, the larger mean gain wins.
-      double best = 0.0;
-      const double min_t = cv.selection_min_t;
-      if (t_constant > min_t && gain_constant > best) s.choice = Correction::kConstant, best = gain_constant;
-      if (t_gp > min_t && gain_gp > best) s.choice = Correction::kGp;
+      s.score_none = 0.0;
+      if (s.choice == Correction::kNone) {
+        s.reason = "no candidate improved the inner held-out sequences' drift consistently (paired t > " +
+                   fmt_number(cv.selection_min_t) + ") without making one worse by more than " +
+                   fmt_number(100.0 * cv.selection_max_harm) + " %";
+      } else {
+        s.reason = to_string(s.choice) + " scaled by " + fmt_number(s.scale) + ": inner-CV drift gain " +
+                   fmt_number(100.0 * best) + " %, no inner sequence worse by more than " +
+                   fmt_number(100.0 * cv.selection_max_harm) + " %";
+      }
       return s;
     }
   }
@@ -154,6 +215,7 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
   double best = s.score_none;
   if (s.score_constant < kMargin * best) s.choice = Correction::kConstant, best = s.score_constant;
   if (s.score_gp < kMargin * best) s.choice = Correction::kGp;
+  s.reason = "no sequence has a 100 m segment: chosen by the low-passed residual";
   return s;
 }
 

@@ -98,10 +98,14 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "input_smoothing", static_cast<std::int64_t>(job.cv.input_smoothing));
     store.set_attribute("/", "slow_inputs", static_cast<std::int64_t>(job.cv.slow_inputs));
     for (std::size_t k = 0; k < models.size(); ++k) {
-      store.set_attribute("/", "correction_" + to_string(job.cv.dofs[k]), to_string(selections[k].choice));
-      spdlog::info("train {}: correction {} (inner-CV slow residual: gp {:.3e}, constant {:.3e}, none {:.3e})",
-                   to_string(job.cv.dofs[k]), to_string(selections[k].choice), selections[k].score_gp,
-                   selections[k].score_constant, selections[k].score_none);
+      const std::string dof = to_string(job.cv.dofs[k]);
+      store.set_attribute("/", "correction_" + dof, to_string(selections[k].choice));
+      store.set_attribute("/", "correction_scale_" + dof, selections[k].scale);
+      store.set_attribute("/", "correction_reason_" + dof,
+                          selections[k].reason.empty() ? std::string("stages.cv.selection: always_gp")
+                                                       : selections[k].reason);
+      spdlog::info("train {}: correction {} x{:.2g} ({})", dof, to_string(selections[k].choice), selections[k].scale,
+                   selections[k].reason);
     }
     store.set_attribute("/", "job_hash", job.hash("cv"));
     store.set_attribute("/", "stage", std::string("train"));
@@ -119,6 +123,7 @@ void run_apply(const StageContext& ctx) {
   std::vector<Dof> dofs;
   std::vector<std::string> feats;
   std::vector<Correction> choices;
+  std::vector<double> scales;
   int kappa = 0;
   InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
   int smoothing = 0;                         // ... or smoothed ones
@@ -138,6 +143,8 @@ void run_apply(const StageContext& ctx) {
       const std::string key = "correction_" + to_string(d);
       choices.push_back(meta.has_attribute("/", key) ? correction_from_string(meta.string_attribute("/", key))
                                                      : Correction::kGp);
+      const std::string scale_key = "correction_scale_" + to_string(d);  // models before shrinkage: 1
+      scales.push_back(meta.has_attribute("/", scale_key) ? meta.double_attribute("/", scale_key) : 1.0);
     }
   }
   if (kappa != job.kappa) {
@@ -155,7 +162,7 @@ void run_apply(const StageContext& ctx) {
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {
       models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
-      means[k] = corrected_prediction(models[k], choices[k], means[k]);
+      means[k] = corrected_prediction(models[k], choices[k], means[k], scales[k]);
     }
     const auto xi =
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);

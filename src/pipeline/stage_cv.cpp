@@ -5,8 +5,10 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <optional>
 
 #include "debias/gp/model.hpp"
+#include "debias/gp/model_io.hpp"
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
@@ -17,6 +19,30 @@
 #include "training_data.hpp"
 
 namespace debias::pipeline {
+namespace {
+
+/// The GP fits of the cv stage, kept beside the stores so that a rerun which changes only the
+/// model selection (or the gate) reuses them: the fits are the stage's cost, the selection takes
+/// seconds. Groups are keyed by everything a fit depends on (Job::hash("cv_fit"), fold, DOF).
+fs::path fit_cache_path(const Job& job) { return job.store_dir() / "cv_fits.h5"; }
+
+std::string fit_group(const Job& job, const std::string& fold, Dof dof) {
+  return "fits/" + job.hash("cv_fit") + "/" + fold + "/" + to_string(dof);
+}
+
+std::optional<gp::GpModel> cached_fit(const Job& job, const std::string& group) {
+  const fs::path path = fit_cache_path(job);
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    if (!io::H5Store(path, io::H5Store::Mode::kRead).exists(group)) return std::nullopt;
+    return gp::load_model(path, group);
+  } catch (const std::exception& e) {
+    spdlog::warn("cv: the fit cache {} is unreadable ({}); refitting", path.string(), e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace
 
 void run_cv(const StageContext& ctx) {
   const Job& job = ctx.job;
@@ -48,9 +74,19 @@ void run_cv(const StageContext& ctx) {
     Eigen::VectorXd gp_mean, mean, var;
     Selection selection;
     gp::GpModel model;
+    bool from_cache = false;
     double seconds = 0;
   };
   std::vector<Result> results(tasks.size());
+  std::size_t reused = 0;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (auto m = cached_fit(job, fit_group(job, data[tasks[t].fold].name, tasks[t].dof))) {
+      results[t].model = std::move(*m);
+      results[t].from_cache = true;
+      ++reused;
+    }
+  }
+  if (reused > 0) spdlog::info("cv: {} of {} GP fits reused from {}", reused, tasks.size(), fit_cache_path(job).string());
   Progress progress("cv", tasks.size(), "fits");
   tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -66,16 +102,24 @@ void run_cv(const StageContext& ctx) {
     gp::GpConfig cfg = job.cv.gp;
     cfg.seed = job.cv.gp.seed + 1000 * task.fold + static_cast<std::uint64_t>(task.dof);
     Result& r = results[t];
-    r.model = gp::fit_gp(X, y, cfg);
+    if (!r.from_cache) r.model = gp::fit_gp(X, y, cfg);
     r.model.predict(Xs, r.gp_mean, r.var);
     if (job.cv.select_by_inner_cv) {
       r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa, job.cv);
     }
-    r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean);
+    r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean, r.selection.scale);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.advance();
   });
   progress.finish();
+  if (reused < tasks.size()) {
+    // Written whole under a temporary name and renamed: a killed run leaves the old cache or none.
+    const fs::path cache = fit_cache_path(job), tmp = cache.string() + ".partial";
+    fs::remove(tmp);
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+      gp::save_model(tmp, fit_group(job, data[tasks[t].fold].name, tasks[t].dof), results[t].model);
+    fs::rename(tmp, cache);
+  }
 
   io::H5Store store(path, io::H5Store::Mode::kReadWrite);
   store.begin_group("cv", "cv", hash);
@@ -88,6 +132,13 @@ void run_cv(const StageContext& ctx) {
     store.write(g + "/gp_mean", std::vector<double>(r.gp_mean.data(), r.gp_mean.data() + r.gp_mean.size()),
                 {"m or rad", "velodyne", "the GP's predicted xi_err before model selection"});
     store.set_attribute(g, "correction", to_string(r.selection.choice));
+    store.set_attribute(g, "correction_scale", r.selection.scale);
+    store.set_attribute(g, "correction_reason", r.selection.reason.empty() ? std::string("stages.cv.selection: always_gp")
+                                                                             : r.selection.reason);
+    store.set_attribute(g, "inner_worst_gp", r.selection.worst_gp);
+    store.set_attribute(g, "inner_worst_constant", r.selection.worst_constant);
+    store.set_attribute(g, "inner_scale_gp", r.selection.scale_gp);
+    store.set_attribute(g, "inner_scale_constant", r.selection.scale_constant);
     store.set_attribute(g, "inner_score_gp", r.selection.score_gp);
     store.set_attribute(g, "inner_score_constant", r.selection.score_constant);
     store.set_attribute(g, "inner_score_none", r.selection.score_none);
@@ -95,7 +146,7 @@ void run_cv(const StageContext& ctx) {
     store.set_attribute(g, "inner_t_constant", r.selection.t_constant);
     store.set_attribute(
         g, "inner_score",
-        std::string(r.selection.scored_by_drift ? "mean t_err improvement, points" : "low-pass residual"));
+        std::string(r.selection.scored_by_drift ? "mean relative t_err gain" : "low-pass residual"));
     const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));
     const double rmse_before = std::sqrt(ys.squaredNorm() / static_cast<double>(ys.size()));
     // The GP's own skill, whatever model selection then applied.
@@ -103,10 +154,11 @@ void run_cv(const StageContext& ctx) {
     store.set_attribute(g, "rmse_uncorrected", rmse_before);
     store.set_attribute(g, "rmse_residual", rmse_after);
     spdlog::info(
-        "cv fold {} {}: rmse of xi {:.3e} -> {:.3e} by the GP; inner CV gp {:.4g} (t {:.2f}) "
-        "constant {:.4g} (t {:.2f}) none {:.4g} -> {} ({:.1f} s)",
-        data[task.fold].name, to_string(task.dof), rmse_before, rmse_after, r.selection.score_gp, r.selection.t_gp,
-        r.selection.score_constant, r.selection.t_constant, r.selection.score_none, to_string(r.selection.choice),
+        "cv fold {} {}: rmse of xi {:.3e} -> {:.3e} by the GP; inner CV gp x{:.2g} {:.4g} (t {:.2f}, worst {:+.3f}) "
+        "constant x{:.2g} {:.4g} (t {:.2f}, worst {:+.3f}) -> {} x{:.2g} ({:.1f} s)",
+        data[task.fold].name, to_string(task.dof), rmse_before, rmse_after, r.selection.scale_gp, r.selection.score_gp,
+        r.selection.t_gp, r.selection.worst_gp, r.selection.scale_constant, r.selection.score_constant,
+        r.selection.t_constant, r.selection.worst_constant, to_string(r.selection.choice), r.selection.scale,
         r.seconds);
   }
   store.set_attribute("cv", "kappa", static_cast<std::int64_t>(job.kappa));

@@ -101,6 +101,15 @@ struct CvStage {
   /// Model selection: the paired t statistic of the inner-CV gain a correction needs over no
   /// correction. 1 is the one-standard-error rule (Hastie et al., ESL 7.10); 2 is stricter.
   double selection_min_t = 1.0;
+  /// Model selection, do no harm: a candidate is admissible only if no inner held-out sequence's
+  /// drift grows by more than this fraction (0 = none may get worse).
+  double selection_max_harm = 0.0;
+  /// Model selection: the factors each candidate is tried at (shrinkage toward no correction
+  /// where a full correction would overshoot on some training sequences).
+  std::vector<double> selection_scales = {0.25, 0.5, 0.75, 1.0};
+  /// Model selection: with fewer training sequences a DOF is left uncorrected (with its reason);
+  /// an inner cross-validation over two sequences cannot show that a correction does no harm.
+  int selection_min_sequences = 3;
 };
 
 struct MapStage {

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The correction's benchmark suite: every job in jobs/suite/ (simulated configurations that the
+# correction's settings were not chosen on: other sensor units, bias sizes, worlds, sequence counts
+# and lengths), each run with the default settings and with the paper's, then one table of what
+# each got against the uncorrected odometry and the oracle, written to results/suite/README.md.
+#
+#   scripts/suite.sh                    # every configuration in jobs/suite/ (about 30 min on 2 cores)
+#   scripts/suite.sh --full             # and the full-length jobs/suite/full/ (about an hour more)
+#   scripts/suite.sh --only worlds-default,worlds-ideal
+#   scripts/suite.sh --variant NAME 'stages.cv.selection=always_gp stages.cv.slow_inputs=0'
+#                                       # an extra setting, on the stores the default run made
+#   scripts/suite.sh --table-only       # rewrite the table from what is on disk
+#
+# A variant runs cv, correct, report and diagnose only, in <output>/variants/NAME/ with the
+# sequence stores hard-linked from the default run (a writing stage replaces a store by rename, so
+# the default run's files are never touched).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${DEBIAS_BUILD:-build}
+debias="$build/debias"
+full=0
+only=""
+table_only=0
+declare -a variant_names=("paper")
+declare -A variant_sets=(
+  ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0"
+)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --full) full=1 ;;
+    --only) only="$2"; shift ;;
+    --table-only) table_only=1 ;;
+    --variant) variant_names+=("$2"); variant_sets["$2"]="$3"; shift 2 ;;
+    *) echo "suite.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+jobs=(jobs/suite/*.yaml)
+if [ "$full" = 1 ]; then jobs+=(jobs/suite/full/*.yaml); fi
+if [ -n "$only" ]; then
+  selected=()
+  IFS=, read -ra wanted <<< "$only"
+  for j in "${jobs[@]}"; do
+    for w in "${wanted[@]}"; do [ "$(basename "$j" .yaml)" = "$w" ] && selected+=("$j"); done
+  done
+  jobs=("${selected[@]}")
+fi
+
+output_of() { sed -n 's/^output: *//p' "$1" | head -1; }
+
+if [ "$table_only" = 0 ]; then
+  [ -x "$debias" ] || { echo "suite.sh: no $debias (build first, or set DEBIAS_BUILD)" >&2; exit 2; }
+  for job in "${jobs[@]}"; do
+    out=$(output_of "$job")
+    echo "== $job -> $out" >&2
+    start=$(date +%s)
+    "$debias" run "$job"
+    echo "$(( $(date +%s) - start ))" > "$out/wall_seconds.txt"
+    for v in "${variant_names[@]}"; do
+      vout="$out/variants/$v"
+      mkdir -p "$vout/store"
+      for f in "$out"/store/*.h5; do
+        [ "$(basename "$f")" = cv.h5 ] && continue
+        ln -f "$f" "$vout/store/$(basename "$f")"
+      done
+      sets=(--set "output=$vout")
+      for s in ${variant_sets[$v]}; do sets+=(--set "$s"); done
+      echo "== $job variant $v: ${variant_sets[$v]}" >&2
+      "$debias" run "$job" "${sets[@]}" --stages cv,correct,report,diagnose
+      echo "${variant_sets[$v]}" > "$vout/settings.txt"
+    done
+  done
+fi
+
+# The table covers every configuration that has results on disk, not only those run now.
+"${DEBIAS_PYTHON:-/usr/bin/python3}" scripts/suite_table.py --out results/suite/README.md jobs/suite/*.yaml jobs/suite/full/*.yaml
+echo "table: results/suite/README.md" >&2
