@@ -68,7 +68,7 @@ debias_module(sim        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_EMBREE} TB
 debias_module(map        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
 debias_module(pipeline   PUBLIC_DEPS debias::features debias::odometry debias::gp debias::correction
                                      debias::eval debias::sim debias::map
-                         PRIVATE_DEPS yaml-cpp TBB::tbb spdlog::spdlog nlohmann_json::nlohmann_json fmt::fmt)
+                         PRIVATE_DEPS yaml-cpp TBB::tbb spdlog::spdlog nlohmann_json::nlohmann_json fmt::fmt Boost::headers)
 
 add_library(debias_core INTERFACE)
 add_library(debias::core ALIAS debias_core)

@@ -9,6 +9,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # map: PNG pictures
+find_package(Boost REQUIRED)  # pipeline: Student-t quantiles (header-only Boost.Math)
 find_package(octomap REQUIRED)
 find_package(embree 3 REQUIRED)
 

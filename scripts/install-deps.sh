@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libpcl-dev libceres-dev libtbb-dev liboctomap-dev
-  libhdf5-dev hdf5-tools libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libhdf5-dev hdf5-tools libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev libnanoflann-dev libgtest-dev libgmock-dev
   libbenchmark-dev libembree-dev libopenmpi-dev
   clang-format python3 python3-jsonschema python3-yaml python3-numpy python3-h5py python3-sklearn

@@ -9,6 +9,9 @@
 #   scripts/suite.sh --only worlds-default,worlds-ideal
 #   scripts/suite.sh --variant NAME 'stages.cv.selection=always_gp stages.cv.slow_inputs=0'
 #                                       # an extra setting, on the stores the default run made
+#   scripts/suite.sh --no-variants      # the default settings only (the paper's are not rerun)
+#   scripts/suite.sh --force-cv         # recompute cv and what follows (after a code change;
+#                                       # the GP fits are reused from store/cv_fits.h5 when valid)
 #   scripts/suite.sh --table-only       # rewrite the table from what is on disk
 #
 # A variant runs cv, correct, report and diagnose only, in <output>/variants/NAME/ with the
@@ -21,6 +24,7 @@ debias="$build/debias"
 full=0
 only=""
 table_only=0
+force_cv=()
 declare -a variant_names=("paper")
 declare -A variant_sets=(
   ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0"
@@ -30,6 +34,8 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --only) only="$2"; shift ;;
     --table-only) table_only=1 ;;
+    --no-variants) variant_names=() ;;
+    --force-cv) force_cv=(--force) ;;
     --variant) variant_names+=("$2"); variant_sets["$2"]="$3"; shift 2 ;;
     *) echo "suite.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -55,19 +61,26 @@ if [ "$table_only" = 0 ]; then
     out=$(output_of "$job")
     echo "== $job -> $out" >&2
     start=$(date +%s)
-    "$debias" run "$job"
+    if [ ${#force_cv[@]} -gt 0 ]; then
+      "$debias" run "$job" --stages extract,odometry,errors
+      "$debias" run "$job" --stages cv,correct,report,diagnose --force
+    else
+      "$debias" run "$job"
+    fi
     echo "$(( $(date +%s) - start ))" > "$out/wall_seconds.txt"
-    for v in "${variant_names[@]}"; do
+    for v in "${variant_names[@]+"${variant_names[@]}"}"; do
       vout="$out/variants/$v"
       mkdir -p "$vout/store"
       for f in "$out"/store/*.h5; do
         [ "$(basename "$f")" = cv.h5 ] && continue
+        # A variant keeps the GP fits it made itself (keyed by their settings, so never stale).
+        [ "$(basename "$f")" = cv_fits.h5 ] && [ -e "$vout/store/cv_fits.h5" ] && continue
         ln -f "$f" "$vout/store/$(basename "$f")"
       done
       sets=(--set "output=$vout")
       for s in ${variant_sets[$v]}; do sets+=(--set "$s"); done
       echo "== $job variant $v: ${variant_sets[$v]}" >&2
-      "$debias" run "$job" "${sets[@]}" --stages cv,correct,report,diagnose
+      "$debias" run "$job" "${sets[@]}" --stages cv,correct,report,diagnose "${force_cv[@]+"${force_cv[@]}"}"
       echo "${variant_sets[$v]}" > "$vout/settings.txt"
     done
   done

@@ -397,8 +397,10 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     cr.optional_double("target_clip", c.target_clip, 0.0, 1e6);
     cr.optional_double("selection_min_t", c.selection_min_t, 0.0, 1e6);
     cr.optional_double("selection_max_harm", c.selection_max_harm, 0.0, 1e6);
+    cr.optional_double("selection_harm_level", c.selection_harm_level, 0.5, 0.999);
     cr.optional_doubles("selection_scales", c.selection_scales, 0.0, 2.0);
-    if (c.selection_scales.empty()) cr.fail(cr.node()["selection_scales"], "selection_scales", "expected at least one factor");
+    if (c.selection_scales.empty())
+      cr.fail(cr.node()["selection_scales"], "selection_scales", "expected at least one factor");
     cr.optional_int("selection_min_sequences", c.selection_min_sequences, 2, 100000);
     cr.finish();
   }
@@ -437,7 +439,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
       fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
             to_string(job.cv.inputs) + "|" + std::to_string(job.cv.input_smoothing) + "|" +
             std::to_string(job.cv.slow_inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
-            std::to_string(job.cv.selection_min_t) + "|" + std::to_string(job.cv.selection_max_harm) + "|" +
+            std::to_string(job.cv.selection_min_t) + "|" + std::to_string(job.cv.selection_max_harm) + "|" + std::to_string(job.cv.selection_harm_level) + "|" +
             scales_fingerprint(job.cv.selection_scales) + "|" + std::to_string(job.cv.selection_min_sequences) + "|" +
             gp_fingerprint(job.cv.gp));
   // What a cv fit depends on (not the model selection, which reuses the fits: stage_cv.cpp).

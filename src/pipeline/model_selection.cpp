@@ -5,6 +5,9 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <boost/math/distributions/students_t.hpp>
+#include <cstdlib>
 
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
@@ -55,16 +58,14 @@ namespace {
 
 std::string fmt_number(double v) { return fmt::format("{:.3g}", v); }
 
-/// KITTI t_err (%) of each sequence after correcting DOF `dof` with `xi` (one vector per
-/// sequence, rows tau = kappa..); NaN for a sequence without a 100 m segment.
-std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs, const std::vector<Eigen::VectorXd>& xi,
-                                int dof, int kappa) {
+/// KITTI t_err (%) of each sequence after Algorithm 1 with `rows` (one xi* list per sequence,
+/// rows tau = kappa..); NaN for a sequence without a 100 m segment.
+std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs,
+                                const std::vector<std::vector<geometry::Vec6>>& rows, int kappa) {
   std::vector<double> out;
   for (std::size_t j = 0; j < seqs.size(); ++j) {
     const SequenceData& q = *seqs[j];
-    std::vector<geometry::Vec6> rows(static_cast<std::size_t>(xi[j].size()), geometry::Vec6::Zero());
-    for (std::size_t i = 0; i < rows.size(); ++i) rows[i](dof) = xi[j](static_cast<Eigen::Index>(i));
-    const auto corrected = correction::apply_correction(q.odometry, rows, kappa);
+    const auto corrected = correction::apply_correction(q.odometry, rows[j], kappa);
     out.push_back(eval::evaluate_sequence(q.name, io::velodyne_to_camera(q.ground_truth, q.Tr),
                                           io::velodyne_to_camera(corrected, q.Tr))
                       .metrics.t_err_pct);
@@ -74,55 +75,93 @@ std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs, co
 
 /// Mean and paired t statistic of the relative drift gain `1 - candidate / none` over the
 /// sequences where both are defined and the uncorrected drift is positive, and the worst relative
-/// change `candidate / none - 1` among them ({0, 0, 0, 0} with fewer than two such sequences).
+/// change `candidate / none - 1` among them (all zero with fewer than two such sequences).
 struct RelativeGain {
   double mean = 0, t = 0, worst = 0;
+  double sd = 0;  ///< of the per-sequence relative gains
   std::size_t sequences = 0;
 };
 RelativeGain relative_gain(const std::vector<double>& none, const std::vector<double>& candidate) {
   std::vector<double> g;
-  RelativeGain out;
   for (std::size_t j = 0; j < none.size(); ++j) {
     if (!std::isfinite(none[j]) || !std::isfinite(candidate[j]) || none[j] <= 0) continue;
     g.push_back(1.0 - candidate[j] / none[j]);
-    out.worst = g.size() == 1 ? -g.back() : std::max(out.worst, -g.back());
   }
+  RelativeGain out;
   out.sequences = g.size();
-  if (g.size() < 2) return {};
+  if (g.size() < 2) return out;
+  out.worst = -*std::min_element(g.begin(), g.end());
   double var = 0;
   for (double v : g) out.mean += v;
   out.mean /= static_cast<double>(g.size());
   for (double v : g) var += (v - out.mean) * (v - out.mean);
   var /= static_cast<double>(g.size() - 1);
+  out.sd = std::sqrt(var);
   const double se = std::sqrt(var / static_cast<double>(g.size()));
   out.t = se > 0 ? out.mean / se : (out.mean > 0 ? 1e9 : 0.0);
   return out;
 }
 
-std::vector<Eigen::VectorXd> scaled(const std::vector<Eigen::VectorXd>& pred, double scale) {
-  std::vector<Eigen::VectorXd> out;
-  for (const auto& p : pred) out.push_back(scale * p);
-  return out;
+/// One DOF's applied candidate in a joint correction.
+struct Candidate {
+  Correction choice = Correction::kNone;
+  double scale = 0.0;
+  bool operator==(const Candidate&) const = default;
+};
+
+/// The xi* rows of every training sequence for a joint correction `state` (one per DOF).
+std::vector<std::vector<geometry::Vec6>> rows_of(const std::vector<const SequenceData*>& train,
+                                                 const std::vector<InnerPredictions>& inner,
+                                                 const std::vector<Candidate>& state) {
+  std::vector<std::vector<geometry::Vec6>> rows;
+  for (std::size_t j = 0; j < train.size(); ++j) {
+    rows.emplace_back(static_cast<std::size_t>(train[j]->xi.rows()), geometry::Vec6::Zero());
+    for (std::size_t k = 0; k < inner.size(); ++k) {
+      if (state[k].choice == Correction::kNone) continue;
+      const Eigen::VectorXd& p = state[k].choice == Correction::kGp ? inner[k].gp[j] : inner[k].constant[j];
+      for (std::size_t i = 0; i < rows[j].size(); ++i)
+        rows[j][i](inner[k].dof) += state[k].scale * p(static_cast<Eigen::Index>(i));
+    }
+  }
+  return rows;
+}
+
+/// Per DOF, by the low-passed residual, for sequences too short for the KITTI metric.
+Selection select_by_low_pass(const SequenceData* const* train, std::size_t n, const InnerPredictions& inner,
+                             int kappa) {
+  Selection s;
+  s.choice = Correction::kNone;
+  const Eigen::Index window = 10 * kappa + 1;
+  const auto residual = [&](const std::vector<Eigen::VectorXd>* pred) {
+    double sum = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::VectorXd truth = train[j]->xi.col(inner.dof);
+      sum += moving_average(pred ? Eigen::VectorXd(truth - (*pred)[j]) : truth, window).squaredNorm();
+    }
+    return sum;
+  };
+  s.score_gp = residual(&inner.gp);
+  s.score_constant = residual(&inner.constant);
+  s.score_none = residual(nullptr);
+  constexpr double kMargin = 0.995;  // without segments: a more complex candidate must be clearly better
+  double best = s.score_none;
+  if (s.score_constant < kMargin * best) s.choice = Correction::kConstant, best = s.score_constant;
+  if (s.score_gp < kMargin * best) s.choice = Correction::kGp;
+  s.reason = "no sequence has a 100 m segment: chosen by the low-passed residual";
+  return s;
 }
 
 }  // namespace
 
-Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
-                            const std::string& feature, int dof, int kappa, const CvStage& cv) {
-  Selection s;
-  if (train.size() < static_cast<std::size_t>(std::max(2, cv.selection_min_sequences))) {
-    // Refuse rather than guess: too few training sequences to show a correction does no harm.
-    s.choice = Correction::kNone;
-    s.reason = std::to_string(train.size()) + " training sequences, fewer than stages.cv.selection_min_sequences = " +
-               std::to_string(cv.selection_min_sequences) + ": left uncorrected";
-    return s;
-  }
+InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
+                                   const std::string& feature, int dof, const CvStage& cv) {
+  InnerPredictions out;
+  out.dof = dof;
   // The inducing inputs the inner posteriors use: the model's own for VFE; for exact and subset
-  // fits a k-means++ selection of their basis (the gate needs a cheap posterior, not the exact one).
+  // fits a k-means++ selection of their basis (the inner folds need a cheap posterior).
   const Eigen::MatrixXd Z = model.method == gp::Method::Vfe || model.basis.rows() <= 256
                                 ? model.basis
                                 : gp::select_inducing_kmeanspp(model.basis, 256, 1);
-  std::vector<Eigen::VectorXd> truth, pred_gp, pred_constant, pred_none;
   for (std::size_t j = 0; j < train.size(); ++j) {
     std::vector<const SequenceData*> rest;
     for (std::size_t k = 0; k < train.size(); ++k)
@@ -131,92 +170,125 @@ Selection select_correction(const gp::GpModel& model, const std::vector<const Se
     Eigen::VectorXd y, yj;
     stack_training(rest, feature, dof, cv.target_clip, X, y);
     stack({train[j]}, feature, dof, Xj, yj);
+    // The inner GP's prior mean is the other sequences' mean, not the full fit's: that one has
+    // seen sequence j, and its offset would leak j's bias into j's prediction.
+    gp::GpModel held_out = model;
+    held_out.y_mean = y.mean();
     const Eigen::MatrixXd Xs = (X.rowwise() - model.x_mean).array().rowwise() / model.x_scale.array();
-    const Eigen::VectorXd ys = (y.array() - model.y_mean) / model.y_scale;
-    const auto post = gp::vfe_posterior(Xs, ys, Z, model.hyper_std);
-    Eigen::VectorXd gp_pred;
-    if (post) {
-      gp::GpModel inner = model;
-      inner.basis = Z;
-      inner.weights = post->weights;
-      gp_pred = inner.predict_mean(Xj);
+    const Eigen::VectorXd ys = (y.array() - held_out.y_mean) / model.y_scale;
+    if (const auto post = gp::vfe_posterior(Xs, ys, Z, model.hyper_std)) {
+      held_out.basis = Z;
+      held_out.weights = post->weights;
+      out.gp.push_back(held_out.predict_mean(Xj));
     } else {
-      gp_pred = model.predict_mean(Xj);  // a failed inner factorisation falls back to the full fit
+      out.gp.push_back(model.predict_mean(Xj));  // a failed inner factorisation falls back to the full fit
     }
-    pred_gp.push_back(gp_pred);
-    pred_constant.push_back(Eigen::VectorXd::Constant(yj.size(), y.mean()));
-    pred_none.push_back(Eigen::VectorXd::Zero(yj.size()));
-    truth.push_back(std::move(yj));
+    out.constant.push_back(Eigen::VectorXd::Constant(yj.size(), y.mean()));
+  }
+  return out;
+}
+
+std::vector<Selection> select_corrections(const std::vector<const SequenceData*>& train,
+                                          const std::vector<InnerPredictions>& inner, int kappa, const CvStage& cv) {
+  std::vector<Selection> out(inner.size());
+  for (auto& s : out) s.choice = Correction::kNone;
+  if (train.size() < static_cast<std::size_t>(std::max(2, cv.selection_min_sequences))) {
+    // Refuse rather than guess: too few training sequences to show a correction does no harm.
+    for (auto& s : out)
+      s.reason = std::to_string(train.size()) + " training sequences, fewer than stages.cv.selection_min_sequences = " +
+                 std::to_string(cv.selection_min_sequences) + ": left uncorrected";
+    return out;
   }
   const bool have_trajectories =
       std::all_of(train.begin(), train.end(), [](const SequenceData* q) { return !q->odometry.empty(); });
-  s.choice = Correction::kNone;
-  if (have_trajectories) {
-    const auto none = drift_after(train, pred_none, dof, kappa);
-    struct Kind {
-      Correction choice;
-      const std::vector<Eigen::VectorXd>* pred;
-      double *score, *t, *worst, *scale;
-    };
-    const Kind kinds[] = {
-        {Correction::kConstant, &pred_constant, &s.score_constant, &s.t_constant, &s.worst_constant, &s.scale_constant},
-        {Correction::kGp, &pred_gp, &s.score_gp, &s.t_gp, &s.worst_gp, &s.scale_gp}};
-    double best = 0.0;
-    std::size_t scored = 0;
-    for (const Kind& k : kinds) {
-      struct Scored {
-        RelativeGain gain;
-        double scale;
-      };
-      std::optional<Scored> best_admissible, best_any;
-      for (double scale : cv.selection_scales) {
-        const RelativeGain g = relative_gain(none, drift_after(train, scaled(*k.pred, scale), dof, kappa));
-        scored = std::max(scored, g.sequences);
-        if (g.sequences < 2) continue;
-        // Do no harm: every inner held-out sequence within selection_max_harm of its uncorrected
-        // drift, and a gain larger than its own uncertainty (paired t above selection_min_t).
-        const bool admissible = g.worst <= cv.selection_max_harm && g.t > cv.selection_min_t && g.mean > 0;
-        if (!best_any || g.mean > best_any->gain.mean) best_any = Scored{g, scale};
-        if (admissible && (!best_admissible || g.mean > best_admissible->gain.mean)) best_admissible = Scored{g, scale};
-      }
-      // Recorded: the admissible candidate of this kind, else its best one (so the store says why not).
-      if (const auto& rec = best_admissible ? best_admissible : best_any) {
-        *k.score = rec->gain.mean, *k.t = rec->gain.t, *k.worst = rec->gain.worst, *k.scale = rec->scale;
-      }
-      if (best_admissible && best_admissible->gain.mean > best) {
-        best = best_admissible->gain.mean, s.choice = k.choice, s.scale = best_admissible->scale;
+  std::vector<Candidate> state(inner.size());
+  const auto drift = [&](const std::vector<Candidate>& st) {
+    return drift_after(train, rows_of(train, inner, st), kappa);
+  };
+  const std::vector<double> none = have_trajectories ? drift(state) : std::vector<double>{};
+  if (!have_trajectories || relative_gain(none, none).sequences < 2) {
+    for (std::size_t k = 0; k < inner.size(); ++k)
+      out[k] = select_by_low_pass(train.data(), train.size(), inner[k], kappa);
+    return out;
+  }
+  // Do no harm: a joint correction is admissible only if no inner held-out sequence's drift grows
+  // by more than selection_max_harm and its mean relative gain has a paired t above
+  // selection_min_t. DOF are coupled (a pitch error tilts the translation, so z alone may only
+  // help beside pitch), hence coordinate ascent over the DOF on the joint drift, two passes.
+  // The held-out sequence is one more draw from the population the inner sequences sample: its
+  // relative change is predicted as mean + q sd sqrt(1 + 1/n) with q the Student-t quantile at
+  // selection_harm_level (n - 1 degrees of freedom), and that bound must not exceed the harm
+  // budget either. With few sequences q is large, so only a correction that helps every inner
+  // sequence by a similar amount passes.
+  const auto admissible = [&](const RelativeGain& g) {
+    if (g.sequences < 2 || g.mean <= 0 || g.t <= cv.selection_min_t || g.worst > cv.selection_max_harm) return false;
+    const double n = static_cast<double>(g.sequences);
+    const double q = boost::math::quantile(boost::math::students_t(n - 1.0), cv.selection_harm_level);
+    return -g.mean + q * g.sd * std::sqrt(1.0 + 1.0 / n) <= cv.selection_max_harm;
+  };
+  std::vector<Candidate> options = {{Correction::kNone, 0.0}};
+  for (Correction c : {Correction::kConstant, Correction::kGp})
+    for (double scale : cv.selection_scales) options.push_back({c, scale});
+  RelativeGain current;
+  for (int pass = 0; pass < 2; ++pass) {
+    bool changed = false;
+    for (std::size_t k = 0; k < inner.size(); ++k) {
+      for (const Candidate& option : options) {
+        if (option == state[k]) continue;
+        auto trial = state;
+        trial[k] = option;
+        if (std::ranges::all_of(trial, [](const Candidate& c) { return c.choice == Correction::kNone; })) continue;
+        const auto d = drift(trial);
+        const RelativeGain g = relative_gain(none, d);
+        if (spdlog::should_log(spdlog::level::debug)) {
+          std::string per;
+          for (std::size_t j = 0; j < d.size(); ++j) per += fmt::format(" {:+.1f}", 100.0 * (d[j] / none[j] - 1.0));
+          spdlog::debug("selection: dof {} {} x{}: gain {:.3f} t {:.2f} worst {:+.3f}; inner changes (%){}",
+                        inner[k].dof, to_string(option.choice), option.scale, g.mean, g.t, g.worst, per);
+        }
+        if (admissible(g) && g.mean > current.mean + 1e-9) state = trial, current = g, changed = true;
       }
     }
-    s.scored_by_drift = scored >= 2;
-    if (s.scored_by_drift) {
-      s.score_none = 0.0;
-      if (s.choice == Correction::kNone) {
-        s.reason = "no candidate improved the inner held-out sequences' drift consistently (paired t > " +
-                   fmt_number(cv.selection_min_t) + ") without making one worse by more than " +
-                   fmt_number(100.0 * cv.selection_max_harm) + " %";
-      } else {
-        s.reason = to_string(s.choice) + " scaled by " + fmt_number(s.scale) + ": inner-CV drift gain " +
-                   fmt_number(100.0 * best) + " %, no inner sequence worse by more than " +
-                   fmt_number(100.0 * cv.selection_max_harm) + " %";
+    if (!changed) break;
+  }
+  for (std::size_t k = 0; k < inner.size(); ++k) {
+    Selection& s = out[k];
+    s.scored_by_drift = true;
+    s.choice = state[k].choice;
+    s.scale = state[k].choice == Correction::kNone ? 1.0 : state[k].scale;
+    s.joint_gain = current.mean, s.joint_t = current.t, s.joint_worst = current.worst;
+    // For the record: this DOF's best constant and GP given the other DOF's choices.
+    for (Correction c : {Correction::kConstant, Correction::kGp}) {
+      double* score = c == Correction::kGp ? &s.score_gp : &s.score_constant;
+      double* t = c == Correction::kGp ? &s.t_gp : &s.t_constant;
+      double* worst = c == Correction::kGp ? &s.worst_gp : &s.worst_constant;
+      double* scale = c == Correction::kGp ? &s.scale_gp : &s.scale_constant;
+      *score = -1e300;
+      for (double f : cv.selection_scales) {
+        auto trial = state;
+        trial[k] = {c, f};
+        const RelativeGain g = relative_gain(none, drift(trial));
+        if (g.mean > *score) *score = g.mean, *t = g.t, *worst = g.worst, *scale = f;
       }
-      return s;
+    }
+    if (s.choice == Correction::kNone) {
+      s.reason = "no correction of this DOF improved the inner held-out sequences' drift consistently (paired t > " +
+                 fmt_number(cv.selection_min_t) + ") while neither one of them nor the predicted held-out sequence (" +
+                 fmt_number(100.0 * cv.selection_harm_level) + " % bound) got worse by more than " +
+                 fmt_number(100.0 * cv.selection_max_harm) + " %";
+    } else {
+      s.reason = to_string(s.choice) + " scaled by " + fmt_number(s.scale) + "; with the other DOF's choices the " +
+                 "inner-CV drift gain is " + fmt_number(100.0 * current.mean) + " % (t " + fmt_number(current.t) +
+                 "), neither an inner sequence nor the predicted held-out one worse by more than " +
+                 fmt_number(100.0 * cv.selection_max_harm) + " %";
     }
   }
-  const Eigen::Index window = 10 * kappa + 1;
-  const auto low_pass_residual = [&](const std::vector<Eigen::VectorXd>& pred) {
-    double sum = 0;
-    for (std::size_t j = 0; j < truth.size(); ++j) sum += moving_average(truth[j] - pred[j], window).squaredNorm();
-    return sum;
-  };
-  s.score_gp = low_pass_residual(pred_gp);
-  s.score_constant = low_pass_residual(pred_constant);
-  s.score_none = low_pass_residual(pred_none);
-  constexpr double kMargin = 0.995;  // without segments: a more complex candidate must be clearly better
-  double best = s.score_none;
-  if (s.score_constant < kMargin * best) s.choice = Correction::kConstant, best = s.score_constant;
-  if (s.score_gp < kMargin * best) s.choice = Correction::kGp;
-  s.reason = "no sequence has a 100 m segment: chosen by the low-passed residual";
-  return s;
+  return out;
+}
+
+Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
+                            const std::string& feature, int dof, int kappa, const CvStage& cv) {
+  return select_corrections(train, {inner_predictions(model, train, feature, dof, cv)}, kappa, cv).front();
 }
 
 }  // namespace debias::pipeline

@@ -12,11 +12,13 @@
 //                       no information converges to this),
 //   none     xi*(tau) = 0.
 // The score is what the correction is for: the KITTI translational error of each inner held-out
-// sequence after Algorithm 1 corrects this DOF alone, relative to its uncorrected drift. A
-// candidate is admissible only if no inner held-out sequence gets worse by more than
-// cv.selection_max_harm and the mean relative gain has a paired t statistic above
-// cv.selection_min_t; the admissible candidate with the largest mean gain wins, and without one the
-// DOF is left uncorrected. Fewer than cv.selection_min_sequences training sequences: uncorrected.
+// sequence after Algorithm 1 corrects all DOF of the fold at once, relative to its uncorrected
+// drift. A joint correction is admissible only if no inner held-out sequence gets worse by more
+// than cv.selection_max_harm and the mean relative gain has a paired t statistic above
+// cv.selection_min_t. Starting from no correction, each DOF in turn takes the candidate that gives
+// the admissible joint correction with the largest mean gain (two passes over the DOF); a DOF no
+// admissible candidate improves stays uncorrected. Fewer than cv.selection_min_sequences training
+// sequences: uncorrected, with that reason.
 // Where the sequences are too short for any 100 m segment, the squared norm of the residual
 // low-passed over 10 kappa + 1 windows stands in (Algorithm 1 integrates the correction, so the
 // slow part of the residual is what drifts), a more complex candidate winning by > 0.5 %.
@@ -43,10 +45,29 @@ struct Selection {
   double t_gp = 0, t_constant = 0;          ///< paired t statistics of those gains (by drift only)
   double worst_gp = 0, worst_constant = 0;  ///< their worst inner sequence's relative change
   double scale_gp = 1, scale_constant = 1;  ///< and their factors
+  /// The joint correction of all DOF of the fold (by drift): its mean relative inner-CV gain, t
+  /// statistic and worst inner sequence's relative change.
+  double joint_gain = 0, joint_t = 0, joint_worst = 0;
   bool scored_by_drift = false;
   std::string reason;  ///< why this choice, in a sentence (stored beside it)
 };
 
+/// One DOF's inner leave-one-sequence-out predictions for the training sequences (rows tau =
+/// kappa.. of each): the GP posterior without the sequence and the other sequences' mean error.
+struct InnerPredictions {
+  int dof = 0;
+  std::vector<Eigen::VectorXd> gp, constant;
+};
+InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
+                                   const std::string& feature, int dof, const CvStage& cv);
+
+/// Chooses every DOF's correction of one fold jointly (coordinate ascent over the DOF, scored by
+/// the drift of the inner held-out sequences under all DOF's corrections at once), see above.
+/// One Selection per element of `inner`, in order.
+std::vector<Selection> select_corrections(const std::vector<const SequenceData*>& train,
+                                          const std::vector<InnerPredictions>& inner, int kappa, const CvStage& cv);
+
+/// select_corrections() for one DOF alone.
 /// Scores the three candidates by inner leave-one-sequence-out CV over `train` (at least two
 /// sequences and cv.selection_min_sequences; with fewer: none) and returns the best. Drift scoring needs
 /// attach_trajectories() on every element of `train`. Inner fits see their targets clipped like

@@ -66,7 +66,7 @@ void run_train(const StageContext& ctx) {
   std::vector<const SequenceData*> all;
   for (const auto& d : data) all.push_back(&d);
   std::vector<gp::GpModel> models(job.cv.dofs.size());
-  std::vector<Selection> selections(job.cv.dofs.size());
+  std::vector<InnerPredictions> inner(job.cv.dofs.size());
   tbb::parallel_for(std::size_t{0}, job.cv.dofs.size(), [&](std::size_t k) {
     Eigen::MatrixXd X;
     Eigen::VectorXd y;
@@ -74,8 +74,11 @@ void run_train(const StageContext& ctx) {
     stack_training(all, feature, static_cast<int>(job.cv.dofs[k]), job.cv.target_clip, X, y);
     models[k] = gp::fit_gp(X, y, job.cv.gp);
     if (job.cv.select_by_inner_cv)
-      selections[k] = select_correction(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.kappa, job.cv);
+      inner[k] = inner_predictions(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.cv);
   });
+  const std::vector<Selection> selections = job.cv.select_by_inner_cv
+                                                ? select_corrections(all, inner, job.kappa, job.cv)
+                                                : std::vector<Selection>(job.cv.dofs.size());
   const fs::path path = default_model_path(job);
   const fs::path tmp = path.string() + ".partial";
   fs::create_directories(path.parent_path());
@@ -101,9 +104,9 @@ void run_train(const StageContext& ctx) {
       const std::string dof = to_string(job.cv.dofs[k]);
       store.set_attribute("/", "correction_" + dof, to_string(selections[k].choice));
       store.set_attribute("/", "correction_scale_" + dof, selections[k].scale);
-      store.set_attribute("/", "correction_reason_" + dof,
-                          selections[k].reason.empty() ? std::string("stages.cv.selection: always_gp")
-                                                       : selections[k].reason);
+      store.set_attribute(
+          "/", "correction_reason_" + dof,
+          selections[k].reason.empty() ? std::string("stages.cv.selection: always_gp") : selections[k].reason);
       spdlog::info("train {}: correction {} x{:.2g} ({})", dof, to_string(selections[k].choice), selections[k].scale,
                    selections[k].reason);
     }

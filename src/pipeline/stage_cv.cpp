@@ -75,6 +75,7 @@ void run_cv(const StageContext& ctx) {
     Selection selection;
     gp::GpModel model;
     bool from_cache = false;
+    InnerPredictions inner;
     double seconds = 0;
   };
   std::vector<Result> results(tasks.size());
@@ -86,7 +87,8 @@ void run_cv(const StageContext& ctx) {
       ++reused;
     }
   }
-  if (reused > 0) spdlog::info("cv: {} of {} GP fits reused from {}", reused, tasks.size(), fit_cache_path(job).string());
+  if (reused > 0)
+    spdlog::info("cv: {} of {} GP fits reused from {}", reused, tasks.size(), fit_cache_path(job).string());
   Progress progress("cv", tasks.size(), "fits");
   tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -104,12 +106,29 @@ void run_cv(const StageContext& ctx) {
     Result& r = results[t];
     if (!r.from_cache) r.model = gp::fit_gp(X, y, cfg);
     r.model.predict(Xs, r.gp_mean, r.var);
-    if (job.cv.select_by_inner_cv) {
-      r.selection = select_correction(r.model, train, feature, static_cast<int>(task.dof), job.kappa, job.cv);
-    }
-    r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean, r.selection.scale);
+    if (job.cv.select_by_inner_cv)
+      r.inner = inner_predictions(r.model, train, feature, static_cast<int>(task.dof), job.cv);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.advance();
+  });
+  // The fold's DOF are chosen together: their corrections interact in the drift they are scored by.
+  tbb::parallel_for(std::size_t{0}, data.size(), [&](std::size_t fold) {
+    std::vector<std::size_t> of_fold;
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+      if (tasks[t].fold == fold) of_fold.push_back(t);
+    if (job.cv.select_by_inner_cv) {
+      std::vector<const SequenceData*> train;
+      for (std::size_t i = 0; i < data.size(); ++i)
+        if (i != fold) train.push_back(&data[i]);
+      std::vector<InnerPredictions> inner;
+      for (std::size_t t : of_fold) inner.push_back(results[t].inner);
+      const auto chosen = select_corrections(train, inner, job.kappa, job.cv);
+      for (std::size_t k = 0; k < of_fold.size(); ++k) results[of_fold[k]].selection = chosen[k];
+    }
+    for (std::size_t t : of_fold) {
+      Result& r = results[t];
+      r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean, r.selection.scale);
+    }
   });
   progress.finish();
   if (reused < tasks.size()) {
@@ -133,20 +152,23 @@ void run_cv(const StageContext& ctx) {
                 {"m or rad", "velodyne", "the GP's predicted xi_err before model selection"});
     store.set_attribute(g, "correction", to_string(r.selection.choice));
     store.set_attribute(g, "correction_scale", r.selection.scale);
-    store.set_attribute(g, "correction_reason", r.selection.reason.empty() ? std::string("stages.cv.selection: always_gp")
-                                                                             : r.selection.reason);
+    store.set_attribute(
+        g, "correction_reason",
+        r.selection.reason.empty() ? std::string("stages.cv.selection: always_gp") : r.selection.reason);
     store.set_attribute(g, "inner_worst_gp", r.selection.worst_gp);
     store.set_attribute(g, "inner_worst_constant", r.selection.worst_constant);
     store.set_attribute(g, "inner_scale_gp", r.selection.scale_gp);
     store.set_attribute(g, "inner_scale_constant", r.selection.scale_constant);
+    store.set_attribute(g, "inner_joint_gain", r.selection.joint_gain);
+    store.set_attribute(g, "inner_joint_t", r.selection.joint_t);
+    store.set_attribute(g, "inner_joint_worst", r.selection.joint_worst);
     store.set_attribute(g, "inner_score_gp", r.selection.score_gp);
     store.set_attribute(g, "inner_score_constant", r.selection.score_constant);
     store.set_attribute(g, "inner_score_none", r.selection.score_none);
     store.set_attribute(g, "inner_t_gp", r.selection.t_gp);
     store.set_attribute(g, "inner_t_constant", r.selection.t_constant);
-    store.set_attribute(
-        g, "inner_score",
-        std::string(r.selection.scored_by_drift ? "mean relative t_err gain" : "low-pass residual"));
+    store.set_attribute(g, "inner_score",
+                        std::string(r.selection.scored_by_drift ? "mean relative t_err gain" : "low-pass residual"));
     const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));
     const double rmse_before = std::sqrt(ys.squaredNorm() / static_cast<double>(ys.size()));
     // The GP's own skill, whatever model selection then applied.

@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "debias/correction/correction.hpp"
+#include "debias/geometry/se3.hpp"
 #include "model_selection.hpp"
 
 using namespace debias;
@@ -82,4 +84,79 @@ TEST(ModelSelection, ChoicesRoundTripThroughTheirNames) {
   for (auto c : {Correction::kGp, Correction::kConstant, Correction::kNone})
     EXPECT_EQ(correction_from_string(to_string(c)), c);
   EXPECT_THROW(correction_from_string("sometimes"), std::exception);
+}
+
+// Drift scoring, with real trajectories: a drive along x at 1 m a frame whose odometry carries a
+// constant pitch error per frame (plus noise), as a miscalibrated lidar's does.
+namespace {
+
+SequenceData drive(const std::string& name, double pitch_per_frame, std::uint32_t seed, int kappa = 5) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 2e-5);
+  const int n = 400;
+  geometry::Trajectory gt, odom;
+  geometry::Mat4 T = geometry::Mat4::Identity(), O = geometry::Mat4::Identity();
+  for (int k = 0; k < n; ++k) {
+    gt.push_back(T);
+    odom.push_back(O);
+    geometry::Vec6 step = geometry::Vec6::Zero();
+    step(0) = 1.0;
+    step(5) = 0.002;  // a gentle curve, so the segments are not all alike
+    const geometry::Mat4 dT = geometry::se3_exp(step);
+    geometry::Vec6 err = geometry::Vec6::Zero();
+    err(4) = pitch_per_frame + noise(rng);
+    T = T * dT;
+    O = O * dT * geometry::se3_exp(err);
+  }
+  SequenceData d;
+  d.name = name;
+  d.frames = n;
+  const auto xi = correction::kappa_window_errors(gt, odom, kappa);
+  d.xi.resize(static_cast<Eigen::Index>(xi.size()), 6);
+  for (std::size_t i = 0; i < xi.size(); ++i) d.xi.row(static_cast<Eigen::Index>(i)) = xi[i].transpose();
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  d.inputs["f"] = Eigen::MatrixXd::NullaryExpr(d.xi.rows(), 1, [&] { return u(rng); });  // uninformative
+  d.odometry = odom;
+  d.ground_truth = gt;
+  return d;
+}
+
+Selection select_by_drift(const std::vector<SequenceData>& seqs) {
+  std::vector<const SequenceData*> all;
+  for (const auto& s : seqs) all.push_back(&s);
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  stack(all, "f", 4, X, y);
+  gp::GpConfig cfg;
+  cfg.inducing_points = 16;
+  cfg.restarts = 1;
+  return select_correction(gp::fit_gp(X, y, cfg), all, "f", 4, 5, CvStage{});
+}
+
+}  // namespace
+
+TEST(ModelSelectionByDrift, CorrectsABiasThatEverySequenceShares) {
+  const auto s = select_by_drift({drive("a", 1e-4, 1), drive("b", 1.1e-4, 2), drive("c", 0.9e-4, 3),
+                                  drive("d", 1.05e-4, 4), drive("e", 0.95e-4, 5)});
+  ASSERT_TRUE(s.scored_by_drift);
+  EXPECT_NE(s.choice, Correction::kNone) << s.reason;
+  EXPECT_GE(s.scale, 0.75) << s.reason;  // a consistent bias is removed, not shrunk away
+  EXPECT_GT(s.joint_gain, 0.5);          // and more than halves the inner sequences' drift
+  EXPECT_LE(s.joint_worst, 0.0);
+}
+
+TEST(ModelSelectionByDrift, LeavesAloneABiasOneSequenceDoesNotShare) {
+  // One sequence drifts the other way: correcting by the others' mean would double its drift, and
+  // when it is held out the other four agree, so only the spread of the inner changes can tell.
+  const auto s = select_by_drift({drive("a", 1e-4, 1), drive("b", 1.1e-4, 2), drive("c", 0.9e-4, 3),
+                                  drive("d", 1.05e-4, 4), drive("e", -1e-4, 5)});
+  ASSERT_TRUE(s.scored_by_drift);
+  EXPECT_EQ(s.choice, Correction::kNone) << s.reason;
+  EXPECT_NE(s.reason.find("worse"), std::string::npos);
+}
+
+TEST(ModelSelectionByDrift, RefusesWithTooFewTrainingSequences) {
+  const auto s = select_by_drift({drive("a", 1e-4, 1), drive("b", 1.1e-4, 2)});
+  EXPECT_EQ(s.choice, Correction::kNone);
+  EXPECT_NE(s.reason.find("selection_min_sequences"), std::string::npos) << s.reason;
 }

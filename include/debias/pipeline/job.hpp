@@ -104,9 +104,13 @@ struct CvStage {
   /// Model selection, do no harm: a candidate is admissible only if no inner held-out sequence's
   /// drift grows by more than this fraction (0 = none may get worse).
   double selection_max_harm = 0.0;
+  /// Model selection, do no harm for the held-out sequence: the predictive upper bound of its
+  /// relative drift change (Student-t at this level over the inner sequences' changes) must stay
+  /// within selection_max_harm as well. 0.5 checks the mean alone.
+  double selection_harm_level = 0.9;
   /// Model selection: the factors each candidate is tried at (shrinkage toward no correction
   /// where a full correction would overshoot on some training sequences).
-  std::vector<double> selection_scales = {0.25, 0.5, 0.75, 1.0};
+  std::vector<double> selection_scales = {0.125, 0.25, 0.5, 0.75, 1.0};
   /// Model selection: with fewer training sequences a DOF is left uncorrected (with its reason);
   /// an inner cross-validation over two sequences cannot show that a correction does no harm.
   int selection_min_sequences = 3;
