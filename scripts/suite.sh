@@ -27,7 +27,7 @@ table_only=0
 force_cv=()
 declare -a variant_names=("paper")
 declare -A variant_sets=(
-  ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0"
+  ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0 stages.cv.variance_gate=0"
 )
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -206,6 +206,12 @@ std::string to_string(Dof d) {
 
 namespace {
 
+std::string dofs_and_features(const CvStage& cv) {
+  std::string out;
+  for (Dof d : cv.dofs) out += to_string(d) + "=" + cv.features.at(d) + ",";
+  return out;
+}
+
 std::string scales_fingerprint(const std::vector<double>& scales) {
   std::string out;
   for (double v : scales) out += std::to_string(v) + ",";
@@ -439,9 +445,10 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
       fnv1a(job.stage_hash["errors"] + sub("cv") + (job.cv.select_by_inner_cv ? "|inner_cv" : "|always_gp") + "|" +
             to_string(job.cv.inputs) + "|" + std::to_string(job.cv.input_smoothing) + "|" +
             std::to_string(job.cv.slow_inputs) + "|" + std::to_string(job.cv.target_clip) + "|" +
-            std::to_string(job.cv.selection_min_t) + "|" + std::to_string(job.cv.selection_max_harm) + "|" + std::to_string(job.cv.selection_harm_level) + "|" +
-            scales_fingerprint(job.cv.selection_scales) + "|" + std::to_string(job.cv.selection_min_sequences) + "|" +
-            gp_fingerprint(job.cv.gp));
+            std::to_string(job.cv.selection_min_t) + "|" + std::to_string(job.cv.selection_max_harm) + "|" +
+            std::to_string(job.cv.selection_harm_level) + "|" + std::to_string(job.cv.variance_gate) + "|" +
+            dofs_and_features(job.cv) + "|" + scales_fingerprint(job.cv.selection_scales) + "|" +
+            std::to_string(job.cv.selection_min_sequences) + "|" + gp_fingerprint(job.cv.gp));
   // What a cv fit depends on (not the model selection, which reuses the fits: stage_cv.cpp).
   std::string fit = job.stage_hash["errors"] + "|" + to_string(job.cv.inputs) + "|" +
                     std::to_string(job.cv.input_smoothing) + "|" + std::to_string(job.cv.slow_inputs) + "|" +

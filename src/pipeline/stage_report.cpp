@@ -99,9 +99,16 @@ void run_report(const StageContext& ctx) {
      << "; corrected DOF:";
   for (Dof d : job.cv.dofs) md << " " << to_string(d) << " (" << job.cv.features.at(d) << ")";
   md << "; GP " << gp::to_string(job.cv.gp.method) << "; model selection: "
-     << (job.cv.select_by_inner_cv ? fmt::format("inner CV on the training sequences, paired t > {} (beyond the paper)",
-                                                 job.cv.selection_min_t)
-                                   : std::string("off (the paper's setting)"))
+     << (job.cv.select_by_inner_cv
+             ? fmt::format("joint inner CV on the training sequences (paired t > {}, no inner sequence worse by more "
+                           "than {} %, {} % predictive bound for a new one; at least {} training sequences; beyond "
+                           "the paper)",
+                           job.cv.selection_min_t, 100.0 * job.cv.selection_max_harm,
+                           100.0 * job.cv.selection_harm_level, job.cv.selection_min_sequences)
+             : std::string("off (the paper's setting)"))
+     << "; variance gate: "
+     << (job.cv.variance_gate > 0 ? fmt::format("{} (beyond the paper)", job.cv.variance_gate)
+                                  : std::string("off (the paper's setting)"))
      << "; inputs: "
      << (job.cv.inputs == InputWindow::kKappa ? "averaged over the kappa window (beyond the paper)"
                                               : "frame tau's (the paper's)")

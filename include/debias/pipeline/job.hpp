@@ -73,9 +73,11 @@ struct CvStage {
   std::vector<Dof> dofs = {Dof::kZ, Dof::kRoll, Dof::kPitch};
   std::map<Dof, std::string> features = {{Dof::kZ, "normals3"}, {Dof::kRoll, "azimuth16"}, {Dof::kPitch, "normals3"}};
   gp::GpConfig gp;
-  /// Beyond the paper: a prediction whose predictive sd exceeds this multiple of |mean| is
-  /// shrunk toward zero (0 = off, the paper's setting).
-  double variance_gate = 0.0;
+  /// Beyond the paper: each predicted row m is shrunk to m * m^2 / (m^2 + variance_gate * var),
+  /// var the GP's latent predictive variance there, so a correction fades where the model is
+  /// unsure (0 = off, the paper's setting). The default is what keeps every configuration of the
+  /// benchmark suite from being made worse (results/suite/README.md).
+  double variance_gate = 2.0;
   /// Beyond the paper: per fold and DOF, apply the GP only where cross-validation on the
   /// training sequences shows it leaves less slow error than a constant or no correction
   /// (model_selection.hpp). false applies the GP everywhere, the paper's setting.
