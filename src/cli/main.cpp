@@ -3,14 +3,37 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "debias/io/error.hpp"
+#include "debias/io/hdf5_exit.hpp"
 #include "debias/version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv);
+
+// HDF5's clean-up at exit would crash on an abandoned file (hdf5_exit.hpp): skip it then.
+int leave(int code) {
+  if (!debias::io::hdf5_file_abandoned()) return code;
+  spdlog::shutdown();
+  std::cout.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return leave(run(argc, argv)); }
+
+namespace {
+
+int run(int argc, char** argv) {
   // Logs go to stderr so that stdout stays for tables and machine-readable output.
   auto logger = spdlog::stderr_color_mt("debias");
   spdlog::set_default_logger(logger);
@@ -37,9 +60,21 @@ int main(int argc, char** argv) {
   } catch (const debias::InputError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path that cannot be made or written (read-only, not a folder, disk full): the
+    // environment, not a bug.
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("internal failure: {}", e.what());
+    return 1;
+  } catch (...) {
+    // Not a std::exception (an HDF5 or TBB type that escaped its wrapper): still a message
+    // and exit code 1, not std::terminate.
+    spdlog::error("internal failure: an exception of unknown type; please report it with the command that gave it");
     return 1;
   }
   return 0;
 }
+
+}  // namespace

@@ -2,9 +2,12 @@
 
 #include <H5Cpp.h>
 
+#include <cerrno>
+#include <memory>
 #include <vector>
 
 #include "debias/io/error.hpp"
+#include "debias/io/hdf5_exit.hpp"
 
 namespace debias::gp {
 
@@ -58,7 +61,9 @@ H5::Group open_path(H5::H5File& file, const std::string& group, bool create) {
   std::string sofar;
   auto step = [&](const std::string& name) {
     sofar += "/" + name;
-    if (H5Lexists(g.getId(), name.c_str(), H5P_DEFAULT) > 0) {
+    const htri_t exists = H5Lexists(g.getId(), name.c_str(), H5P_DEFAULT);
+    if (exists < 0) throw H5::Exception("H5Lexists", "cannot look up " + sofar);
+    if (exists > 0) {
       g = g.openGroup(name);
     } else if (create) {
       g = g.createGroup(name);
@@ -77,12 +82,26 @@ H5::Group open_path(H5::H5File& file, const std::string& group, bool create) {
   if (!part.empty()) step(part);
   return g;
 }
+
+// Why a write failed, in words that say what to do: a full disk is the common cause.
+std::string write_failure(const std::filesystem::path& path, const std::string& detail) {
+  const int err = errno;
+  std::error_code ec;
+  const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const auto space = std::filesystem::space(dir, ec);
+  const bool full = err == ENOSPC || err == EDQUOT || (!ec && space.available < (std::uintmax_t{1} << 20));
+  return detail + (full ? ": no space left on the device of '" + dir.string() + "'; free some space and rerun" : "");
+}
 }  // namespace
 
 void save_model(const std::filesystem::path& path, const std::string& group, const GpModel& model) {
+  errno = 0;
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(path.string(), std::filesystem::exists(path) ? H5F_ACC_RDWR : H5F_ACC_TRUNC);
+    // Held by pointer: a file whose close fails is abandoned, not closed again (hdf5_exit.hpp).
+    auto owned =
+        std::make_unique<H5::H5File>(path.string(), std::filesystem::exists(path) ? H5F_ACC_RDWR : H5F_ACC_TRUNC);
+    H5::H5File& file = *owned;
     // Replace an older model of the same name.
     const auto slash = group.find_last_not_of('/');
     const std::string trimmed = group.substr(0, slash + 1);
@@ -109,8 +128,18 @@ void save_model(const std::filesystem::path& path, const std::string& group, con
     write_vector(g, "log_length", model.hyper_std.log_length, "log standardized x");
     write_vector(g, "x_mean", model.x_mean.transpose(), "x");
     write_vector(g, "x_scale", model.x_scale.transpose(), "x");
+    // Closed here, not by the destructor, which would swallow a failed final write.
+    g.close();
+    parent.close();
+    try {
+      file.close();
+    } catch (const H5::Exception&) {
+      (void)owned.release();
+      io::hdf5_file_abandoned() = true;
+      throw;
+    }
   } catch (const H5::Exception& e) {
-    throw InputError(path.string() + ": cannot write GP model " + group + ": " + e.getDetailMsg());
+    throw InputError(path.string() + ": cannot write GP model " + group + ": " + write_failure(path, e.getDetailMsg()));
   }
 }
 
@@ -145,7 +174,8 @@ GpModel load_model(const std::filesystem::path& path, const std::string& group) 
       throw InputError(where + ": inconsistent GP model shapes");
     return m;
   } catch (const H5::Exception& e) {
-    throw InputError(where + ": cannot read GP model: " + e.getDetailMsg());
+    throw InputError(where + ": cannot read GP model (" + e.getDetailMsg() +
+                     "): the file is damaged or not a debias model; delete it to retrain");
   }
 }
 

@@ -2,10 +2,13 @@
 
 #include <H5Cpp.h>
 
+#include <cerrno>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
 #include "debias/io/error.hpp"
+#include "debias/io/hdf5_exit.hpp"
 #include "debias/version.hpp"
 
 namespace debias::io {
@@ -35,21 +38,48 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
+// The C API reports failure by a negative return; it becomes an exception like the C++ API's,
+// so that no failed call's result is used.
+herr_t checked(herr_t status, const char* function) {
+  if (status < 0) throw H5::Exception(function, std::string(function) + " failed");
+  return status;
+}
+
 bool link_exists(hid_t loc, const std::string& path) {
   // H5Lexists needs every intermediate link to exist, so walk the path.
   std::string cur;
   for (const auto& part : split_path(path)) {
     cur += "/" + part;
-    if (H5Lexists(loc, cur.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (checked(H5Lexists(loc, cur.c_str(), H5P_DEFAULT), "H5Lexists") == 0) return false;
   }
   return true;
+}
+
+void delete_link(hid_t loc, const std::string& path) {
+  if (link_exists(loc, path)) checked(H5Ldelete(loc, path.c_str(), H5P_DEFAULT), "H5Ldelete");
+}
+
+// Below this much free space a failed write is reported as a full disk.
+constexpr std::uintmax_t kLowSpaceBytes = std::uintmax_t{256} << 10;
+
+std::uintmax_t free_bytes(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto info = std::filesystem::space(dir.empty() ? "." : dir, ec);
+  return ec ? std::numeric_limits<std::uintmax_t>::max() : info.available;
+}
+
+std::string mebibytes(std::uintmax_t bytes) {
+  std::ostringstream os;
+  os.precision(3);
+  os << static_cast<double>(bytes) / (1024.0 * 1024.0) << " MiB";
+  return os.str();
 }
 
 }  // namespace
 
 struct H5Store::Impl {
   std::filesystem::path path;
-  H5::H5File file;
+  std::unique_ptr<H5::H5File> file;  // never null while is_open
   Mode mode;
   bool is_open = false;
   bool writing = false;                  // file is the working copy (kReadWrite, from the first write on)
@@ -59,12 +89,57 @@ struct H5Store::Impl {
   // a process killed at any moment leaves the last committed file intact (HDF5 itself gives no
   // such guarantee: a file being written when the process dies is usually unreadable).
   [[nodiscard]] std::filesystem::path working_path() const { return path.string() + ".writing"; }
+  [[nodiscard]] std::filesystem::path folder() const {
+    return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  }
+
+  /// Runs `body`, turning every HDF5 and file-system failure into an InputError that names the
+  /// file, the object and what to do: H5::Exception does not derive from std::exception, and
+  /// one escaping to main would end the process with std::terminate.
+  template <typename F>
+  decltype(auto) guard(const std::string& action, const std::string& object, F&& body) const {
+    errno = 0;  // a write that fails for lack of space leaves ENOSPC here
+    try {
+      return body();
+    } catch (const H5::Exception& e) {
+      fail(action, object, e.getDetailMsg());
+    } catch (const std::filesystem::filesystem_error& e) {
+      fail(action, object, e.code().message());
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& action, const std::string& object, const std::string& detail) const {
+    const int err = errno;
+    std::string msg = "HDF5 store '" + path.string() + "': cannot " + action;
+    if (!object.empty()) msg += " '" + object + "'";
+    msg += " (" + detail + ")";
+    if (!writing) {
+      throw InputError(msg + ": the file is damaged or not written by debias; delete it to recompute its stages");
+    }
+    const auto free = free_bytes(folder());
+    if (err == ENOSPC || err == EDQUOT || free < kLowSpaceBytes) {
+      throw InputError(msg + ": no space left on the device of '" + folder().string() + "' (" + mebibytes(free) +
+                       " free); the published file is unchanged: free some space and rerun");
+    }
+    throw InputError(msg + "; the published file is unchanged (if this persists, the file is damaged: delete it to " +
+                     "recompute its stages)");
+  }
+
+  /// Refuses work that cannot fit, before HDF5 runs out of space in the middle of it.
+  void require_space(std::uintmax_t bytes, const std::string& what) const {
+    const auto free = free_bytes(folder());
+    if (free >= bytes && free - bytes >= kLowSpaceBytes) return;
+    throw InputError("HDF5 store '" + path.string() + "': no space left to " + what + ": it needs about " +
+                     mebibytes(bytes) + ", the device of '" + folder().string() + "' has " + mebibytes(free) +
+                     " free; the published file is unchanged: free some space and rerun");
+  }
 
   H5::H5File& f() {
     if (!is_open) open();
-    return file;
+    return *file;
   }
   const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
+  [[nodiscard]] hid_t id() const { return f().getId(); }
 
   /// The working copy, made at the first write: until then a writer reads the published file,
   /// so a stage that only finds its group complete and returns copies nothing (a full
@@ -72,53 +147,69 @@ struct H5Store::Impl {
   H5::H5File& w() {
     if (mode == Mode::kRead) throw std::logic_error("store opened read-only: " + path.string());
     if (!writing) {
-      if (is_open) file.close();
+      if (is_open) guard("close", "", [&] { close_file(); });
       is_open = false;
       writing = true;
       open();
     }
-    return file;
+    return *file;
+  }
+
+  // After an H5Fclose that failed (a full disk) HDF5 1.10 can leave the file half torn down, and
+  // a second H5Fclose, as H5File's destructor makes, crashes: such a handle is abandoned instead
+  // (hdf5_exit.hpp).
+  void close_file() {
+    is_open = false;
+    if (!file) return;
+    std::unique_ptr<H5::H5File> closing = std::move(file);
+    try {
+      closing->close();
+    } catch (...) {
+      (void)closing.release();
+      hdf5_file_abandoned() = true;
+      throw;
+    }
   }
 
   void open() {
-    try {
+    guard("open", "", [&] {
       if (mode == Mode::kRead || (!writing && std::filesystem::exists(path))) {
-        file = H5::H5File(path.string(), H5F_ACC_RDONLY);
+        file = std::make_unique<H5::H5File>(path.string(), H5F_ACC_RDONLY);
       } else {
         writing = true;
         std::filesystem::remove(working_path());
         if (std::filesystem::exists(path)) {
+          require_space(std::filesystem::file_size(path), "make its working copy");
           std::filesystem::copy_file(path, working_path());
-          file = H5::H5File(working_path().string(), H5F_ACC_RDWR);
+          file = std::make_unique<H5::H5File>(working_path().string(), H5F_ACC_RDWR);
         } else {
-          file = H5::H5File(working_path().string(), H5F_ACC_EXCL);
+          file = std::make_unique<H5::H5File>(working_path().string(), H5F_ACC_EXCL);
         }
       }
-    } catch (const H5::Exception& e) {
-      throw InputError("HDF5 store '" + path.string() +
-                       "' cannot be opened: it is corrupt or not an HDF5 file (delete it to recompute, "
-                       "or rerun with --force) [" +
-                       e.getDetailMsg() + "]");
-    }
+    });
     is_open = true;
   }
 
-  /// Publishes the working copy as the store file (atomic rename).
+  /// Publishes the working copy as the store file (atomic rename), only once HDF5 has written
+  /// all of it: a failed flush or close leaves the published file as it was.
   void publish() {
     if (!writing || !is_open) return;
-    file.flush(H5F_SCOPE_GLOBAL);
-    file.close();
+    guard("write", "", [&] {
+      file->flush(H5F_SCOPE_GLOBAL);
+      close_file();
+    });
     is_open = false;
+    guard("publish", working_path().string(), [&] { std::filesystem::rename(working_path(), path); });
     writing = false;
-    std::filesystem::rename(working_path(), path);
   }
 
   /// Drops the working copy without publishing it.
-  void discard() {
-    if (!is_open) return;
-    try {
-      file.close();
-    } catch (...) {
+  void discard() noexcept {
+    if (is_open) {
+      try {
+        close_file();
+      } catch (...) {
+      }
     }
     is_open = false;
     if (writing) {
@@ -141,22 +232,17 @@ struct H5Store::Impl {
     return out;
   }
 
-  H5::Group ensure_group(const std::string& abs) {
+  void ensure_group(const std::string& abs) {
     std::string cur;
     for (const auto& part : split_path(abs)) {
       cur += "/" + part;
-      if (!link_exists(f().getId(), cur)) f().createGroup(cur);
+      if (!link_exists(id(), cur)) f().createGroup(cur);
     }
-    return abs == "/" || abs.empty() ? f().openGroup("/") : f().openGroup(cur);
   }
 
-  std::string parent_of(const std::string& abs) const {
+  static std::string parent_of(const std::string& abs) {
     const auto pos = abs.find_last_of('/');
     return pos == 0 || pos == std::string::npos ? "/" : abs.substr(0, pos);
-  }
-
-  [[noreturn]] void fail(const std::string& what, const H5::Exception& e) const {
-    throw InputError("HDF5 store '" + path.string() + "': " + what + " (" + e.getDetailMsg() + ")");
   }
 
   // A group or a dataset, whichever `abs` names (H5Object itself cannot be held by value).
@@ -177,6 +263,32 @@ struct H5Store::Impl {
     return o;
   }
 
+  /// Replaces attribute `name` of `p` with one of `type`, written by `put`.
+  template <typename Put>
+  void put_attribute(const std::string& p, const std::string& name, const H5::DataType& type, Put&& put) {
+    std::lock_guard lock(hdf5_mutex());
+    w();
+    const std::string abs = resolve(p);
+    guard("write attribute " + name + " of", abs, [&] {
+      auto obj = open_object(abs);
+      if (obj->attrExists(name)) obj->removeAttr(name);
+      put(obj->createAttribute(name, type, H5::DataSpace(H5S_SCALAR)));
+    });
+  }
+
+  /// Reads attribute `name` of `p` (an InputError when it is missing).
+  template <typename Get>
+  decltype(auto) get_attribute(const std::string& p, const std::string& name, Get&& get) const {
+    std::lock_guard lock(hdf5_mutex());
+    const std::string abs = resolve(p);
+    return guard("read attribute " + name + " of", abs, [&] {
+      auto obj = open_object(abs);
+      if (!obj->attrExists(name))
+        throw InputError("HDF5 store '" + path.string() + "': '" + p + "' has no attribute " + name);
+      return get(obj->openAttribute(name));
+    });
+  }
+
   void write_meta(H5::DataSet& ds, const DatasetMeta& meta) {
     auto put = [&](const char* n, const std::string& v) {
       H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, v.size()));
@@ -188,50 +300,53 @@ struct H5Store::Impl {
     put("convention", meta.convention);
   }
 
+  static H5::DSetCreatPropList layout(const std::vector<hsize_t>& dims) {
+    H5::DSetCreatPropList props;
+    hsize_t total = 1;
+    for (auto d : dims) total *= d;
+    if (total >= 4096 && dims[0] > 0) {
+      // Chunk along rows (~64k elements a chunk) and compress: keypoints and features are large.
+      std::vector<hsize_t> chunk = dims;
+      hsize_t row = total / dims[0];
+      chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, row)));
+      props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+      props.setShuffle();
+      props.setDeflate(1);
+    }
+    return props;
+  }
+
   template <typename T>
   void write_array(const std::string& p, const T* data, const std::vector<hsize_t>& dims, const H5::PredType& type,
                    const DatasetMeta& meta) {
     std::lock_guard lock(hdf5_mutex());
     w();
     const std::string abs = resolve(p);
-    try {
+    guard("write", abs, [&] {
       ensure_group(parent_of(abs));
-      if (link_exists(f().getId(), abs)) H5Ldelete(f().getId(), abs.c_str(), H5P_DEFAULT);
+      delete_link(id(), abs);
       H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-      H5::DSetCreatPropList props;
-      hsize_t total = 1;
-      for (auto d : dims) total *= d;
-      if (total >= 4096 && dims[0] > 0) {
-        // Chunk along rows (~64k elements a chunk) and compress: keypoints and features are large.
-        std::vector<hsize_t> chunk = dims;
-        hsize_t row = total / dims[0];
-        chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, row)));
-        props.setChunk(static_cast<int>(chunk.size()), chunk.data());
-        props.setShuffle();
-        props.setDeflate(1);
-      }
-      H5::DataSet ds = f().createDataSet(abs, type, space, props);
-      if (total > 0) ds.write(data, type);
+      H5::DataSet ds = f().createDataSet(abs, type, space, layout(dims));
+      if (space.getSimpleExtentNpoints() > 0) ds.write(data, type);
       write_meta(ds, meta);
-    } catch (const H5::Exception& e) {
-      fail("cannot write '" + abs + "'", e);
-    }
+    });
   }
 
-  H5::DataSet open_dataset(const std::string& p, std::vector<hsize_t>& dims) const {
+  /// Opens dataset `p` and gives its shape; `read` then fills the caller's buffer.
+  template <typename Read>
+  decltype(auto) read_dataset(const std::string& p, Read&& read) const {
+    std::lock_guard lock(hdf5_mutex());
     const std::string abs = resolve(p);
-    if (!link_exists(f().getId(), abs)) {
-      throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
-    }
-    try {
+    return guard("read", abs, [&] {
+      if (!link_exists(id(), abs)) {
+        throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
+      }
       H5::DataSet ds = f().openDataSet(abs);
       H5::DataSpace space = ds.getSpace();
-      dims.resize(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+      std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
       space.getSimpleExtentDims(dims.data());
-      return ds;
-    } catch (const H5::Exception& e) {
-      fail("cannot read '" + abs + "'", e);
-    }
+      return read(ds, dims);
+    });
   }
 };
 
@@ -244,7 +359,9 @@ H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make
     if (!std::filesystem::exists(path)) throw InputError("HDF5 store '" + path.string() + "' does not exist");
     impl_->open();
   } else {
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    impl_->guard("create the folder of", path.string(), [&] {
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    });
     const bool fresh = !std::filesystem::exists(path);
     // An existing file is opened read-only now, so a corrupt one fails here, naming the file.
     impl_->open();
@@ -270,10 +387,12 @@ void H5Store::begin_group(const std::string& name, const std::string& stage, con
   std::lock_guard lock(hdf5_mutex());
   impl_->w();
   const std::string partial = "/" + name + kPartialSuffix;
-  // A partial group can only come from an older file layout or a commit_file() mid-stage;
-  // unfinished work is never continued, it is redone.
-  if (link_exists(impl_->f().getId(), partial)) H5Ldelete(impl_->f().getId(), partial.c_str(), H5P_DEFAULT);
-  impl_->f().createGroup(partial);
+  impl_->guard("begin group", partial, [&] {
+    // A partial group can only come from an older file layout or a commit_file() mid-stage;
+    // unfinished work is never continued, it is redone.
+    delete_link(impl_->id(), partial);
+    impl_->f().createGroup(partial);
+  });
   impl_->open_groups.push_back(name);
   set_attribute(partial, "stage", stage);
   set_attribute(partial, "job_hash", job_hash);
@@ -286,13 +405,13 @@ void H5Store::commit_group(const std::string& name) {
   impl_->w();
   const std::string partial = "/" + name + kPartialSuffix;
   const std::string final_name = "/" + name;
-  if (!link_exists(impl_->f().getId(), partial)) throw std::logic_error("commit_group without begin_group: " + name);
-  impl_->f().flush(H5F_SCOPE_GLOBAL);
-  if (link_exists(impl_->f().getId(), final_name)) H5Ldelete(impl_->f().getId(), final_name.c_str(), H5P_DEFAULT);
-  if (H5Lmove(impl_->f().getId(), partial.c_str(), impl_->f().getId(), final_name.c_str(), H5P_DEFAULT, H5P_DEFAULT) <
-      0) {
-    throw std::runtime_error("cannot publish group " + name + " in " + impl_->path.string());
-  }
+  if (!exists(partial)) throw std::logic_error("commit_group without begin_group: " + name);
+  impl_->guard("publish group", final_name, [&] {
+    impl_->f().flush(H5F_SCOPE_GLOBAL);
+    delete_link(impl_->id(), final_name);
+    checked(H5Lmove(impl_->id(), partial.c_str(), impl_->id(), final_name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+            "H5Lmove");
+  });
   std::erase(impl_->open_groups, name);
   set_attribute(final_name, "complete", std::int64_t{1});
   impl_->publish();
@@ -302,25 +421,27 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
   std::lock_guard lock(hdf5_mutex());
   // Looks at the published group itself, even while a newer partial one is being written.
   const std::string g = "/" + name;
-  if (!link_exists(impl_->f().getId(), g)) return false;
-  H5::Group group = impl_->f().openGroup(g);
-  if (!group.attrExists("complete")) return false;
-  std::int64_t complete = 0;
-  group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
-  if (complete != 1) return false;
-  if (job_hash.empty()) return true;
-  if (!group.attrExists("job_hash")) return false;
-  auto a = group.openAttribute("job_hash");
-  std::string stored;
-  a.read(a.getStrType(), stored);
-  return stored == job_hash;
+  return impl_->guard("read group", g, [&] {
+    if (!link_exists(impl_->id(), g)) return false;
+    H5::Group group = impl_->f().openGroup(g);
+    if (!group.attrExists("complete")) return false;
+    std::int64_t complete = 0;
+    group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
+    if (complete != 1) return false;
+    if (job_hash.empty()) return true;
+    if (!group.attrExists("job_hash")) return false;
+    auto a = group.openAttribute("job_hash");
+    std::string stored;
+    a.read(a.getStrType(), stored);
+    return stored == job_hash;
+  });
 }
 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
   impl_->w();
   const std::string abs = impl_->resolve(p);
-  if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
+  impl_->guard("remove", abs, [&] { delete_link(impl_->id(), abs); });
 }
 
 void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
@@ -328,33 +449,37 @@ void H5Store::copy_from(const H5Store& source, const std::string& source_path, c
   impl_->w();
   const std::string from = source.impl_->resolve(source_path);
   const std::string abs = impl_->resolve(p);
-  if (!link_exists(source.impl_->f().getId(), from))
+  if (!source.exists(source_path))
     throw InputError("HDF5 store '" + source.path().string() + "' has no object '" + from + "'");
-  try {
-    impl_->ensure_group(impl_->parent_of(abs));
-    if (link_exists(impl_->f().getId(), abs)) H5Ldelete(impl_->f().getId(), abs.c_str(), H5P_DEFAULT);
-  } catch (const H5::Exception& e) {
-    impl_->fail("cannot replace '" + abs + "'", e);
-  }
-  if (H5Ocopy(source.impl_->f().getId(), from.c_str(), impl_->f().getId(), abs.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-    throw InputError("HDF5 store '" + impl_->path.string() + "': cannot copy '" + from + "' from '" +
-                     source.path().string() + "'");
+  // HDF5 1.10 can crash inside H5Ocopy when a write fails for lack of space, so a copy that may
+  // not fit is refused before it starts; the source file's size bounds what the copy writes.
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(source.path(), ec);
+  impl_->require_space(ec ? 0 : bytes, "copy '" + from + "' from '" + source.path().string() + "'");
+  impl_->guard("copy '" + from + "' from '" + source.path().string() + "' to", abs, [&] {
+    impl_->ensure_group(Impl::parent_of(abs));
+    delete_link(impl_->id(), abs);
+    checked(H5Ocopy(source.impl_->id(), from.c_str(), impl_->id(), abs.c_str(), H5P_DEFAULT, H5P_DEFAULT), "H5Ocopy");
+  });
 }
 
 bool H5Store::exists(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
-  return link_exists(impl_->f().getId(), impl_->resolve(p));
+  const std::string abs = impl_->resolve(p);
+  return impl_->guard("read", abs, [&] { return link_exists(impl_->id(), abs); });
 }
 
 std::vector<std::string> H5Store::list(const std::string& group) const {
   std::lock_guard lock(hdf5_mutex());
-  std::vector<std::string> names;
   const std::string abs = impl_->resolve(group);
-  if (abs != "/" && !link_exists(impl_->f().getId(), abs)) return names;
-  H5::Group g = impl_->f().openGroup(abs);
-  const hsize_t n = g.getNumObjs();
-  for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
-  return names;
+  return impl_->guard("list group", abs, [&] {
+    std::vector<std::string> names;
+    if (abs != "/" && !link_exists(impl_->id(), abs)) return names;
+    H5::Group g = impl_->f().openGroup(abs);
+    const hsize_t n = g.getNumObjs();
+    for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
+    return names;
+  });
 }
 
 void H5Store::write(const std::string& p, const RowMatrixXd& m, const DatasetMeta& meta) {
@@ -395,25 +520,15 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_2d(c
 }  // namespace
 
 RowMatrixXd H5Store::read_matrix(const std::string& p) const {
-  std::lock_guard lock(hdf5_mutex());
-  std::vector<hsize_t> dims;
-  auto ds = impl_->open_dataset(p, dims);
-  try {
+  return impl_->read_dataset(p, [](const H5::DataSet& ds, const std::vector<hsize_t>& dims) {
     return read_2d<double>(ds, dims, H5::PredType::NATIVE_DOUBLE);
-  } catch (const H5::Exception& e) {
-    impl_->fail("cannot read '" + p + "'", e);
-  }
+  });
 }
 
 RowMatrixXf H5Store::read_matrix_f(const std::string& p) const {
-  std::lock_guard lock(hdf5_mutex());
-  std::vector<hsize_t> dims;
-  auto ds = impl_->open_dataset(p, dims);
-  try {
+  return impl_->read_dataset(p, [](const H5::DataSet& ds, const std::vector<hsize_t>& dims) {
     return read_2d<float>(ds, dims, H5::PredType::NATIVE_FLOAT);
-  } catch (const H5::Exception& e) {
-    impl_->fail("cannot read '" + p + "'", e);
-  }
+  });
 }
 
 std::vector<double> H5Store::read_vector(const std::string& p) const {
@@ -422,112 +537,81 @@ std::vector<double> H5Store::read_vector(const std::string& p) const {
 }
 
 std::vector<std::int64_t> H5Store::read_int64(const std::string& p) const {
-  std::lock_guard lock(hdf5_mutex());
-  std::vector<hsize_t> dims;
-  auto ds = impl_->open_dataset(p, dims);
-  hsize_t n = 1;
-  for (auto d : dims) n *= d;
-  std::vector<std::int64_t> v(n);
-  try {
+  return impl_->read_dataset(p, [](const H5::DataSet& ds, const std::vector<hsize_t>& dims) {
+    hsize_t n = 1;
+    for (auto d : dims) n *= d;
+    std::vector<std::int64_t> v(n);
     if (n > 0) ds.read(v.data(), H5::PredType::NATIVE_INT64);
-  } catch (const H5::Exception& e) {
-    impl_->fail("cannot read '" + p + "'", e);
-  }
-  return v;
+    return v;
+  });
 }
 
 geometry::Trajectory H5Store::read_poses(const std::string& p) const {
-  std::lock_guard lock(hdf5_mutex());
-  std::vector<hsize_t> dims;
-  auto ds = impl_->open_dataset(p, dims);
-  if (dims.size() != 3 || dims[1] != 4 || dims[2] != 4) {
-    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' is not an [N x 4 x 4] pose array");
-  }
-  std::vector<double> flat(dims[0] * 16);
-  try {
+  return impl_->read_dataset(p, [&](const H5::DataSet& ds, const std::vector<hsize_t>& dims) {
+    if (dims.size() != 3 || dims[1] != 4 || dims[2] != 4) {
+      throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' is not an [N x 4 x 4] pose array");
+    }
+    std::vector<double> flat(dims[0] * 16);
     if (!flat.empty()) ds.read(flat.data(), H5::PredType::NATIVE_DOUBLE);
-  } catch (const H5::Exception& e) {
-    impl_->fail("cannot read '" + p + "'", e);
-  }
-  geometry::Trajectory poses(dims[0]);
-  for (std::size_t k = 0; k < poses.size(); ++k)
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) poses[k](r, c) = flat[16 * k + static_cast<std::size_t>(4 * r + c)];
-  return poses;
+    geometry::Trajectory poses(dims[0]);
+    for (std::size_t k = 0; k < poses.size(); ++k)
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) poses[k](r, c) = flat[16 * k + static_cast<std::size_t>(4 * r + c)];
+    return poses;
+  });
 }
 
 std::vector<std::size_t> H5Store::shape(const std::string& p) const {
-  std::lock_guard lock(hdf5_mutex());
-  std::vector<hsize_t> dims;
-  impl_->open_dataset(p, dims);
-  return {dims.begin(), dims.end()};
+  return impl_->read_dataset(p, [](const H5::DataSet&, const std::vector<hsize_t>& dims) {
+    return std::vector<std::size_t>(dims.begin(), dims.end());
+  });
 }
 
 void H5Store::set_attribute(const std::string& p, const std::string& name, const std::string& value) {
-  std::lock_guard lock(hdf5_mutex());
-  impl_->w();
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (obj->attrExists(name)) obj->removeAttr(name);
-  H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, value.size()));
-  obj->createAttribute(name, t, H5::DataSpace(H5S_SCALAR)).write(t, value.empty() ? std::string(" ") : value);
+  const H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, value.size()));
+  impl_->put_attribute(p, name, t, [&](H5::Attribute a) { a.write(t, value.empty() ? std::string(" ") : value); });
 }
 void H5Store::set_attribute(const std::string& p, const std::string& name, double value) {
-  std::lock_guard lock(hdf5_mutex());
-  impl_->w();
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (obj->attrExists(name)) obj->removeAttr(name);
-  obj->createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_DOUBLE, &value);
+  impl_->put_attribute(p, name, H5::PredType::NATIVE_DOUBLE,
+                       [&](H5::Attribute a) { a.write(H5::PredType::NATIVE_DOUBLE, &value); });
 }
 void H5Store::set_attribute(const std::string& p, const std::string& name, std::int64_t value) {
-  std::lock_guard lock(hdf5_mutex());
-  impl_->w();
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (obj->attrExists(name)) obj->removeAttr(name);
-  obj->createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_INT64, &value);
+  impl_->put_attribute(p, name, H5::PredType::NATIVE_INT64,
+                       [&](H5::Attribute a) { a.write(H5::PredType::NATIVE_INT64, &value); });
 }
 
 std::string H5Store::string_attribute(const std::string& p, const std::string& name) const {
-  std::lock_guard lock(hdf5_mutex());
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name))
-    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
-  auto a = obj->openAttribute(name);
-  std::string v;
-  a.read(a.getStrType(), v);
-  return v == " " ? std::string() : v;
+  return impl_->get_attribute(p, name, [](H5::Attribute a) {
+    std::string v;
+    a.read(a.getStrType(), v);
+    return v == " " ? std::string() : v;
+  });
 }
 double H5Store::double_attribute(const std::string& p, const std::string& name) const {
-  std::lock_guard lock(hdf5_mutex());
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name))
-    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
-  double v = 0;
-  obj->openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
+  return impl_->get_attribute(p, name, [](H5::Attribute a) {
+    double v = 0;
+    a.read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+  });
 }
 std::int64_t H5Store::int_attribute(const std::string& p, const std::string& name) const {
-  std::lock_guard lock(hdf5_mutex());
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name))
-    throw InputError("HDF5 store '" + impl_->path.string() + "': '" + p + "' has no attribute " + name);
-  std::int64_t v = 0;
-  obj->openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
-  return v;
+  return impl_->get_attribute(p, name, [](H5::Attribute a) {
+    std::int64_t v = 0;
+    a.read(H5::PredType::NATIVE_INT64, &v);
+    return v;
+  });
 }
 bool H5Store::has_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
   const std::string abs = impl_->resolve(p);
-  if (abs != "/" && !link_exists(impl_->f().getId(), abs)) return false;
-  return impl_->open_object(abs)->attrExists(name);
+  return impl_->guard("read attribute " + name + " of", abs, [&] {
+    if (abs != "/" && !link_exists(impl_->id(), abs)) return false;
+    return impl_->open_object(abs)->attrExists(name);
+  });
 }
 
-std::string H5Store::attribute_text(const std::string& p, const std::string& name) const {
-  std::lock_guard lock(hdf5_mutex());
-  auto obj = impl_->open_object(impl_->resolve(p));
-  if (!obj->attrExists(name)) return "";
-  auto a = obj->openAttribute(name);
+namespace {
+std::string attribute_as_text(H5::Attribute& a) {
   switch (a.getTypeClass()) {
     case H5T_INTEGER: {
       std::int64_t v = 0;
@@ -551,19 +635,28 @@ std::string H5Store::attribute_text(const std::string& p, const std::string& nam
       return "(unsupported type)";
   }
 }
+}  // namespace
+
+std::string H5Store::attribute_text(const std::string& p, const std::string& name) const {
+  if (!has_attribute(p, name)) return "";
+  return impl_->get_attribute(p, name, [](H5::Attribute a) { return attribute_as_text(a); });
+}
 
 std::vector<std::string> H5Store::attribute_names(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
-  auto obj = impl_->open_object(impl_->resolve(p));
-  std::vector<std::string> names;
-  const int n = obj->getNumAttrs();
-  for (int i = 0; i < n; ++i) names.push_back(obj->openAttribute(static_cast<unsigned>(i)).getName());
-  return names;
+  const std::string abs = impl_->resolve(p);
+  return impl_->guard("list the attributes of", abs, [&] {
+    auto obj = impl_->open_object(abs);
+    std::vector<std::string> names;
+    const int n = obj->getNumAttrs();
+    for (int i = 0; i < n; ++i) names.push_back(obj->openAttribute(static_cast<unsigned>(i)).getName());
+    return names;
+  });
 }
 
 void H5Store::flush() {
   std::lock_guard lock(hdf5_mutex());
-  if (impl_->is_open) impl_->file.flush(H5F_SCOPE_GLOBAL);
+  if (impl_->is_open) impl_->guard("write", "", [&] { impl_->file->flush(H5F_SCOPE_GLOBAL); });
 }
 
 void H5Store::commit_file() {
@@ -586,8 +679,8 @@ void describe_rec(const H5Store& s, const std::string& group, int depth, std::os
     std::vector<std::size_t> shp;
     try {
       shp = s.shape(p);
-    } catch (...) {
-      is_dataset = false;
+    } catch (const InputError&) {
+      is_dataset = false;  // a group (a damaged dataset fails again below, as a group)
     }
     if (is_dataset) {
       out << indent << name << "  [";

@@ -1,8 +1,11 @@
 #include "debias/io/text_file.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
-#include <stdexcept>
 #include <string>
+
+#include "debias/io/error.hpp"
 
 namespace debias::io {
 
@@ -11,14 +14,17 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   const fs::path tmp = path.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) throw InputError("cannot write " + tmp.string() + ": " + std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
     if (!out) {
+      const int err = errno;
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw std::runtime_error("failed writing " + tmp.string() + " (disk full?)");
+      throw InputError("cannot write " + tmp.string() + ": " + std::strerror(err) + "; " + path.string() +
+                       " is unchanged");
     }
   }
   fs::rename(tmp, path);  // a new inode: hard links to the old file keep the old content

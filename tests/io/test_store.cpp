@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
@@ -99,6 +100,45 @@ TEST(Store, CorruptOrMissingFileGivesOneClearError) {
   EXPECT_THROW(H5Store(tmp.path() / "missing.h5", H5Store::Mode::kRead), InputError);
   H5Store s(tmp.path() / "ok.h5", H5Store::Mode::kReadWrite);
   EXPECT_THROW((void)s.read_matrix("nothing/here"), InputError);
+}
+
+TEST(Store, DamagedMetadataIsAnInputErrorNamingFileAndAdvice) {
+  TempDir tmp;
+  const auto file = tmp.path() / "s00.h5";
+  {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("odometry", "odometry", "h");
+    for (int i = 0; i < 20; ++i) s.write("odometry/d" + std::to_string(i), std::vector<double>{1.0 * i}, {});
+    s.commit_group("odometry");
+  }
+  {
+    // What the trial did: 256 zero bytes over the metadata of a finished store.
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(2000);
+    const std::string zeros(256, '\0');
+    f.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  auto expect_clean = [&](const std::function<void()>& use) {
+    try {
+      use();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("s00.h5"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("delete it"), std::string::npos) << e.what();
+    }  // anything else (an H5::Exception, a crash) fails the test
+  };
+  expect_clean([&] { (void)describe_store(file); });
+  expect_clean([&] {
+    H5Store s(file, H5Store::Mode::kRead);
+    (void)s.is_complete("odometry", "h");
+    for (int i = 0; i < 20; ++i) (void)s.read_vector("odometry/d" + std::to_string(i));
+  });
+  expect_clean([&] {
+    H5Store s(file, H5Store::Mode::kReadWrite);
+    s.begin_group("errors", "errors", "h");
+    s.write("errors/xi", std::vector<double>{1}, {});
+    s.commit_group("errors");
+  });
+  EXPECT_FALSE(fs::exists(tmp.path() / "s00.h5.writing"));
 }
 
 TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {

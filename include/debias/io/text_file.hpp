@@ -7,7 +7,8 @@
 namespace debias::io {
 
 /// Writes `content` to `path` (parent folders created) via "<path>.tmp" and an atomic rename.
-/// Throws std::runtime_error naming the file when it cannot be written.
+/// Throws InputError naming the file and the reason (a full disk, a read-only folder) when it
+/// cannot be written; the old file is then unchanged.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace debias::io
