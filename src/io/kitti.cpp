@@ -2,9 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <Eigen/LU>
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -13,7 +17,13 @@
 namespace debias::io {
 namespace {
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+// Appended in steps: GCC 12 warns falsely (-Wrestrict) on "'" + std::string once inlined.
+std::string quoted(const fs::path& p) {
+  std::string out(1, '\'');
+  out += p.string();
+  out += '\'';
+  return out;
+}
 
 std::ifstream open_text(const fs::path& path, const char* what) {
   std::ifstream in(path);
@@ -39,7 +49,101 @@ bool is_blank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
 }
 
+// fclose() after writes: a full disk often shows only here, and a short file must not be
+// taken for a complete one.
+void close_written(std::FILE* f, const fs::path& path, const char* what) {
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  if (std::fclose(f) != 0 || failed) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    throw InputError(std::string("cannot write ") + what + " " + quoted(path) + ": " +
+                     std::strerror(errno != 0 ? errno : err));
+  }
+}
+
+std::string number(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// KITTI prints rotations with 7 digits (orthonormal to ~3e-7): 1e-4 passes those and catches a
+// matrix that is no rotation (scaled, sheared, mirrored), which the metric would silently use.
+constexpr double kRotationTolerance = 1e-4;
+
+std::string rotation_problem(const Eigen::Matrix3d& R) {
+  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (err > kRotationTolerance) {
+    return "the rotation is not orthonormal (max |R^T R - I| = " + number(err) + ", allowed " +
+           number(kRotationTolerance) + ")";
+  }
+  if (R.determinant() < 0) return "the rotation is a reflection (det R = -1)";
+  return "";
+}
+
+// Below this many points a scan cannot constrain the odometry; its frame rests on the prior.
+constexpr std::size_t kFewScanPoints = 100;
+
+// The frame number in a KITTI scan name (000042.bin -> 42); -1 when the name is not a number.
+long frame_number(const fs::path& scan) {
+  const std::string stem = scan.stem().string();
+  if (stem.empty() || stem.size() > 12 ||
+      !std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return -1;
+  return std::stol(stem);
+}
+
+// Scans whose numbers skip (000002.bin, 000004.bin): "000003" named, or "" when consecutive or
+// not numbered.
+std::string missing_scan_numbers(const std::vector<fs::path>& scans) {
+  std::string out;
+  std::size_t listed = 0;
+  for (std::size_t k = 1; k < scans.size(); ++k) {
+    const long a = frame_number(scans[k - 1]), b = frame_number(scans[k]);
+    if (a < 0 || b < 0) return "";
+    if (b == a + 1) continue;
+    if (listed++ < 5) {
+      if (!out.empty()) out += ", ";
+      out += scans[k - 1].stem().string();
+      out += " .. ";
+      out += scans[k].stem().string();
+    }
+  }
+  if (listed > 5) out += " and " + std::to_string(listed - 5) + " more";
+  return out;
+}
+
+// A gap of more than 1.5 frame periods is a dropped frame or a pause the odometry's motion
+// prior does not know about; each one is named (first ten), the frame period being the median.
+void warn_time_gaps(const std::vector<double>& times, const fs::path& path) {
+  if (times.size() < 3) return;
+  std::vector<double> dt(times.size() - 1);
+  for (std::size_t k = 1; k < times.size(); ++k) dt[k - 1] = times[k] - times[k - 1];
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double period = sorted[sorted.size() / 2];
+  std::size_t gaps = 0;
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    if (dt[k - 1] <= 1.5 * period) continue;
+    if (++gaps <= 10) {
+      spdlog::warn("times file {} frame {}: {} s after frame {}, {}x the frame period of {} s (a dropped frame?)",
+                   quoted(path), k, number(dt[k - 1]), k - 1, number(dt[k - 1] / period), number(period));
+    }
+  }
+  if (gaps > 10) spdlog::warn("times file {}: {} gaps longer than 1.5 frame periods in all", quoted(path), gaps);
+}
+
 }  // namespace
+
+void check_Tr(const Mat4& Tr, const std::string& where) {
+  if (!Tr.allFinite()) throw InputError(where + ": Tr (velodyne -> camera-0) has a non-finite value");
+  const double det = Tr.topLeftCorner<3, 3>().determinant();
+  if (!(std::abs(det) > 1e-6)) {
+    throw InputError(where + ": Tr (velodyne -> camera-0) is singular (det of its 3x3 part = " + number(det) + ")");
+  }
+}
 
 Scan read_velodyne_bin(const fs::path& path) {
   std::error_code ec;
@@ -71,9 +175,9 @@ void write_velodyne_bin(const fs::path& path, const Scan& scan) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write scan " + quoted(path));
-  const std::size_t n = std::fwrite(scan.points.data(), sizeof(PointXYZI), scan.points.size(), f);
-  std::fclose(f);
-  if (n != scan.points.size()) throw std::runtime_error("short write on scan " + quoted(path));
+  errno = 0;
+  std::fwrite(scan.points.data(), sizeof(PointXYZI), scan.points.size(), f);
+  close_written(f, path, "scan");
 }
 
 std::vector<float> read_point_times(const fs::path& path, std::size_t expected_points) {
@@ -97,8 +201,9 @@ void write_point_times(const fs::path& path, const std::vector<float>& times) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write point times " + quoted(path));
+  errno = 0;
   std::fwrite(times.data(), sizeof(float), times.size(), f);
-  std::fclose(f);
+  close_written(f, path, "point times");
 }
 
 Trajectory read_poses(const fs::path& path) {
@@ -120,6 +225,9 @@ Trajectory read_poses(const fs::path& path) {
     Mat4 T = Mat4::Identity();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) T(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+    if (const auto problem = rotation_problem(T.topLeftCorner<3, 3>()); !problem.empty()) {
+      throw InputError("pose file " + quoted(path) + " line " + std::to_string(line_no) + ": " + problem);
+    }
     poses.push_back(T);
   }
   return poses;
@@ -131,11 +239,12 @@ void write_poses(const fs::path& path, const Trajectory& poses) {
   const fs::path tmp = path.string() + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write pose file " + quoted(tmp));
+  errno = 0;
   for (const auto& T : poses) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) std::fprintf(f, (r == 2 && c == 3) ? "%.17e\n" : "%.17e ", T(r, c));
   }
-  std::fclose(f);
+  close_written(f, tmp, "pose file");
   fs::rename(tmp, path);
 }
 
@@ -158,6 +267,10 @@ Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback
       throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) + ": '" + key +
                        "' needs 12 numbers");
     }
+    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
+      throw InputError("calibration " + quoted(path) + " line " + std::to_string(line_no) + ": '" + key +
+                       "' has a non-finite value");
+    }
     Eigen::Matrix<double, 3, 4> M;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) M(r, c) = v[static_cast<std::size_t>(4 * r + c)];
@@ -177,6 +290,7 @@ Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback
     calib.Tr = *fallback_Tr;
     calib.has_Tr = true;
   }
+  check_Tr(calib.Tr, "calibration " + quoted(path));
   return calib;
 }
 
@@ -190,9 +304,10 @@ void write_calib(const fs::path& path, const Calibration& calib) {
       for (int c = 0; c < 4; ++c) std::fprintf(f, " %.12e", M(r, c));
     std::fprintf(f, "\n");
   };
+  errno = 0;
   for (std::size_t i = 0; i < calib.projections.size(); ++i) row(calib.projection_names[i], calib.projections[i]);
   row("Tr", calib.Tr.topRows<3>());
-  std::fclose(f);
+  close_written(f, path, "calibration");
 }
 
 std::vector<double> read_times(const fs::path& path) {
@@ -221,8 +336,9 @@ void write_times(const fs::path& path, const std::vector<double>& times) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write times " + quoted(path));
+  errno = 0;
   for (double t : times) std::fprintf(f, "%.6e\n", t);
-  std::fclose(f);
+  close_written(f, path, "times");
 }
 
 // Tr as printed in calib.txt is orthonormal only to ~1e-7, so the general inverse keeps the
@@ -250,6 +366,7 @@ KittiSequence::KittiSequence(const fs::path& root, const std::string& name, cons
   if (!fs::exists(calib_path)) {
     if (!fallback_Tr)
       throw InputError("sequence " + name + " has no calibration: " + quoted(calib_path) + " is missing");
+    check_Tr(*fallback_Tr, "sequence " + name + ": the job's dataset.Tr");
     calib_.Tr = *fallback_Tr;
     calib_.has_Tr = true;
   } else {
@@ -262,31 +379,52 @@ KittiSequence::KittiSequence(const fs::path& root, const std::string& name, cons
   }
   std::sort(scan_paths_.begin(), scan_paths_.end());
   if (scan_paths_.empty()) throw InputError("sequence " + name + ": no .bin scans in " + quoted(velo));
-  const fs::path times_path = dir_ / "times.txt";
-  if (fs::exists(times_path)) {
-    times_ = read_times(times_path);
-    if (times_.size() != scan_paths_.size()) {
-      throw InputError("times file " + quoted(times_path) + " has " + std::to_string(times_.size()) + " lines for " +
-                       std::to_string(scan_paths_.size()) + " scans");
-    }
-  } else {
-    spdlog::warn("sequence {}: no times.txt, assuming 10 Hz", name);
-    for (std::size_t i = 0; i < scan_paths_.size(); ++i) times_.push_back(0.1 * static_cast<double>(i));
-  }
+  const std::string skipped = missing_scan_numbers(scan_paths_);
+  const std::string skipped_note = skipped.empty() ? "" : " (scan numbers skip: " + skipped + ")";
+  read_frame_times(skipped, skipped_note);
   const fs::path gt_path = root / "poses" / (name + ".txt");
   if (fs::exists(gt_path)) {
     gt_camera_ = read_poses(gt_path);
     if (gt_camera_.size() != scan_paths_.size()) {
       throw InputError("pose file " + quoted(gt_path) + " has " + std::to_string(gt_camera_.size()) + " poses for " +
                        std::to_string(scan_paths_.size()) + " scans in " + quoted(velo) +
-                       (gt_camera_.size() < scan_paths_.size() ? " (missing pose lines)" : " (extra pose lines)"));
+                       (gt_camera_.size() < scan_paths_.size() ? " (missing pose lines)" : " (extra pose lines)") +
+                       skipped_note);
     }
     gt_velodyne_ = camera_to_velodyne(gt_camera_, calib_.Tr);
   }
 }
 
+void KittiSequence::read_frame_times(const std::string& skipped, const std::string& skipped_note) {
+  const fs::path times_path = dir_ / "times.txt";
+  if (fs::exists(times_path)) {
+    times_ = read_times(times_path);
+    if (times_.size() != scan_paths_.size()) {
+      throw InputError("times file " + quoted(times_path) + " has " + std::to_string(times_.size()) + " lines for " +
+                       std::to_string(scan_paths_.size()) + " scans" + skipped_note);
+    }
+    if (!skipped.empty()) spdlog::warn("sequence {}: scan numbers skip: {}", name_, skipped);
+    warn_time_gaps(times_, times_path);
+    return;
+  }
+  if (skipped.empty()) {
+    spdlog::warn("sequence {}: no times.txt, assuming 10 Hz", name_);
+    for (std::size_t i = 0; i < scan_paths_.size(); ++i) times_.push_back(0.1 * static_cast<double>(i));
+    return;
+  }
+  // Without times.txt the file numbers are the only clock: a missing scan keeps its time slot.
+  spdlog::warn("sequence {}: no times.txt and scans are missing ({} in {}): frames timed at 10 Hz by their numbers",
+               name_, skipped, quoted(dir_ / "velodyne"));
+  const long first = frame_number(scan_paths_.front());
+  for (const auto& p : scan_paths_) times_.push_back(0.1 * static_cast<double>(frame_number(p) - first));
+}
+
 Scan KittiSequence::read_scan(std::size_t frame) const {
   Scan scan = read_velodyne_bin(scan_paths_.at(frame));
+  if (scan.points.size() < kFewScanPoints) {
+    spdlog::warn("scan {} (sequence {} frame {}) has {} points, fewer than {}: its pose rests on the motion prior",
+                 quoted(scan_paths_[frame]), name_, frame, scan.points.size(), kFewScanPoints);
+  }
   const fs::path tpath = dir_ / "velodyne_times" / scan_paths_[frame].filename();
   if (fs::exists(tpath)) {
     if (scan.dropped_nonfinite != 0) {

@@ -166,6 +166,47 @@ TEST(Kitti, NonIncreasingTimesAndMissingSequence) {
   expect_input_error([&] { KittiSequence(tmp.path(), "42"); }, {"sequences/42", "does not exist"});
 }
 
+TEST(Kitti, PosesMustHoldRotations) {
+  TempDir tmp;
+  // Every real ground truth, printed with 7 digits, passes.
+  for (const auto& e : fs::directory_iterator(fs::path(DEBIAS_DATA_DIR) / "kitti-gt" / "poses")) {
+    EXPECT_NO_THROW(read_poses(e.path())) << e.path();
+  }
+  write_text(tmp.path() / "scaled.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1.5 0 0 0 0 1.5 0 0 0 0 1.5 2\n");
+  expect_input_error([&] { read_poses(tmp.path() / "scaled.txt"); }, {"scaled.txt", "line 2", "not orthonormal"});
+  write_text(tmp.path() / "mirror.txt", "1 0 0 0 0 1 0 0 0 0 -1 0\n");
+  expect_input_error([&] { read_poses(tmp.path() / "mirror.txt"); }, {"mirror.txt", "line 1", "reflection"});
+}
+
+TEST(Kitti, CalibrationTrMustBeFiniteAndInvertible) {
+  TempDir tmp;
+  const std::string p0 = "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n";
+  write_text(tmp.path() / "nan.txt", p0 + "Tr: nan 0 0 0 0 1 0 0 0 0 1 0\n");
+  expect_input_error([&] { read_calib(tmp.path() / "nan.txt"); }, {"nan.txt", "line 2", "'Tr'", "non-finite"});
+  write_text(tmp.path() / "zero.txt", p0 + "Tr: 0 0 0 0 0 0 0 0 0 0 0 0\n");
+  expect_input_error([&] { read_calib(tmp.path() / "zero.txt"); }, {"zero.txt", "singular"});
+  write_text(tmp.path() / "inf.txt", "P0: inf 0 0 0 0 1 0 0 0 0 1 0\nTr: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  expect_input_error([&] { read_calib(tmp.path() / "inf.txt"); }, {"inf.txt", "line 1", "'P0'"});
+  expect_input_error([&] { check_Tr(Mat4::Zero(), "job x"); }, {"job x", "singular"});
+  EXPECT_NO_THROW(read_calib(kSnippets / "sequences" / "00" / "calib.txt"));
+}
+
+TEST(Kitti, WithoutTimesAMissingScanKeepsItsTimeSlot) {
+  TempDir tmp;
+  copy_sequence(tmp.path(), "02");
+  const fs::path seq = tmp.path() / "sequences" / "02";
+  fs::remove(seq / "times.txt");
+  fs::remove(tmp.path() / "poses" / "02.txt");
+  fs::remove(seq / "velodyne" / "000003.bin");
+  const KittiSequence s(tmp.path(), "02");
+  ASSERT_EQ(s.size(), 9U);
+  EXPECT_NEAR(s.times()[2], 0.2, 1e-12);
+  EXPECT_NEAR(s.times()[3], 0.4, 1e-12);  // 000004.bin
+  // With ground truth the count differs, and the error says which scan is missing.
+  fs::copy(kSnippets / "poses" / "02.txt", tmp.path() / "poses" / "02.txt");
+  expect_input_error([&] { KittiSequence(tmp.path(), "02"); }, {"10 poses for 9 scans", "000002 .. 000004"});
+}
+
 TEST(PointCloudFiles, ReadsPcdAndPlyOfTheGicpPair) {
   const fs::path dir = fs::path(DEBIAS_DATA_DIR) / "gicp-pair";
   const Scan pcd = read_point_cloud_file(dir / "fast_gicp_251370668.pcd");

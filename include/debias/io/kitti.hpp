@@ -24,7 +24,8 @@ void write_velodyne_bin(const fs::path& path, const Scan& scan);
 std::vector<float> read_point_times(const fs::path& path, std::size_t expected_points);
 void write_point_times(const fs::path& path, const std::vector<float>& times);
 
-/// Reads a KITTI pose file; every line must hold 12 finite numbers (errors name file and line).
+/// Reads a KITTI pose file; every line must hold 12 finite numbers whose rotation is orthonormal
+/// within 1e-4 (errors name file and line).
 Trajectory read_poses(const fs::path& path);
 /// Writes poses in KITTI format (12 numbers a line, %e with full double precision).
 void write_poses(const fs::path& path, const Trajectory& poses);
@@ -36,11 +37,14 @@ struct Calibration {
   Mat4 Tr = Mat4::Identity();  ///< maps velodyne points into the camera-0 frame
   bool has_Tr = false;
 };
-/// Reads calib.txt. A file without Tr is an error unless `fallback_Tr` is given.
+/// Throws InputError (prefixed by `where`) unless Tr is finite with an invertible 3x3 part.
+void check_Tr(const Mat4& Tr, const std::string& where);
+/// Reads calib.txt. A file without Tr is an error unless `fallback_Tr` is given; every value
+/// must be finite and Tr invertible.
 Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback_Tr = std::nullopt);
 void write_calib(const fs::path& path, const Calibration& calib);
 
-/// Reads times.txt (seconds, one a line, strictly increasing).
+/// Reads times.txt (seconds, one a line, strictly increasing; gaps are checked by KittiSequence).
 std::vector<double> read_times(const fs::path& path);
 void write_times(const fs::path& path, const std::vector<double>& times);
 
@@ -50,7 +54,9 @@ Trajectory camera_to_velodyne(const Trajectory& camera_poses, const Mat4& Tr);
 Trajectory velodyne_to_camera(const Trajectory& velodyne_poses, const Mat4& Tr);
 
 /// One sequence of a KITTI-layout dataset, validated on open (calibration present, times
-/// increasing, as many poses as scans when ground truth exists). Scans are read on demand.
+/// increasing, as many poses as scans when ground truth exists). Warned by name: time gaps over
+/// 1.5 frame periods, scan numbers that skip, scans under 100 points (when read). Scans are read
+/// on demand.
 class KittiSequence {
  public:
   /// Opens <root>/sequences/<name>. Throws InputError naming what is missing or inconsistent.
@@ -70,6 +76,9 @@ class KittiSequence {
   [[nodiscard]] Scan read_scan(std::size_t frame) const;
 
  private:
+  /// times.txt, or 10 Hz by file number without it; `skipped` lists scan numbers that skip.
+  void read_frame_times(const std::string& skipped, const std::string& skipped_note);
+
   std::string name_;
   fs::path dir_;
   Calibration calib_;
