@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "debias/io/error.hpp"
 #include "debias/pipeline/job.hpp"
 #include "debias/pipeline/stages.hpp"
 
@@ -46,7 +47,7 @@ CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& h
   cmd->add_option("--set", args->sets, "override a job value, e.g. --set dataset.root=/data/kitti (repeatable)");
   cmd->add_flag("--force", args->force, "recompute even when the stage's output is complete for this job");
   cmd->add_option("--sequence", args->sequence, "only this sequence (per-sequence stages)");
-  cmd->add_option("--threads", args->threads, "threads (overrides the job; 0 = all cores)");
+  cmd->add_option("--threads", args->threads, "threads (overrides the job; 0 = all cores)")->check(CLI::Range(0, 1024));
   return cmd;
 }
 
@@ -105,6 +106,11 @@ void add_pipeline_commands(CLI::App& app) {
       std::stringstream ss(args->stages);
       for (std::string s; std::getline(ss, s, ',');)
         if (!s.empty()) list.push_back(s);
+      try {
+        pipeline::check_stage_names(list);
+      } catch (const InputError& e) {
+        throw InputError("--stages " + args->stages + ": " + e.what());
+      }
       pipeline::run_job(load(*args), options(*args), list);
     });
   }

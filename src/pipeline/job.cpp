@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -31,7 +32,15 @@ std::string dump(const YAML::Node& n) {
   return e.c_str();
 }
 
-void apply_override(YAML::Node& root, const std::string& text) {
+// "jobs/x.yaml (with --set a=1, --set b=2)": settings checked after reading may come from either.
+std::string with_overrides(const std::string& file, const std::vector<std::string>& overrides) {
+  std::string out = file;
+  for (std::size_t i = 0; i < overrides.size(); ++i) out += (i == 0 ? " (with --set " : ", --set ") + overrides[i];
+  return overrides.empty() ? out : out + ")";
+}
+
+/// Applies `--set key.path=value` and returns the key path.
+std::string apply_override(YAML::Node& root, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError("--set '" + text + "': expected key.path=value");
   const std::string key = text.substr(0, eq);
@@ -56,6 +65,7 @@ void apply_override(YAML::Node& root, const std::string& text) {
     chain.push_back(next);
   }
   chain.back()[parts.back()] = value;
+  return key;
 }
 
 geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
@@ -63,7 +73,15 @@ geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
   r.mark_seen(key);
   if (!n.IsSequence() || (n.size() != 12 && n.size() != 16)) r.fail(n, key, "expected 12 numbers (3x4 row-major)");
   geometry::Mat4 T = geometry::Mat4::Identity();
-  for (std::size_t i = 0; i < 12; ++i) T(static_cast<int>(i / 4), static_cast<int>(i % 4)) = n[i].as<double>();
+  for (std::size_t i = 0; i < 12; ++i) {
+    double v = 0;
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
+      r.fail(n, key, "expected 12 finite numbers (3x4 row-major)");
+    }
+    T(static_cast<int>(i / 4), static_cast<int>(i % 4)) = v;
+  }
+  const double det = T.topLeftCorner<3, 3>().determinant();
+  if (!(std::abs(det) > 1e-6)) r.fail(n, key, "Tr is singular (det of its 3x3 part = " + std::to_string(det) + ")");
   return T;
 }
 
@@ -101,7 +119,7 @@ void read_world(YamlReader wr, sim::WorldConfig& w, WorldSeedChoice& seed) {
   wr.finish();
 }
 
-void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
+void read_sim(YamlReader r, DatasetSpec& d) {
   auto& s = d.sim;
   r.optional_int("seed", s.seed, 0);
   r.optional_bool("deskew", s.deskew);
@@ -157,7 +175,7 @@ void read_sim(YamlReader r, DatasetSpec& d, const std::string& file) {
     if (!seqs.IsSequence()) r.fail(seqs, "sequences", "expected a list of sequences");
     for (std::size_t i = 0; i < seqs.size(); ++i) {
       SimSequenceSpec spec;
-      YamlReader rr(seqs[i], r.key_path("sequences") + "[" + std::to_string(i) + "]", file);
+      YamlReader rr = r.at(seqs[i], r.key_path("sequences") + "[" + std::to_string(i) + "]");
       rr.optional_string("name", spec.name);
       if (spec.name.empty()) r.fail(seqs[i], "sequences", "every simulated sequence needs a name");
       std::string poses, calib;
@@ -242,11 +260,12 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(file + ": a job file must be a YAML mapping");
-  for (const auto& o : overrides) apply_override(root, o);
+  auto applied = std::make_shared<Overrides>();
+  for (const auto& o : overrides) applied->emplace_back(apply_override(root, o), o);
 
   Job job;
   job.source = path;
-  YamlReader top(root, "", file);
+  YamlReader top(root, "", file, applied);
   top.optional_string("name", job.name);
   if (job.name.empty()) job.name = path.stem().string();
   std::string output;
@@ -274,7 +293,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     if (dr.has("Tr")) d.Tr = read_Tr(dr, "Tr");
     auto sr = dr.child("sim");
     if (d.kind == DatasetSpec::Kind::kSim) {
-      read_sim(sr, d, file);
+      read_sim(sr, d);
       if (d.sim_sequences.empty()) dr.fail(dr.node(), "a sim dataset needs sim.sequences");
     } else {
       if (sr.node() && !sr.node().IsNull()) sr.fail(sr.node(), "only allowed with kind: sim");
@@ -419,10 +438,10 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
     cloud::validate(job.extract.config);
     job.odometry.validate();
     job.cv.gp.validate();
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
   } catch (const std::invalid_argument& e) {
-    throw InputError(file + ": " + e.what());
+    throw InputError(with_overrides(file, overrides) + ": " + e.what());
+  } catch (const std::runtime_error& e) {  // InputError
+    throw InputError(with_overrides(file, overrides) + ": " + e.what());
   }
 
   const std::string base = std::string(kVersion) + dump(root["dataset"]);

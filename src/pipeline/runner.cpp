@@ -2,7 +2,13 @@
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <fstream>
 #include <functional>
 #include <map>
 
@@ -31,14 +37,57 @@ const std::vector<std::string>& stage_order() {
   return order;
 }
 
-void run_stage(const std::string& name, const StageContext& ctx) {
+namespace {
+
+const std::map<std::string, std::function<void(const StageContext&)>>& stage_table() {
   static const std::map<std::string, std::function<void(const StageContext&)>> stages = {
       {"extract", run_extract}, {"odometry", run_odometry}, {"errors", run_errors},
       {"cv", run_cv},           {"correct", run_correct},   {"train", run_train},
       {"apply", run_apply},     {"report", run_report},     {"diagnose", run_diagnose},
       {"map", run_map}};
-  const auto it = stages.find(name);
-  if (it == stages.end()) throw InputError("unknown stage '" + name + "'");
+  return stages;
+}
+
+// Checked before any work: a folder under a regular file or on a read-only mount would
+// otherwise fail only when the first stage writes, after minutes of computing.
+void prepare_output(const Job& job) {
+  const std::string where = "output folder '" + job.output.string() + "' (job " + job.source.string() + ")";
+  std::error_code ec;
+  fs::create_directories(job.output, ec);
+  if (ec) throw InputError(where + " cannot be created: " + ec.message());
+  if (!fs::is_directory(job.output)) throw InputError(where + " is not a folder");
+  const fs::path probe = job.output / (".write-test-" + std::to_string(::getpid()));
+  errno = 0;
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  const int err = errno;
+  fs::remove(probe, ec);
+  if (!writable) throw InputError(where + " is not writable: " + std::strerror(err));
+}
+
+// kappa-window errors need more frames than kappa in every sequence with ground truth.
+void check_kappa(const StageContext& ctx) {
+  for (const auto& s : ctx.selected()) {
+    if (!s->has_ground_truth() || s->size() > static_cast<std::size_t>(ctx.job.kappa)) continue;
+    throw InputError("sequence " + s->name() + " has " + std::to_string(s->size()) +
+                     " frames, too few for kappa = " + std::to_string(ctx.job.kappa) + " (job " +
+                     ctx.job.source.string() + "): kappa must be below every sequence's frame count");
+  }
+}
+
+}  // namespace
+
+void check_stage_names(const std::vector<std::string>& names) {
+  for (const auto& name : names) {
+    if (stage_table().count(name)) continue;
+    std::string known;
+    for (const auto& s : stage_order()) known += (known.empty() ? "" : ", ") + s;
+    throw InputError("unknown stage '" + name + "' (the stages: " + known + ", map)");
+  }
+}
+
+void run_stage(const std::string& name, const StageContext& ctx) {
+  check_stage_names({name});
+  const auto it = stage_table().find(name);
   // An arena, not a global limit: the job's thread count applies to this run only.
   const int threads = ctx.job.threads > 0 ? ctx.job.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
@@ -50,7 +99,10 @@ void run_stage(const std::string& name, const StageContext& ctx) {
 }
 
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages) {
+  check_stage_names(stages);
+  prepare_output(job);
   StageContext ctx{job, open_sequences(job), options};
+  if (stages.empty() || std::find(stages.begin(), stages.end(), "errors") != stages.end()) check_kappa(ctx);
   const bool any_test =
       std::any_of(ctx.sequences.begin(), ctx.sequences.end(), [](const auto& s) { return !s->has_ground_truth(); });
   for (const auto& name : stages.empty() ? stage_order() : stages) {

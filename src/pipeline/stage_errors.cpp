@@ -8,6 +8,17 @@
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
+namespace {
+
+std::vector<correction::Vec6> kappa_errors(const SequenceSource& seq, const geometry::Trajectory& odom, int kappa) {
+  try {
+    return correction::kappa_window_errors(seq.ground_truth_velodyne(), odom, kappa);
+  } catch (const InputError& e) {
+    throw InputError("errors " + seq.name() + ": " + e.what());
+  }
+}
+
+}  // namespace
 
 void run_errors(const StageContext& ctx) {
   const Job& job = ctx.job;
@@ -21,7 +32,7 @@ void run_errors(const StageContext& ctx) {
                        "; run `debias odometry` first");
     }
     const auto odom = store.read_poses(kOdometry + "/poses");
-    const auto xi = correction::kappa_window_errors(seq->ground_truth_velodyne(), odom, job.kappa);
+    const auto xi = kappa_errors(*seq, odom, job.kappa);
     io::RowMatrixXd m(static_cast<Eigen::Index>(xi.size()), 6);
     for (std::size_t i = 0; i < xi.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = xi[i].transpose();
     store.begin_group(kErrors, "errors", hash);

@@ -4,19 +4,30 @@
 //   jobs/x.yaml:12: stages.odometry.max_iterations: expected a positive integer, got -3
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "debias/io/error.hpp"
 
 namespace debias::pipeline {
 
+/// The --set overrides as (key path, text) in the order given: an error in a value that came
+/// from the command line cites the override, not a line of the file it never was in.
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
 class YamlReader {
  public:
-  YamlReader(YAML::Node node, std::string path, std::string file)
-      : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {
+  YamlReader(YAML::Node node, std::string path, std::string file, std::shared_ptr<const Overrides> overrides = {})
+      : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)), overrides_(std::move(overrides)) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) fail(node_, "expected a mapping");
+  }
+
+  /// A reader of `node` (e.g. a list element) at YAML path `path`, in the same file.
+  [[nodiscard]] YamlReader at(YAML::Node node, std::string path) const {
+    return YamlReader(std::move(node), std::move(path), file_, overrides_);
   }
 
   [[nodiscard]] bool has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
@@ -26,7 +37,7 @@ class YamlReader {
   /// A nested mapping (empty reader if absent).
   YamlReader child(const std::string& key) {
     seen_.insert(key);
-    return YamlReader(has(key) ? node_[key] : YAML::Node(), key_path(key), file_);
+    return YamlReader(has(key) ? node_[key] : YAML::Node(), key_path(key), file_, overrides_);
   }
 
   void optional_string(const std::string& key, std::string& out, const std::vector<std::string>& allowed = {}) {
@@ -131,11 +142,14 @@ class YamlReader {
   }
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
-    throw InputError(file_ + ":" + std::to_string(n.Mark().line + 1) + ": " + key_path(key) + ": " + what);
+    const std::string full = key_path(key);
+    // An unknown key may be the first part of an override's path (--set stages.odometri.x=1).
+    const std::string* o = override_for(full, true);
+    throw InputError((o ? "--set " + *o : file_line(n)) + ": " + full + ": " + what);
   }
   [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
-    throw InputError(file_ + ":" + std::to_string(n.Mark().line + 1) + ": " + (path_.empty() ? "(top level)" : path_) +
-                     ": " + what);
+    const std::string* o = path_.empty() ? nullptr : override_for(path_, false);
+    throw InputError((o ? "--set " + *o : file_line(n)) + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
   }
   void mark_seen(const std::string& key) { seen_.insert(key); }
 
@@ -143,6 +157,21 @@ class YamlReader {
   bool take(const std::string& key) {
     seen_.insert(key);
     return has(key) && !node_[key].IsNull();
+  }
+  [[nodiscard]] std::string file_line(const YAML::Node& n) const {
+    return n.Mark().is_null() ? file_ : file_ + ":" + std::to_string(n.Mark().line + 1);
+  }
+  /// The last override that set `full` or a mapping around it (or, with `below`, a key inside it).
+  [[nodiscard]] const std::string* override_for(const std::string& full, bool below) const {
+    if (!overrides_) return nullptr;
+    auto starts = [](const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; };
+    for (auto it = overrides_->rbegin(); it != overrides_->rend(); ++it) {
+      const auto& [key, text] = *it;
+      if (key == full || starts(full, key + ".") || starts(full, key + "[") || (below && starts(key, full + "."))) {
+        return &text;
+      }
+    }
+    return nullptr;
   }
   static std::string show(const YAML::Node& n) {
     if (n.IsScalar()) return n.as<std::string>();
@@ -166,6 +195,7 @@ class YamlReader {
 
   YAML::Node node_;
   std::string path_, file_;
+  std::shared_ptr<const Overrides> overrides_;
   std::set<std::string> seen_;
 };
 

@@ -131,6 +131,33 @@ TEST(Job, OverridesApplyBeforeValidationAndChangeTheHash) {
   EXPECT_NE(error_of(p, {"novalue"}).find("expected key.path=value"), std::string::npos);
 }
 
+TEST(Job, AnOverrideErrorCitesTheOverrideNotTheFile) {
+  TempDir tmp;
+  const auto p = write_job(tmp, kGood);
+  const std::string bad = error_of(p, {"threads=1", "stages.odometry.max_iterations=-3"});
+  EXPECT_EQ(bad.rfind("--set stages.odometry.max_iterations=-3: stages.odometry.max_iterations: expected", 0), 0U)
+      << bad;
+  const std::string typo = error_of(p, {"stages.odometri.max_iterations=3"});
+  EXPECT_EQ(typo.rfind("--set stages.odometri.max_iterations=3: stages.odometri: unknown key", 0), 0U) << typo;
+  const std::string whole = error_of(p, {"stages.odometry={max_iterations: -3}"});
+  EXPECT_EQ(whole.rfind("--set stages.odometry={max_iterations: -3}: stages.odometry.max_iterations", 0), 0U) << whole;
+  // An error in the file itself still names its line, even with an override elsewhere.
+  const auto q = write_job(tmp, std::string(kGood) + "threads: -1\n");
+  EXPECT_NE(error_of(q, {"stages.odometry.max_iterations=3"}).find("job.yaml:17: threads"), std::string::npos)
+      << error_of(q, {"stages.odometry.max_iterations=3"});
+}
+
+TEST(Job, ATrThatIsNotFiniteOrInvertibleIsRejected) {
+  TempDir tmp;
+  const std::string job = "dataset: {kind: kitti, root: /r, sequences: ['00'], Tr: [";
+  EXPECT_NE(error_of(write_job(tmp, job + "0,0,0,0, 0,0,0,0, 0,0,0,0]}\n")).find("dataset.Tr: Tr is singular"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_job(tmp, job + ".nan,0,0,0, 0,1,0,0, 0,0,1,0]}\n")).find("12 finite numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_job(tmp, job + "a,0,0,0, 0,1,0,0, 0,0,1,0]}\n")).find("12 finite numbers"),
+            std::string::npos);
+}
+
 TEST(Job, CvInputShapingKeysAreReadAndChangeOnlyTheCvHash) {
   TempDir tmp;
   const auto p = write_job(tmp, kGood);

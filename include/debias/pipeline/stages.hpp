@@ -46,9 +46,12 @@ void run_report(const StageContext& ctx);
 void run_diagnose(const StageContext& ctx);
 void run_map(const StageContext& ctx);
 
+/// Throws InputError naming the first unknown stage and listing the known ones.
+void check_stage_names(const std::vector<std::string>& names);
 /// Runs one stage by name inside a task arena of job.threads threads.
 void run_stage(const std::string& name, const StageContext& ctx);
-/// Runs `stages` (default: stage_order()) in order.
+/// Runs `stages` (default: stage_order()) in order, after checking, before any work, the stage
+/// names, that the output folder can be written, and kappa against the sequence lengths.
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages = {});
 
 }  // namespace debias::pipeline
