@@ -41,6 +41,14 @@ foreach(script ${integration_scripts})
     COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 900)
 endforeach()
+# The fault cases of issue #18 (results/reliability.md), driven the same way.
+file(GLOB fault_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/faults/*.sh)
+foreach(script ${fault_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME faults.${name}
+    COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
+  set_tests_properties(faults.${name} PROPERTIES LABELS faults TIMEOUT 600)
+endforeach()
 # Debian's interpreter: it has numpy, h5py, jsonschema and sklearn (a pyenv python on PATH may not).
 find_program(DEBIAS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT DEBIAS_PYTHON)
