@@ -28,6 +28,8 @@ debias_test(eval debias::eval debias::correction)
 debias_test(sim debias::sim debias::eval)
 debias_test(map debias::map debias::sim ${DEBIAS_OCTOMAP} TBB::tbb)
 debias_test(pipeline debias::pipeline debias::gp)
+# Bounded random-mutation fuzzing of every parser (scan, poses, calib, times, PCD/PLY, job YAML).
+debias_test(fuzz debias::io debias::pipeline)
 # Model selection is a private piece of the pipeline; its test reaches into src/pipeline.
 if(TARGET test_pipeline)
   target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/src/pipeline)

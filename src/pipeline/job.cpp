@@ -250,7 +250,24 @@ InputWindow input_window_from_string(const std::string& s) {
 
 std::string to_string(InputWindow w) { return w == InputWindow::kFrame ? "frame" : "window"; }
 
+namespace {
+Job read_job(const fs::path& path, const std::vector<std::string>& overrides);
+}  // namespace
+
 Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
+  try {
+    return read_job(path, overrides);
+  } catch (const YAML::Exception& e) {
+    // A conversion the strict reader did not foresee (yaml-cpp throws from as<>): still bad
+    // input, named by file and line.
+    const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
+    throw InputError(with_overrides(path.string(), overrides) + line + ": " + e.msg);
+  }
+}
+
+namespace {
+
+Job read_job(const fs::path& path, const std::vector<std::string>& overrides) {
   YAML::Node root;
   const std::string file = path.string();
   if (!fs::exists(path)) throw InputError("job file '" + file + "' does not exist");
@@ -470,5 +487,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& overrides) {
   job.stage_hash["map"] = fnv1a(job.stage_hash["odometry"] + sub("map"));
   return job;
 }
+
+}  // namespace
 
 }  // namespace debias::pipeline
