@@ -28,6 +28,8 @@ debias_test(eval debias::eval debias::correction)
 debias_test(sim debias::sim debias::eval)
 debias_test(map debias::map debias::sim ${DEBIAS_OCTOMAP} TBB::tbb)
 debias_test(pipeline debias::pipeline debias::gp)
+# Bounded random-mutation fuzzing of every parser (scan, poses, calib, times, PCD/PLY, job YAML).
+debias_test(fuzz debias::io debias::pipeline)
 # Model selection is a private piece of the pipeline; its test reaches into src/pipeline.
 if(TARGET test_pipeline)
   target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/src/pipeline)
@@ -40,6 +42,14 @@ foreach(script ${integration_scripts})
   add_test(NAME integration.${name}
     COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 900)
+endforeach()
+# The fault cases of issue #18 (results/reliability.md), driven the same way.
+file(GLOB fault_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/faults/*.sh)
+foreach(script ${fault_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME faults.${name}
+    COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
+  set_tests_properties(faults.${name} PROPERTIES LABELS faults TIMEOUT 600)
 endforeach()
 # Debian's interpreter: it has numpy, h5py, jsonschema and sklearn (a pyenv python on PATH may not).
 find_program(DEBIAS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
