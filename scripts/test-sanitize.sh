@@ -2,7 +2,7 @@
 # Builds the unit and fuzz tests with AddressSanitizer and UBSan and runs them (not the
 # integration, faults, python or style tests: they drive the whole `debias` command and would
 # take far longer under ASan). Not yet run by scripts/test.sh: its time on CI's 2 cores is unmeasured.
-# Kept within CI's budget on 2 cores: only the test programs are built (ninja's tests/all, no
+# Kept small for 2 cores: only the test programs are built (ninja's tests/all, no
 # `debias` command, no benchmarks), at -O1 without debug information.
 # Usage: scripts/test-sanitize.sh [build-dir]     (default: build-sanitize)
 set -euo pipefail
