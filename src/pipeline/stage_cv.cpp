@@ -155,18 +155,20 @@ void run_cv(const StageContext& ctx) {
     store.set_attribute(
         g, "correction_reason",
         r.selection.reason.empty() ? std::string("stages.cv.selection: always_gp") : r.selection.reason);
-    store.set_attribute(g, "inner_worst_gp", r.selection.worst_gp);
-    store.set_attribute(g, "inner_worst_constant", r.selection.worst_constant);
-    store.set_attribute(g, "inner_scale_gp", r.selection.scale_gp);
-    store.set_attribute(g, "inner_scale_constant", r.selection.scale_constant);
-    store.set_attribute(g, "inner_joint_gain", r.selection.joint_gain);
-    store.set_attribute(g, "inner_joint_t", r.selection.joint_t);
-    store.set_attribute(g, "inner_joint_worst", r.selection.joint_worst);
-    store.set_attribute(g, "inner_score_gp", r.selection.score_gp);
-    store.set_attribute(g, "inner_score_constant", r.selection.score_constant);
-    store.set_attribute(g, "inner_score_none", r.selection.score_none);
-    store.set_attribute(g, "inner_t_gp", r.selection.t_gp);
-    store.set_attribute(g, "inner_t_constant", r.selection.t_constant);
+    const Selection& sel = r.selection;
+    for (const auto& [name, value] : {std::pair{"inner_worst_gp", sel.worst_gp},
+                                      {"inner_worst_constant", sel.worst_constant},
+                                      {"inner_scale_gp", sel.scale_gp},
+                                      {"inner_scale_constant", sel.scale_constant},
+                                      {"inner_joint_gain", sel.joint_gain},
+                                      {"inner_joint_t", sel.joint_t},
+                                      {"inner_joint_worst", sel.joint_worst},
+                                      {"inner_score_gp", sel.score_gp},
+                                      {"inner_score_constant", sel.score_constant},
+                                      {"inner_score_none", sel.score_none},
+                                      {"inner_t_gp", sel.t_gp},
+                                      {"inner_t_constant", sel.t_constant}})
+      store.set_attribute(g, name, value);
     store.set_attribute(g, "inner_score",
                         std::string(r.selection.scored_by_drift ? "mean relative t_err gain" : "low-pass residual"));
     const auto& ys = data[task.fold].xi.col(static_cast<int>(task.dof));

@@ -37,18 +37,20 @@ std::vector<SequenceData> make_sequences(double signal, double offset, double no
   return out;
 }
 
-Selection select(const std::vector<SequenceData>& seqs) {
+// Fits the GP of DOF pitch on feature "f" of every sequence and selects its correction.
+Selection fit_and_select(const std::vector<SequenceData>& seqs, int inducing_points, int kappa) {
   std::vector<const SequenceData*> all;
   for (const auto& s : seqs) all.push_back(&s);
   Eigen::MatrixXd X;
   Eigen::VectorXd y;
   stack(all, "f", 4, X, y);
   gp::GpConfig cfg;
-  cfg.inducing_points = 32;
+  cfg.inducing_points = inducing_points;
   cfg.restarts = 1;
-  const auto model = gp::fit_gp(X, y, cfg);
-  return select_correction(model, all, "f", 4, 2, CvStage{});
+  return select_correction(gp::fit_gp(X, y, cfg), all, "f", 4, kappa, CvStage{});
 }
+
+Selection select(const std::vector<SequenceData>& seqs) { return fit_and_select(seqs, 32, 2); }
 
 }  // namespace
 
@@ -121,17 +123,7 @@ SequenceData drive(const std::string& name, double pitch_per_frame, std::uint32_
   return d;
 }
 
-Selection select_by_drift(const std::vector<SequenceData>& seqs) {
-  std::vector<const SequenceData*> all;
-  for (const auto& s : seqs) all.push_back(&s);
-  Eigen::MatrixXd X;
-  Eigen::VectorXd y;
-  stack(all, "f", 4, X, y);
-  gp::GpConfig cfg;
-  cfg.inducing_points = 16;
-  cfg.restarts = 1;
-  return select_correction(gp::fit_gp(X, y, cfg), all, "f", 4, 5, CvStage{});
-}
+Selection select_by_drift(const std::vector<SequenceData>& seqs) { return fit_and_select(seqs, 16, 5); }
 
 }  // namespace
 
