@@ -1,4 +1,4 @@
-# The smoke job: three short simulated drives with ground truth and one without, at reduced
+# The smoke job: four short simulated drives with ground truth and one without, at reduced
 # resolution; the whole pipeline (cross-validation, and train/apply for the one without) in a
 # few minutes on two cores. The README's first command runs it; CI checks its report.
 name: smoke
@@ -25,6 +25,8 @@ dataset:
         path: {kind: hills, length: 300, speed: 10}
       - name: s02
         path: {kind: straight, length: 300, speed: 12}
+      - name: s03
+        path: {kind: loop, length: 300, speed: 11}
       - name: t00                 # no ground truth: corrected by the trained model (train/apply)
         path: {kind: hills, length: 120, speed: 9}
         ground_truth: false
