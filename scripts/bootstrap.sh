@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every dependency (Debian packages), builds debias and runs the simulated smoke job:
-# three short simulated drives through extraction, odometry, cross-validated GP correction and
+# four short simulated drives through extraction, odometry, cross-validated GP correction and
 # the KITTI metric. The report lands in results/smoke/report.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
