@@ -127,14 +127,13 @@ std::vector<std::vector<geometry::Vec6>> rows_of(const std::vector<const Sequenc
 }
 
 /// Per DOF, by the low-passed residual, for sequences too short for the KITTI metric.
-Selection select_by_low_pass(const SequenceData* const* train, std::size_t n, const InnerPredictions& inner,
-                             int kappa) {
+Selection select_by_low_pass(const std::vector<const SequenceData*>& train, const InnerPredictions& inner, int kappa) {
   Selection s;
   s.choice = Correction::kNone;
   const Eigen::Index window = 10 * kappa + 1;
   const auto residual = [&](const std::vector<Eigen::VectorXd>* pred) {
     double sum = 0;
-    for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t j = 0; j < train.size(); ++j) {
       const Eigen::VectorXd truth = train[j]->xi.col(inner.dof);
       sum += moving_average(pred ? Eigen::VectorXd(truth - (*pred)[j]) : truth, window).squaredNorm();
     }
@@ -207,8 +206,7 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
   };
   const std::vector<double> none = have_trajectories ? drift(state) : std::vector<double>{};
   if (!have_trajectories || relative_gain(none, none).sequences < 2) {
-    for (std::size_t k = 0; k < inner.size(); ++k)
-      out[k] = select_by_low_pass(train.data(), train.size(), inner[k], kappa);
+    for (std::size_t k = 0; k < inner.size(); ++k) out[k] = select_by_low_pass(train, inner[k], kappa);
     return out;
   }
   // Do no harm: a joint correction is admissible only if no inner held-out sequence's drift grows
