@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the unit and fuzz tests with AddressSanitizer and UBSan and runs them (not the
 # integration, faults, python or style tests: they drive the whole `debias` command and would
-# take far longer under ASan). Not yet run by scripts/test.sh: its time on CI's 2 cores is unmeasured.
+# take far longer under ASan). scripts/test.sh runs it after the regular tests.
 # Kept small for 2 cores: only the test programs are built (ninja's tests/all, no
 # `debias` command, no benchmarks), at -O1 without debug information.
 # Usage: scripts/test-sanitize.sh [build-dir]     (default: build-sanitize)

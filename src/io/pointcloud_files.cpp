@@ -1,5 +1,6 @@
 #include "debias/io/pointcloud_files.hpp"
 
+#include <pcl/common/io.h>
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -66,12 +67,23 @@ void check_pcd_sizes(const std::filesystem::path& path) {
   if (header.fields.empty() || std::uint64_t{header.width} * header.height == 0) {
     throw InputError("point cloud file '" + path.string() + "': its header declares no fields or no points");
   }
+  // The point size recomputed in 64 bits: SIZE x COUNT can overflow PCL's 32-bit point_step.
+  std::uint64_t elements_per_point = 0, point_bytes = 0;
+  for (const auto& f : header.fields) {
+    elements_per_point += f.count;
+    point_bytes += std::uint64_t{f.count} * pcl::getFieldSize(f.datatype);
+  }
+  const std::uint64_t points = std::uint64_t{header.width} * header.height;
+  if (point_bytes != header.point_step) {
+    throw InputError("point cloud file '" + path.string() + "': its header's SIZE and COUNT declare " +
+                     std::to_string(point_bytes) + " bytes a point, more than a PCD point can have");
+  }
   if (data_type == 0) {
-    // ascii: PCL allocates what the header declares, so a point must take at least two bytes.
-    if (std::uint64_t{header.width} * header.height * 2 > file_size) {
+    // ascii: PCL allocates what the header declares, so each value must take at least two bytes.
+    if (points * elements_per_point * 2 > file_size) {
       throw InputError("point cloud file '" + path.string() + "' is truncated: its header declares " +
-                       std::to_string(std::uint64_t{header.width} * header.height) + " points in " +
-                       std::to_string(file_size) + " bytes");
+                       std::to_string(points) + " points of " + std::to_string(elements_per_point) +
+                       " values in " + std::to_string(file_size) + " bytes");
     }
     return;
   }
