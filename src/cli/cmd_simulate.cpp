@@ -116,7 +116,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--trajectory", args->trajectory, "KITTI pose file (camera-0 frame) to drive along");
   cmd->add_option("--calib", args->calib, "calib.txt with Tr (default: next to the poses, else KITTI 00's)");
   cmd->add_option("--times", args->times, "times.txt (default: next to the poses, else 10 Hz)");
-  cmd->add_option("--path", args->path, "built-in path instead: straight, loop, hills");
+  cmd->add_option("--path", args->path, "built-in path instead: straight, loop, hills, stop_and_go");
   cmd->add_option("--length", args->length, "built-in path length [m]")->capture_default_str();
   cmd->add_option("--speed", args->speed, "built-in path speed [m/s]")->capture_default_str();
   cmd->add_option("--out", args->out, "dataset root to write (sequences/NN, poses/NN.txt)")->required();

@@ -185,12 +185,13 @@ void read_sim(YamlReader r, DatasetSpec& d) {
       if (!calib.empty()) spec.calib = fs::path(calib);
       auto pr = rr.child("path");
       std::string kind = "straight";
-      pr.optional_string("kind", kind, {"straight", "loop", "hills"});
+      pr.optional_string("kind", kind, {"straight", "loop", "hills", "stop_and_go"});
       spec.path.kind = sim::parse_path_kind(kind);
       pr.optional_double("length", spec.path.length, 1.0, 1e6);
       pr.optional_double("speed", spec.path.speed, 0.0, 100.0);
       pr.optional_double("hill_amplitude", spec.path.hill_amplitude, 0.0, 100.0);
       pr.optional_double("hill_wavelength", spec.path.hill_wavelength, 1.0, 1e5);
+      pr.optional_double("stop_seconds", spec.path.stop_seconds, 0.0, 600.0);
       pr.finish();
       rr.optional_int("max_frames", spec.max_frames, 0);
       rr.optional_bool("ground_truth", spec.ground_truth);

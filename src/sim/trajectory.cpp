@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -74,12 +75,90 @@ PathKind parse_path_kind(const std::string& name) {
   if (name == "straight") return PathKind::kStraight;
   if (name == "loop") return PathKind::kLoop;
   if (name == "hills") return PathKind::kHills;
-  throw InputError("unknown path '" + name + "' (expected straight, loop or hills)");
+  if (name == "stop_and_go") return PathKind::kStopAndGo;
+  throw InputError("unknown path '" + name + "' (expected straight, loop, hills or stop_and_go)");
 }
+
+namespace {
+
+/// What the driver of a kStopAndGo path commands: forward speed [m/s] and yaw rate [rad/s].
+struct Command {
+  double speed = 0, yaw_rate = 0;
+};
+
+/// One phase of the schedule: `seconds` long, the speed ramping linearly from the previous
+/// phase's end to `speed`, turning at `yaw_rate`.
+struct Phase {
+  double seconds, speed, yaw_rate;
+};
+
+/// The stop-and-go schedule: cruise, brake to a stop, stand, pull away, creep at walking speed,
+/// stop, reverse 2 m, stop, turn 90 degrees on the spot, pull away and cruise. Ramps take
+/// speed / 2 s (2 m/s^2); the cruise phases fill what `length` leaves.
+std::vector<Phase> stop_and_go_schedule(const PathConfig& cfg) {
+  const double v = cfg.speed, ramp = v / 2.0, stop = cfg.stop_seconds;
+  const double creep = std::min(1.4, v), back = -std::min(1.0, v);
+  const double turn_rate = std::numbers::pi / 2.0 / 4.0;  // 90 degrees in 4 s
+  // Distance covered outside the two cruise phases.
+  const double fixed =
+      4 * (v * ramp / 2.0) + 2 * (creep * 0.7 / 2.0) + creep * 5.0 + 2 * (back * 0.5 / 2.0) + back * 2.0;
+  const double cruise = std::max(2.0, (cfg.length - fixed) / (2.0 * v));
+  return {{0.0, v, 0}, {cruise, v, 0},  {ramp, 0, 0},        {stop, 0, 0}, {ramp, v, 0}, {2.0, v, 0},    {ramp, 0, 0},
+          {1.0, 0, 0}, {0.7, creep, 0}, {5.0, creep, 0},     {0.7, 0, 0},  {stop, 0, 0}, {0.5, back, 0}, {2.0, back, 0},
+          {0.5, 0, 0}, {stop, 0, 0},    {4.0, 0, turn_rate}, {1.0, 0, 0},  {ramp, v, 0}, {cruise, v, 0}};
+}
+
+Command command_at(const std::vector<Phase>& schedule, double t) {
+  double start = 0, from = schedule.front().speed;
+  for (const Phase& p : schedule) {
+    if (t < start + p.seconds) {
+      const double f = p.seconds > 0 ? (t - start) / p.seconds : 1.0;
+      return {from + f * (p.speed - from), p.yaw_rate};
+    }
+    start += p.seconds;
+    from = p.speed;
+  }
+  return {schedule.back().speed, 0};
+}
+
+double duration(const std::vector<Phase>& schedule) {
+  double d = 0;
+  for (const Phase& p : schedule) d += p.seconds;
+  return d;
+}
+
+/// Integrates the schedule (unicycle on flat ground, 50 sub-steps a frame): the poses at the frame times.
+SimTrajectory stop_and_go_path(const PathConfig& cfg) {
+  if (!(cfg.stop_seconds >= 0)) throw InputError("built-in path stop_and_go needs stop_seconds >= 0");
+  SimTrajectory out;
+  out.calib = kitti00_calibration();
+  const auto schedule = stop_and_go_schedule(cfg);
+  const double dt = 1.0 / cfg.rate_hz;
+  const auto n = static_cast<std::size_t>(std::floor(duration(schedule) / dt)) + 1;
+  constexpr int kSubsteps = 50;
+  double x = 0, y = 0, yaw = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = dt * static_cast<double>(k);
+    out.T_w_s.push_back(geometry::make_pose(Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(), Vec3(x, y, 0)));
+    out.times.push_back(t);
+    for (int i = 0; i < kSubsteps; ++i) {
+      const double h = dt / kSubsteps, tm = t + (i + 0.5) * h;  // midpoint rule
+      const Command c = command_at(schedule, tm);
+      const double yaw_mid = yaw + 0.5 * h * c.yaw_rate;
+      x += h * c.speed * std::cos(yaw_mid);
+      y += h * c.speed * std::sin(yaw_mid);
+      yaw += h * c.yaw_rate;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 SimTrajectory builtin_path(const PathConfig& cfg) {
   if (!(cfg.length > 0) || !(cfg.speed > 0) || !(cfg.rate_hz > 0))
     throw InputError("built-in path needs positive length, speed and rate");
+  if (cfg.kind == PathKind::kStopAndGo) return stop_and_go_path(cfg);
   SimTrajectory out;
   out.calib = kitti00_calibration();
   const double dt = 1.0 / cfg.rate_hz;
@@ -107,6 +186,8 @@ SimTrajectory builtin_path(const PathConfig& cfg) {
         C = Eigen::AngleAxisd(-std::atan(slope), Vec3::UnitY()).toRotationMatrix();
         break;
       }
+      case PathKind::kStopAndGo:
+        break;  // returned above
     }
     out.T_w_s.push_back(geometry::make_pose(C, r));
     out.times.push_back(dt * static_cast<double>(k));

@@ -34,7 +34,11 @@ SimTrajectory load_kitti_trajectory(const std::filesystem::path& poses,
 enum class PathKind {
   kStraight,  ///< along +x on flat ground
   kLoop,      ///< a circle of circumference `length`, turning left, returning to the start
-  kHills      ///< straight in x, height z = amplitude sin(2 pi x / wavelength), pitched along it
+  kHills,     ///< straight in x, height z = amplitude sin(2 pi x / wavelength), pitched along it
+  /// Straight in x with what real drives do and steady paths do not: braking to a stop, standing
+  /// `stop_seconds`, pulling away, creeping at walking speed, a short reverse and a turn on the
+  /// spot, each stop with 2 m/s^2 braking and acceleration (see builtin_path for the schedule).
+  kStopAndGo
 };
 PathKind parse_path_kind(const std::string& name);
 
@@ -45,6 +49,7 @@ struct PathConfig {
   double rate_hz = 10.0;  ///< frame rate
   double hill_amplitude = 3.0;
   double hill_wavelength = 120.0;
+  double stop_seconds = 3.0;  ///< kStopAndGo: how long each stop stands still [s]
 };
 
 /// Poses every 1/rate_hz seconds along the path (first pose = identity), calib = KITTI 00.
