@@ -55,7 +55,7 @@ debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5
 debias_module(cloud      PUBLIC_DEPS debias::io PRIVATE_DEPS TBB::tbb spdlog::spdlog)
 debias_module(features   PUBLIC_DEPS debias::cloud)
 debias_module(odometry   PUBLIC_DEPS debias::cloud PRIVATE_DEPS Ceres::ceres TBB::tbb spdlog::spdlog fmt::fmt)
-debias_module(gp         PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Ceres::ceres TBB::tbb ${DEBIAS_HDF5_TARGETS} spdlog::spdlog)
+debias_module(gp         PUBLIC_DEPS Eigen3::Eigen debias::io PRIVATE_DEPS Ceres::ceres TBB::tbb spdlog::spdlog)
 # gp's dense kernels are built once per x86 ISA level and picked at run time (src/gp/dense_kernels.hpp).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/gp/dense_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")

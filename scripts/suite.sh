@@ -71,12 +71,18 @@ if [ "$table_only" = 0 ]; then
     for v in "${variant_names[@]+"${variant_names[@]}"}"; do
       vout="$out/variants/$v"
       mkdir -p "$vout/store"
-      for f in "$out"/store/*.h5; do
-        [ "$(basename "$f")" = cv.h5 ] && continue
-        # A variant keeps the GP fits it made itself (keyed by their settings, so never stale).
-        [ "$(basename "$f")" = cv_fits.h5 ] && [ -e "$vout/store/cv_fits.h5" ] && continue
-        ln -f "$f" "$vout/store/$(basename "$f")"
+      # The per-sequence stages before cv, hard-linked (every writer replaces a file by rename,
+      # so a link is never written through); the entry points store/<seq>.h5 are rewritten.
+      for d in "$out"/store/*/; do
+        seq=$(basename "$d")
+        [ "$seq" = "*" ] && continue
+        mkdir -p "$vout/store/$seq"
+        for g in extract odometry errors; do
+          [ -e "$d/$g.h5" ] && ln -f "$d/$g.h5" "$vout/store/$seq/$g.h5"
+        done
       done
+      # A variant keeps the GP fits it made itself (keyed by their settings, so never stale).
+      [ -e "$out/store/cv_fits.h5" ] && [ ! -e "$vout/store/cv_fits.h5" ] && ln -f "$out/store/cv_fits.h5" "$vout/store/cv_fits.h5"
       sets=(--set "output=$vout")
       for s in ${variant_sets[$v]}; do sets+=(--set "$s"); done
       echo "== $job variant $v: ${variant_sets[$v]}" >&2

@@ -17,6 +17,7 @@ struct PipelineArgs {
   std::string job;
   std::vector<std::string> sets;
   bool force = false;
+  bool wait = false;
   std::string sequence;
   int threads = -1;
   std::string stages;
@@ -33,6 +34,7 @@ pipeline::Job load(const PipelineArgs& a) {
 pipeline::StageOptions options(const PipelineArgs& a) {
   pipeline::StageOptions o;
   o.force = a.force;
+  o.wait = a.wait;
   if (!a.sequence.empty()) o.sequence = a.sequence;
   if (!a.model.empty()) o.model = a.model;
   return o;
@@ -46,6 +48,7 @@ CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& h
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", args->sets, "override a job value, e.g. --set dataset.root=/data/kitti (repeatable)");
   cmd->add_flag("--force", args->force, "recompute even when the stage's output is complete for this job");
+  cmd->add_flag("--wait", args->wait, "wait for another run on the same output folder instead of exiting with 2");
   cmd->add_option("--sequence", args->sequence, "only this sequence (per-sequence stages)");
   cmd->add_option("--threads", args->threads, "threads (overrides the job; 0 = all cores)")->check(CLI::Range(0, 1024));
   return cmd;
@@ -59,11 +62,13 @@ void add_pipeline_commands(CLI::App& app) {
     const char* help;
   };
   const Stage stages[] = {
-      {"extract", "keypoints and GP features per frame (TBB over frames) -> store/<seq>.h5 /extract"},
-      {"odometry", "lidar odometry per sequence (sequences in parallel) -> /odometry, poses/odometry/<seq>.txt"},
-      {"errors", "kappa-window odometry errors against ground truth -> /errors/xi"},
+      {"extract", "keypoints and GP features per frame (TBB over frames) -> store/<seq>/extract.h5"},
+      {"odometry",
+       "lidar odometry per sequence (sequences in parallel) -> store/<seq>/odometry.h5, poses/odometry/<seq>.txt"},
+      {"errors", "kappa-window odometry errors against ground truth -> store/<seq>/errors.h5"},
       {"cv", "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5"},
-      {"correct", "Algorithm 1 with the cross-validated predictions -> /corrected, poses/corrected/<seq>.txt"},
+      {"correct",
+       "Algorithm 1 with the cross-validated predictions -> store/<seq>/corrected.h5, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
       {"report", "KITTI metric before and after correction -> report.md, report.json, plots/"},
       {"diagnose",

@@ -14,8 +14,6 @@
 namespace debias::io {
 namespace {
 
-constexpr const char* kPartialSuffix = ".partial";
-
 // HDF5 objects are not safe to share between threads even in a thread-safe build; all calls
 // on one process go through this lock (HDF5 serializes internally anyway).
 std::recursive_mutex& hdf5_mutex() {
@@ -82,12 +80,11 @@ struct H5Store::Impl {
   std::unique_ptr<H5::H5File> file;  // never null while is_open
   Mode mode;
   bool is_open = false;
-  bool writing = false;                  // file is the working copy (kReadWrite, from the first write on)
-  std::vector<std::string> open_groups;  // groups begun and not yet committed
+  bool writing = false;    // kWrite and not yet published
+  bool published = false;  // kWrite: committed, closed
 
-  // Writers work on a private copy that replaces the file only when a group is committed, so
-  // a process killed at any moment leaves the last committed file intact (HDF5 itself gives no
-  // such guarantee: a file being written when the process dies is usually unreadable).
+  // A writer fills a new file under this name and renames it over `path` when complete (HDF5
+  // gives no crash consistency: a file being written when the process dies is usually unreadable).
   [[nodiscard]] std::filesystem::path working_path() const { return path.string() + ".writing"; }
   [[nodiscard]] std::filesystem::path folder() const {
     return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
@@ -141,18 +138,10 @@ struct H5Store::Impl {
   const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
   [[nodiscard]] hid_t id() const { return f().getId(); }
 
-  /// The working copy, made at the first write: until then a writer reads the published file,
-  /// so a stage that only finds its group complete and returns copies nothing (a full
-  /// sequence's store is gigabytes).
   H5::H5File& w() {
     if (mode == Mode::kRead) throw std::logic_error("store opened read-only: " + path.string());
-    if (!writing) {
-      if (is_open) guard("close", "", [&] { close_file(); });
-      is_open = false;
-      writing = true;
-      open();
-    }
-    return *file;
+    if (published) throw std::logic_error("store already published: " + path.string());
+    return f();
   }
 
   // After an H5Fclose that failed (a full disk) HDF5 1.10 can leave the file half torn down, and
@@ -173,18 +162,13 @@ struct H5Store::Impl {
 
   void open() {
     guard("open", "", [&] {
-      if (mode == Mode::kRead || (!writing && std::filesystem::exists(path))) {
+      if (mode == Mode::kRead) {
         file = std::make_unique<H5::H5File>(path.string(), H5F_ACC_RDONLY);
       } else {
         writing = true;
+        // A leftover of a killed writer is garbage: one writer per output holds the lock.
         std::filesystem::remove(working_path());
-        if (std::filesystem::exists(path)) {
-          require_space(std::filesystem::file_size(path), "make its working copy");
-          std::filesystem::copy_file(path, working_path());
-          file = std::make_unique<H5::H5File>(working_path().string(), H5F_ACC_RDWR);
-        } else {
-          file = std::make_unique<H5::H5File>(working_path().string(), H5F_ACC_EXCL);
-        }
+        file = std::make_unique<H5::H5File>(working_path().string(), H5F_ACC_EXCL);
       }
     });
     is_open = true;
@@ -201,6 +185,7 @@ struct H5Store::Impl {
     is_open = false;
     guard("publish", working_path().string(), [&] { std::filesystem::rename(working_path(), path); });
     writing = false;
+    published = true;
   }
 
   /// Drops the working copy without publishing it.
@@ -218,15 +203,9 @@ struct H5Store::Impl {
     }
   }
 
-  [[nodiscard]] std::string resolve(const std::string& p) const {
-    auto parts = split_path(p);
+  [[nodiscard]] static std::string resolve(const std::string& p) {
+    const auto parts = split_path(p);
     if (parts.empty()) return "/";
-    for (const auto& g : open_groups) {
-      if (parts[0] == g) {
-        parts[0] += kPartialSuffix;
-        break;
-      }
-    }
     std::string out;
     for (const auto& s : parts) out += "/" + s;
     return out;
@@ -362,13 +341,9 @@ H5Store::H5Store(const std::filesystem::path& path, Mode mode) : impl_(std::make
     impl_->guard("create the folder of", path.string(), [&] {
       if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     });
-    const bool fresh = !std::filesystem::exists(path);
-    // An existing file is opened read-only now, so a corrupt one fails here, naming the file.
     impl_->open();
-    if (fresh) {
-      set_attribute("/", "software_version", std::string(kVersion));
-      set_attribute("/", "software", std::string("debias"));
-    }
+    set_attribute("/", "software_version", std::string(kVersion));
+    set_attribute("/", "software", std::string("debias"));
   }
 }
 
@@ -386,35 +361,51 @@ const std::filesystem::path& H5Store::path() const { return impl_->path; }
 void H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash) {
   std::lock_guard lock(hdf5_mutex());
   impl_->w();
-  const std::string partial = "/" + name + kPartialSuffix;
-  impl_->guard("begin group", partial, [&] {
-    // A partial group can only come from an older file layout or a commit_file() mid-stage;
-    // unfinished work is never continued, it is redone.
-    delete_link(impl_->id(), partial);
-    impl_->f().createGroup(partial);
+  const std::string g = "/" + name;
+  impl_->guard("begin group", g, [&] {
+    delete_link(impl_->id(), g);
+    impl_->ensure_group(g);
   });
-  impl_->open_groups.push_back(name);
-  set_attribute(partial, "stage", stage);
-  set_attribute(partial, "job_hash", job_hash);
-  set_attribute(partial, "software_version", std::string(kVersion));
-  set_attribute(partial, "complete", std::int64_t{0});
+  set_attribute(g, "stage", stage);
+  set_attribute(g, "job_hash", job_hash);
+  set_attribute(g, "software_version", std::string(kVersion));
+  set_attribute(g, "complete", std::int64_t{0});
 }
 
 void H5Store::commit_group(const std::string& name) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
-  const std::string partial = "/" + name + kPartialSuffix;
-  const std::string final_name = "/" + name;
-  if (!exists(partial)) throw std::logic_error("commit_group without begin_group: " + name);
-  impl_->guard("publish group", final_name, [&] {
-    impl_->f().flush(H5F_SCOPE_GLOBAL);
-    delete_link(impl_->id(), final_name);
-    checked(H5Lmove(impl_->id(), partial.c_str(), impl_->id(), final_name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-            "H5Lmove");
-  });
-  std::erase(impl_->open_groups, name);
-  set_attribute(final_name, "complete", std::int64_t{1});
+  if (!exists(name)) throw std::logic_error("commit_group without begin_group: " + name);
+  set_attribute(name, "complete", std::int64_t{1});
   impl_->publish();
+}
+
+void H5Store::link_external(const std::string& p, const std::string& file, const std::string& object) {
+  std::lock_guard lock(hdf5_mutex());
+  impl_->w();
+  const std::string abs = Impl::resolve(p);
+  impl_->guard("link", abs, [&] {
+    impl_->ensure_group(Impl::parent_of(abs));
+    delete_link(impl_->id(), abs);
+    checked(H5Lcreate_external(file.c_str(), object.c_str(), impl_->id(), abs.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+            "H5Lcreate_external");
+  });
+}
+
+std::string H5Store::external_target(const std::string& p) const {
+  std::lock_guard lock(hdf5_mutex());
+  const std::string abs = Impl::resolve(p);
+  return impl_->guard("read link", abs, [&] {
+    H5L_info_t info;
+    if (!link_exists(impl_->id(), abs)) return std::string();
+    checked(H5Lget_info(impl_->id(), abs.c_str(), &info, H5P_DEFAULT), "H5Lget_info");
+    if (info.type != H5L_TYPE_EXTERNAL) return std::string();
+    std::vector<char> buf(info.u.val_size);
+    checked(H5Lget_val(impl_->id(), abs.c_str(), buf.data(), buf.size(), H5P_DEFAULT), "H5Lget_val");
+    const char* file = nullptr;
+    const char* object = nullptr;
+    checked(H5Lunpack_elink_val(buf.data(), buf.size(), nullptr, &file, &object), "H5Lunpack_elink_val");
+    return std::string(file) + ":" + object;
+  });
 }
 
 bool H5Store::is_complete(const std::string& name, const std::string& job_hash) const {
@@ -440,15 +431,15 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
   impl_->w();
-  const std::string abs = impl_->resolve(p);
+  const std::string abs = Impl::resolve(p);
   impl_->guard("remove", abs, [&] { delete_link(impl_->id(), abs); });
 }
 
 void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
   impl_->w();
-  const std::string from = source.impl_->resolve(source_path);
-  const std::string abs = impl_->resolve(p);
+  const std::string from = Impl::resolve(source_path);
+  const std::string abs = Impl::resolve(p);
   if (!source.exists(source_path))
     throw InputError("HDF5 store '" + source.path().string() + "' has no object '" + from + "'");
   // HDF5 1.10 can crash inside H5Ocopy when a write fails for lack of space, so a copy that may
@@ -465,13 +456,13 @@ void H5Store::copy_from(const H5Store& source, const std::string& source_path, c
 
 bool H5Store::exists(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
-  const std::string abs = impl_->resolve(p);
+  const std::string abs = Impl::resolve(p);
   return impl_->guard("read", abs, [&] { return link_exists(impl_->id(), abs); });
 }
 
 std::vector<std::string> H5Store::list(const std::string& group) const {
   std::lock_guard lock(hdf5_mutex());
-  const std::string abs = impl_->resolve(group);
+  const std::string abs = Impl::resolve(group);
   return impl_->guard("list group", abs, [&] {
     std::vector<std::string> names;
     if (abs != "/" && !link_exists(impl_->id(), abs)) return names;
@@ -603,7 +594,7 @@ std::int64_t H5Store::int_attribute(const std::string& p, const std::string& nam
 }
 bool H5Store::has_attribute(const std::string& p, const std::string& name) const {
   std::lock_guard lock(hdf5_mutex());
-  const std::string abs = impl_->resolve(p);
+  const std::string abs = Impl::resolve(p);
   return impl_->guard("read attribute " + name + " of", abs, [&] {
     if (abs != "/" && !link_exists(impl_->id(), abs)) return false;
     return impl_->open_object(abs)->attrExists(name);
@@ -644,7 +635,7 @@ std::string H5Store::attribute_text(const std::string& p, const std::string& nam
 
 std::vector<std::string> H5Store::attribute_names(const std::string& p) const {
   std::lock_guard lock(hdf5_mutex());
-  const std::string abs = impl_->resolve(p);
+  const std::string abs = Impl::resolve(p);
   return impl_->guard("list the attributes of", abs, [&] {
     auto obj = impl_->open_object(abs);
     std::vector<std::string> names;
@@ -688,7 +679,8 @@ void describe_rec(const H5Store& s, const std::string& group, int depth, std::os
       out << "]\n";
       attrs(p);
     } else {
-      out << indent << name << "/\n";
+      const std::string target = s.external_target(p);
+      out << indent << name << "/" << (target.empty() ? "" : "  -> " + target) << "\n";
       attrs(p);
       describe_rec(s, p, depth + 1, out);
     }

@@ -1,6 +1,7 @@
 #include "debias/pipeline/dataset.hpp"
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <mutex>
 
 #include "debias/io/kitti.hpp"
@@ -8,13 +9,33 @@
 #include "debias/sim/trajectory.hpp"
 
 namespace debias::pipeline {
+
+std::string file_identity(const fs::path& file, const fs::path& root) {
+  std::error_code ec;
+  const std::string name = file.lexically_relative(root).string();
+  const auto size = fs::file_size(file, ec);
+  if (ec) return name + " missing";
+  const auto mtime = fs::last_write_time(file, ec).time_since_epoch().count();
+  return name + " " + std::to_string(size) + " " + std::to_string(mtime);
+}
+
 namespace {
+
+// FNV-1a 64: the identity of thousands of listings in a line of hex.
+std::string digest(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 
 class KittiSource final : public SequenceSource {
  public:
   KittiSource(const DatasetSpec& spec, const std::string& name, bool use_ground_truth)
       : seq_(spec.root, name, spec.Tr), vertical_deg_(spec.vertical_angle_correction_deg) {
     n_ = spec.max_frames > 0 ? std::min(spec.max_frames, seq_.size()) : seq_.size();
+    identity_ = identity(spec.root, name, use_ground_truth);
     times_.assign(seq_.times().begin(), seq_.times().begin() + static_cast<long>(n_));
     if (use_ground_truth && seq_.has_ground_truth()) {
       gt_.assign(seq_.ground_truth_velodyne().begin(), seq_.ground_truth_velodyne().begin() + static_cast<long>(n_));
@@ -31,13 +52,24 @@ class KittiSource final : public SequenceSource {
   bool has_ground_truth() const override { return !gt_.empty(); }
   const geometry::Trajectory& ground_truth_velodyne() const override { return gt_; }
   const geometry::Mat4& Tr() const override { return seq_.calib().Tr; }
+  std::string input_identity() const override { return identity_; }
 
  private:
+  [[nodiscard]] std::string identity(const fs::path& root, const std::string& name, bool use_ground_truth) const {
+    std::string text;
+    for (std::size_t f = 0; f < n_; ++f) text += file_identity(seq_.scan_path(f), root) + "\n";
+    const fs::path dir = root / "sequences" / name;
+    text += file_identity(dir / "calib.txt", root) + "\n" + file_identity(dir / "times.txt", root) + "\n";
+    if (use_ground_truth) text += file_identity(root / "poses" / (name + ".txt"), root) + "\n";
+    return digest(text);
+  }
+
   io::KittiSequence seq_;
   double vertical_deg_;
   std::size_t n_ = 0;
   std::vector<double> times_;
   geometry::Trajectory gt_;
+  std::string identity_;
 };
 
 class SimSource final : public SequenceSource {
@@ -57,6 +89,8 @@ class SimSource final : public SequenceSource {
     config_.world = seq.world;
     config_.world_seed = seq.world_seed;
     poses_ = std::move(traj.T_w_s);
+    if (seq.poses) identity_ = digest(file_identity(*seq.poses, seq.poses->parent_path()));
+    if (seq.calib) identity_ += digest(file_identity(*seq.calib, seq.calib->parent_path()));
   }
   const std::string& name() const override { return name_; }
   std::size_t size() const override { return poses_.size(); }
@@ -65,6 +99,7 @@ class SimSource final : public SequenceSource {
   bool has_ground_truth() const override { return !gt_.empty(); }
   const geometry::Trajectory& ground_truth_velodyne() const override { return gt_; }
   const geometry::Mat4& Tr() const override { return Tr_; }
+  std::string input_identity() const override { return identity_; }
 
  private:
   // The world is built on the first scan asked for: stages that only read the store
@@ -82,6 +117,7 @@ class SimSource final : public SequenceSource {
   geometry::Mat4 Tr_ = geometry::Mat4::Identity();
   std::vector<double> times_;
   geometry::Trajectory gt_;
+  std::string identity_;
 };
 
 }  // namespace

@@ -14,6 +14,8 @@
 
 #include "debias/io/error.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "output_lock.hpp"
+#include "stage_files.hpp"
 
 namespace debias::pipeline {
 
@@ -101,7 +103,11 @@ void run_stage(const std::string& name, const StageContext& ctx) {
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages) {
   check_stage_names(stages);
   prepare_output(job);
+  const OutputLock lock(job.output, options.wait);
   StageContext ctx{job, open_sequences(job), options};
+  std::vector<std::string> names;
+  for (const auto& s : ctx.sequences) names.push_back(s->name());
+  check_store_layout(job, names);
   if (stages.empty() || std::find(stages.begin(), stages.end(), "errors") != stages.end()) check_kappa(ctx);
   const bool any_test =
       std::any_of(ctx.sequences.begin(), ctx.sequences.end(), [](const auto& s) { return !s->has_ground_truth(); });

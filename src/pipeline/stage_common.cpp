@@ -3,12 +3,36 @@
 #include <cmath>
 
 #include "debias/io/error.hpp"
+#include "stage_files.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
 
+Inputs training_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& seqs) {
+  Inputs inputs;
+  for (const auto& s : seqs) {
+    const std::string& n = s->name();
+    inputs.add_file(n + "/extract", stage_file(job, n, kExtract), kExtract, "run `debias extract` first");
+    inputs.add_file(n + "/odometry", stage_file(job, n, kOdometry), kOdometry, "run `debias odometry` first");
+    inputs.add_file(n + "/errors", stage_file(job, n, kErrors), kErrors, "run `debias errors` first");
+  }
+  return inputs;
+}
+
+bool record_is_current(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs,
+                       const fs::path& output) {
+  return fs::exists(output) && is_current(record_path(job, stage), stage, stage_key(settings_hash, inputs));
+}
+
+void write_record(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs) {
+  io::H5Store record = begin_stage_file(record_path(job, stage), stage, stage, settings_hash, inputs);
+  record.commit_group(stage);
+}
+
 geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
-  io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
+  const fs::path file = stage_file(job, seq, kOdometry);
+  if (!fs::exists(file)) throw InputError("sequence " + seq + ": no odometry (" + file.string() + ")");
+  const io::H5Store store(file, io::H5Store::Mode::kRead);
   if (!store.is_complete(kOdometry, job.hash("odometry"))) {
     throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
   }

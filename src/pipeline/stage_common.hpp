@@ -7,12 +7,25 @@
 #include "debias/geometry/se3.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/io/store.hpp"
+#include "debias/pipeline/dataset.hpp"
 #include "debias/pipeline/job.hpp"
+#include "stage_files.hpp"
 
 namespace debias::pipeline {
 
 inline fs::path cv_store_path(const Job& job) { return job.store_dir() / "cv.h5"; }
 inline fs::path default_model_path(const Job& job) { return job.output / "model.h5"; }
+
+/// What the cv and train stages read: the extract, odometry and errors files of each sequence.
+Inputs training_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& seqs);
+
+/// store/<stage>.h5: the record of a run-level stage whose results are text files (report,
+/// diagnose), holding only its keys.
+inline fs::path record_path(const Job& job, const std::string& stage) { return job.store_dir() / (stage + ".h5"); }
+/// True when the record of `stage` carries the key of `settings_hash` and `inputs` and `output` exists.
+bool record_is_current(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs,
+                       const fs::path& output);
+void write_record(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs);
 
 /// The odometry trajectory (T_w_velo) of `seq`; InputError when its stage is not complete.
 geometry::Trajectory read_odometry(const Job& job, const std::string& seq);

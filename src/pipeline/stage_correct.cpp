@@ -19,25 +19,45 @@
 namespace debias::pipeline {
 namespace {
 
-void write_corrected(const Job& job, const SequenceSource& seq, const std::string& group, const std::string& stage,
-                     const std::string& hash, const geometry::Trajectory& corrected, const std::string& folder,
-                     double seconds = -1.0) {
-  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
-  store.begin_group(group, stage, hash);
-  store.write(group + "/poses", corrected, {"m", "world<-velodyne", "T_w_s after the correction of Algorithm 1"});
-  store.set_attribute(group, "kappa", static_cast<std::int64_t>(job.kappa));
-  if (seconds >= 0.0) store.set_attribute(group, "seconds", seconds);
-  store.commit_group(group);
-  io::write_poses(job.output / "poses" / folder / (seq.name() + ".txt"), io::velodyne_to_camera(corrected, seq.Tr()));
+/// Where a corrected trajectory goes: its stage file's group, the stage, the poses/ folder.
+struct CorrectedOutput {
+  std::string group, stage, folder;
+};
+
+void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedOutput& out, const Inputs& inputs,
+                     const geometry::Trajectory& corrected, double seconds = -1.0) {
+  const std::string& g = out.group;
+  io::H5Store store = begin_stage_file(stage_file(job, seq.name(), g), g, out.stage, job.hash("cv"), inputs);
+  store.write(g + "/poses", corrected, {"m", "world<-velodyne", "T_w_s after the correction of Algorithm 1"});
+  store.set_attribute(g, "kappa", static_cast<std::int64_t>(job.kappa));
+  if (seconds >= 0.0) store.set_attribute(g, "seconds", seconds);
+  publish_stage_file(store, g, job, seq.name());
+  io::write_poses(job.output / "poses" / out.folder / (seq.name() + ".txt"),
+                  io::velodyne_to_camera(corrected, seq.Tr()));
+}
+
+/// The identity of a model file: its stamp, or for a file written elsewhere its size and time.
+std::string model_identity(const fs::path& model) {
+  const std::string id = identity_or_none(model, "");
+  return id != "none" ? id : file_identity(model, model.parent_path());
 }
 
 }  // namespace
 
 void run_correct(const StageContext& ctx) {
   const Job& job = ctx.job;
+  const std::string cv_identity = read_identity(cv_store_path(job), "cv", "run `debias cv` first");
   io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
   if (!cv.is_complete("cv", job.hash("cv"))) throw InputError("correct: no complete cv stage in " + cv.path().string());
   for (const auto& seq : ctx.with_ground_truth()) {
+    Inputs inputs;
+    inputs.add("cv", cv_identity);
+    inputs.add_file("odometry", stage_file(job, seq->name(), kOdometry), kOdometry, "run `debias odometry` first");
+    if (!ctx.options.force &&
+        is_current(stage_file(job, seq->name(), kCorrected), kCorrected, stage_key(job.hash("cv"), inputs))) {
+      spdlog::info("correct {}: complete for this job, skipped", seq->name());
+      continue;
+    }
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means, vars;
     for (Dof d : job.cv.dofs) {
@@ -49,7 +69,7 @@ void run_correct(const StageContext& ctx) {
     const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
     const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, job.kappa);
-    write_corrected(job, *seq, kCorrected, "correct", job.hash("cv"), corrected, "corrected");
+    write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, corrected);
     spdlog::info("correct {}: {} frames corrected with kappa {}", seq->name(), odom.size(), job.kappa);
   }
 }
@@ -58,6 +78,12 @@ void run_train(const StageContext& ctx) {
   const Job& job = ctx.job;
   const auto gt = ctx.with_ground_truth();
   if (gt.empty()) throw InputError("train needs at least one sequence with ground truth");
+  const fs::path path = default_model_path(job);
+  const Inputs inputs = training_inputs(job, gt);
+  if (!ctx.options.force && is_current(path, "", stage_key(job.hash("cv"), inputs))) {
+    spdlog::info("train: {} is complete for this job, skipped", path.string());
+    return;
+  }
   std::vector<SequenceData> data;
   for (const auto& s : gt) {
     data.push_back(load_sequence_data(job, s->name(), true));
@@ -79,13 +105,10 @@ void run_train(const StageContext& ctx) {
   const std::vector<Selection> selections = job.cv.select_by_inner_cv
                                                 ? select_corrections(all, inner, job.kappa, job.cv)
                                                 : std::vector<Selection>(job.cv.dofs.size());
-  const fs::path path = default_model_path(job);
-  const fs::path tmp = path.string() + ".partial";
-  fs::create_directories(path.parent_path());
-  fs::remove(tmp);
-  for (std::size_t k = 0; k < models.size(); ++k) gp::save_model(tmp, to_string(job.cv.dofs[k]), models[k]);
   {
-    io::H5Store store(tmp, io::H5Store::Mode::kReadWrite);
+    // Written under a temporary name and renamed at commit: a reader never sees half a model.
+    io::H5Store store(path, io::H5Store::Mode::kWrite);
+    for (std::size_t k = 0; k < models.size(); ++k) gp::save_model(store, to_string(job.cv.dofs[k]), models[k]);
     std::string dofs, feats;
     for (Dof d : job.cv.dofs) {
       // Appended in steps: GCC 12 warns falsely (-Wrestrict) on "," + std::string.
@@ -110,11 +133,11 @@ void run_train(const StageContext& ctx) {
       spdlog::info("train {}: correction {} x{:.2g} ({})", dof, to_string(selections[k].choice), selections[k].scale,
                    selections[k].reason);
     }
-    store.set_attribute("/", "job_hash", job.hash("cv"));
     store.set_attribute("/", "stage", std::string("train"));
+    stamp(store, "/", job.hash("cv"), inputs);
+    store.set_attribute("/", "complete", std::int64_t{1});
     store.commit_file();
   }
-  fs::rename(tmp, path);  // a reader never sees half a model
   spdlog::info("train: {} models fitted on {} sequences -> {}", models.size(), gt.size(), path.string());
 }
 
@@ -156,8 +179,18 @@ void run_apply(const StageContext& ctx) {
   }
   std::vector<gp::GpModel> models;
   for (Dof d : dofs) models.push_back(gp::load_model(model_path, to_string(d)));
+  const std::string model = model_identity(model_path);
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
+    Inputs inputs;
+    inputs.add("model", model);
+    inputs.add_file("extract", stage_file(job, seq->name(), kExtract), kExtract, "run `debias extract` first");
+    inputs.add_file("odometry", stage_file(job, seq->name(), kOdometry), kOdometry, "run `debias odometry` first");
+    if (!ctx.options.force &&
+        is_current(stage_file(job, seq->name(), kApplied), kApplied, stage_key(job.hash("cv"), inputs))) {
+      spdlog::info("apply {}: complete for this job, skipped", seq->name());
+      continue;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const SequenceData data = load_sequence_data(
         job, seq->name(), false, std::set<std::string>(feats.begin(), feats.end()), window, smoothing, slow_average);
@@ -171,8 +204,8 @@ void run_apply(const StageContext& ctx) {
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_corrected(job, *seq, kApplied, "apply", job.hash("cv"), corrected, "applied", secs);
-    const io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
+    write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs);
+    const io::H5Store store(stage_file(job, seq->name(), kOdometry), io::H5Store::Mode::kRead);
     const double odo_secs =
         store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;
     spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(),

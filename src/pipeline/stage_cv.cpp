@@ -15,6 +15,7 @@
 #include "debias/pipeline/stages.hpp"
 #include "model_selection.hpp"
 #include "stage_common.hpp"
+#include "stage_files.hpp"
 #include "store_layout.hpp"
 #include "training_data.hpp"
 
@@ -23,11 +24,12 @@ namespace {
 
 /// The GP fits of the cv stage, kept beside the stores so that a rerun which changes only the
 /// model selection (or the gate) reuses them: the fits are the stage's cost, the selection takes
-/// seconds. Groups are keyed by everything a fit depends on (Job::hash("cv_fit"), fold, DOF).
+/// seconds. Groups are keyed by everything a fit depends on (`fit_key`: Job::hash("cv_fit") and
+/// the stage's inputs; then fold, DOF).
 fs::path fit_cache_path(const Job& job) { return job.store_dir() / "cv_fits.h5"; }
 
-std::string fit_group(const Job& job, const std::string& fold, Dof dof) {
-  return "fits/" + job.hash("cv_fit") + "/" + fold + "/" + to_string(dof);
+std::string fit_group(const std::string& fit_key, const std::string& fold, Dof dof) {
+  return "fits/" + fit_key + "/" + fold + "/" + to_string(dof);
 }
 
 std::optional<gp::GpModel> cached_fit(const Job& job, const std::string& group) {
@@ -51,12 +53,12 @@ void run_cv(const StageContext& ctx) {
     throw InputError("cv needs at least two sequences with ground truth, the job has " + std::to_string(gt.size()));
   const fs::path path = cv_store_path(job);
   const std::string hash = job.hash("cv");
-  {
-    if (!ctx.options.force && fs::exists(path) && io::H5Store(path, io::H5Store::Mode::kRead).is_complete("cv", hash)) {
-      spdlog::info("cv: complete for this job, skipped");
-      return;
-    }
+  const Inputs inputs = training_inputs(job, gt);
+  if (!ctx.options.force && is_current(path, "cv", stage_key(hash, inputs))) {
+    spdlog::info("cv: complete for this job, skipped");
+    return;
   }
+  const std::string fit_key = stage_key(job.hash("cv_fit"), inputs);
   std::vector<SequenceData> data;
   for (const auto& s : gt) {
     data.push_back(load_sequence_data(job, s->name(), true));
@@ -81,7 +83,7 @@ void run_cv(const StageContext& ctx) {
   std::vector<Result> results(tasks.size());
   std::size_t reused = 0;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
-    if (auto m = cached_fit(job, fit_group(job, data[tasks[t].fold].name, tasks[t].dof))) {
+    if (auto m = cached_fit(job, fit_group(fit_key, data[tasks[t].fold].name, tasks[t].dof))) {
       results[t].model = std::move(*m);
       results[t].from_cache = true;
       ++reused;
@@ -132,16 +134,15 @@ void run_cv(const StageContext& ctx) {
   });
   progress.finish();
   if (reused < tasks.size()) {
-    // Written whole under a temporary name and renamed: a killed run leaves the old cache or none.
-    const fs::path cache = fit_cache_path(job), tmp = cache.string() + ".partial";
-    fs::remove(tmp);
+    // Written whole under a temporary name and renamed: a killed run leaves the old cache or none,
+    // and fits of older keys are dropped.
+    io::H5Store cache(fit_cache_path(job), io::H5Store::Mode::kWrite);
     for (std::size_t t = 0; t < tasks.size(); ++t)
-      gp::save_model(tmp, fit_group(job, data[tasks[t].fold].name, tasks[t].dof), results[t].model);
-    fs::rename(tmp, cache);
+      gp::save_model(cache, fit_group(fit_key, data[tasks[t].fold].name, tasks[t].dof), results[t].model);
+    cache.commit_file();
   }
 
-  io::H5Store store(path, io::H5Store::Mode::kReadWrite);
-  store.begin_group("cv", "cv", hash);
+  io::H5Store store = begin_stage_file(path, "cv", "cv", hash, inputs);
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const auto& task = tasks[t];
     const auto& r = results[t];

@@ -179,6 +179,12 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
 
 void run_diagnose(const StageContext& ctx) {
   const Job& job = ctx.job;
+  Inputs inputs = training_inputs(job, ctx.with_ground_truth());
+  inputs.add("cv", identity_or_none(cv_store_path(job), "cv"));
+  if (!ctx.options.force && record_is_current(job, "diagnose", job.hash("cv"), inputs, job.output / "diagnosis.md")) {
+    spdlog::info("diagnose: complete for this job, skipped");
+    return;
+  }
   // Every registered set, the odometry's own inputs, and the job's joined specs ("a+b").
   std::vector<std::string> feature_names = features::feature_registry().names();
   for (const auto& f : odometry_feature_names()) feature_names.push_back(f);
@@ -312,6 +318,7 @@ void run_diagnose(const StageContext& ctx) {
   }
   io::write_file_atomically(job.output / "diagnosis.md", md.str());
   io::write_file_atomically(job.output / "diagnosis.json", js.dump(2) + "\n");
+  write_record(job, "diagnose", job.hash("cv"), inputs);
   spdlog::info("diagnose: {} and diagnosis.json written", (job.output / "diagnosis.md").string());
 }
 

@@ -15,6 +15,7 @@
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "stage_files.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
@@ -67,10 +68,10 @@ FrameOutput process_frame(const SequenceSource& seq, std::size_t frame, const cl
   return out;
 }
 
-// Progress of an unfinished extraction lives beside the store in <seq>.extract.partial/: the
-// thresholds (meta.h5) and one small file per batch of frames, each written under a temporary
-// name and renamed, so a killed run loses at most the batch it was writing. The sequence store
-// itself is only touched once, when the complete group is published.
+// Progress of an unfinished extraction lives beside the stage file in <seq>/extract.partial/:
+// the thresholds (meta.h5) and one small file per batch of frames, each written under a
+// temporary name and renamed, so a killed run loses at most the batch it was writing. The stage
+// file is written once, from the batches, when every frame is done.
 struct PartialExtraction {
   fs::path dir;
   explicit PartialExtraction(fs::path d) : dir(std::move(d)) {}
@@ -93,33 +94,28 @@ struct PartialExtraction {
 };
 
 void write_atomically(const fs::path& path, const std::function<void(io::H5Store&)>& fill) {
-  const fs::path tmp = path.string() + ".tmp";
-  fs::remove(tmp);
-  fs::remove(tmp.string() + ".writing");
-  {
-    io::H5Store s(tmp, io::H5Store::Mode::kReadWrite);
-    fill(s);
-    s.commit_file();
-  }
-  fs::rename(tmp, path);
+  io::H5Store s(path, io::H5Store::Mode::kWrite);
+  fill(s);
+  s.commit_file();
 }
 
 void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const auto& stage = job.extract;
-  const fs::path store_path = job.store_path(seq.name());
+  const fs::path file = stage_file(job, seq.name(), kExtract);
   const std::string hash = job.hash("extract");
-  if (!ctx.options.force && fs::exists(store_path) &&
-      io::H5Store(store_path, io::H5Store::Mode::kRead).is_complete(kExtract, hash)) {
+  Inputs inputs;
+  inputs.add("data", seq.input_identity());
+  const std::string key = stage_key(hash, inputs);
+  if (!ctx.options.force && is_current(file, kExtract, key)) {
     spdlog::info("extract {}: complete for this job, skipped", seq.name());
     return;
   }
-  fs::create_directories(job.store_dir());
-  PartialExtraction partial(job.store_dir() / (seq.name() + ".extract.partial"));
+  PartialExtraction partial(file.parent_path() / "extract.partial");
   bool resumed = false;
   if (!ctx.options.force && fs::exists(partial.meta())) {
     try {
-      resumed = io::H5Store(partial.meta(), io::H5Store::Mode::kRead).string_attribute("/", "job_hash") == hash;
+      resumed = io::H5Store(partial.meta(), io::H5Store::Mode::kRead).string_attribute("/", "key") == key;
     } catch (const InputError&) {
       resumed = false;  // an unreadable leftover is recomputed, not trusted
     }
@@ -143,7 +139,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
       if (stage.auto_planarity) config.eps_planarity = t.eps_planarity;
     }
     write_atomically(partial.meta(), [&](io::H5Store& m) {
-      m.set_attribute("/", "job_hash", hash);
+      m.set_attribute("/", "key", key);
       m.set_attribute("/", "eps_intensity", config.eps_intensity);
       m.set_attribute("/", "eps_planarity", config.eps_planarity);
     });
@@ -200,8 +196,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   io::RowMatrixXd stats(static_cast<Eigen::Index>(seq.size()), 6);
   std::vector<io::RowMatrixXd> feats;
   for (const auto& n : names) feats.emplace_back(static_cast<Eigen::Index>(seq.size()), registry.at(n).dimension);
-  io::H5Store store(store_path, io::H5Store::Mode::kReadWrite);
-  store.begin_group(kExtract, "extract", hash);
+  io::H5Store store = begin_stage_file(file, kExtract, "extract", hash, inputs);
   for (const auto& b : partial.batches()) {
     io::H5Store s(b, io::H5Store::Mode::kRead);
     for (const auto& name : s.list("frame_features")) {
@@ -230,7 +225,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   store.set_attribute(kExtract, "target_fraction", stage.target_fraction);
   store.set_attribute(kExtract, "vertical_angle_correction_deg", job.dataset.vertical_angle_correction_deg);
   store.set_attribute(kExtract, "frames", static_cast<std::int64_t>(seq.size()));
-  store.commit_group(kExtract);
+  publish_stage_file(store, kExtract, job, seq.name());
   fs::remove_all(partial.dir);
   const double kept = stats.col(1).sum() / std::max(1.0, stats.col(0).sum());
   const std::size_t dropped = static_cast<std::size_t>(stats.col(4).sum());

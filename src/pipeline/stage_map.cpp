@@ -3,7 +3,7 @@
 // a top-down picture of them side by side, and a report over every mapped sequence.
 //
 // Outputs: <output>/maps/<seq>_<trajectory>.bt, <seq>_topdown.png, map_quality.{md,json}; in the
-// store a `map` group whose attributes "<trajectory>_<figure>" hold the figures. Mapping one
+// the store a `map` group (<seq>/map.h5) whose attributes "<trajectory>_<figure>" hold the figures. Mapping one
 // trajectory keeps the figures of the others (so `--trajectory gt` can be added later).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
@@ -21,6 +22,7 @@
 #include "debias/map/topdown.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "stage_files.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
@@ -48,42 +50,55 @@ fs::path bt_path(const Job& job, const std::string& seq, const std::string& traj
   return job.output / "maps" / (seq + "_" + traj + ".bt");
 }
 
-std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq, const io::H5Store& store) {
+/// Trajectory `name` from the stage file of `group` when it is complete for `settings_hash`;
+/// its poses_hash is the file's identity, so a recomputed trajectory is mapped again.
+std::optional<Source> stored(const Job& job, const SequenceSource& seq, const std::string& name,
+                             const std::string& group, const std::string& settings_hash) {
+  const fs::path file = stage_file(job, seq.name(), group);
+  if (!fs::exists(file)) return std::nullopt;
+  const io::H5Store store(file, io::H5Store::Mode::kRead);
+  if (!store.is_complete(group, settings_hash)) return std::nullopt;
+  return Source{name, store.read_poses(group + "/poses"), group + ":" + store.string_attribute(group, "identity")};
+}
+
+std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const bool explicit_list = !ctx.options.trajectories.empty();
   const auto& wanted = explicit_list ? ctx.options.trajectories : kTrajectories;
+  const fs::path where = job.store_dir() / seq.name();
   std::vector<Source> out;
   for (const auto& name : wanted) {
-    if (name == "odometry" && store.is_complete(kOdometry, job.hash("odometry"))) {
-      out.push_back({name, store.read_poses(kOdometry + "/poses"), job.hash("odometry")});
-    } else if (name == "corrected" && store.is_complete(kCorrected, job.hash("cv"))) {
-      out.push_back({name, store.read_poses(kCorrected + "/poses"), job.hash("cv")});
-    } else if (name == "corrected" && store.is_complete(kApplied, job.hash("cv"))) {
-      out.push_back({name, store.read_poses(kApplied + "/poses"), job.hash("cv") + "/applied"});
+    std::optional<Source> found;
+    if (name == "odometry") found = stored(job, seq, name, kOdometry, job.hash("odometry"));
+    if (name == "corrected") found = stored(job, seq, name, kCorrected, job.hash("cv"));
+    if (name == "corrected" && !found) found = stored(job, seq, name, kApplied, job.hash("cv"));
+    if (found) {
+      out.push_back(std::move(*found));
     } else if (name == "gt" && seq.has_ground_truth()) {
-      out.push_back({name, seq.ground_truth_velodyne(), "gt"});
+      out.push_back({name, seq.ground_truth_velodyne(), "gt:" + seq.input_identity()});
     } else if (name != "odometry" && name != "corrected" && name != "gt") {
       throw InputError("map: unknown trajectory '" + name + "' (odometry, corrected or gt)");
     } else if (explicit_list) {
-      throw InputError("map " + seq.name() + ": no " + name + " trajectory for this job in " + store.path().string() +
+      throw InputError("map " + seq.name() + ": no " + name + " trajectory for this job in " + where.string() +
                        (name == "gt" ? " (the sequence has no ground truth)" : "; run its stage first"));
     }
     if (!out.empty() && out.back().name == name && out.back().T_w_s.size() != seq.size()) {
       throw InputError("map " + seq.name() + ": the " + name + " trajectory has " +
                        std::to_string(out.back().T_w_s.size()) + " poses for " + std::to_string(seq.size()) +
-                       " frames (" + store.path().string() + ")");
+                       " frames (" + where.string() + ")");
     }
   }
   return out;
 }
 
-map::FrameLoader loader(const Job& job, const SequenceSource& seq, const io::H5Store& store) {
+/// The scans (or, keypoints_only, the keypoints of `extract`) frame by frame.
+map::FrameLoader loader(const Job& job, const SequenceSource& seq, const std::optional<io::H5Store>& extract) {
   if (job.map.keypoints_only) {
-    if (!store.is_complete(kExtract, job.hash("extract"))) {
+    if (!extract || !extract->is_complete(kExtract, job.hash("extract"))) {
       throw InputError("map " + seq.name() + ": keypoints_only needs a complete extract stage in " +
-                       store.path().string());
+                       stage_file(job, seq.name(), kExtract).string());
     }
-    return [&store](std::size_t f) {
+    return [&store = *extract](std::size_t f) {
       const io::RowMatrixXf m = store.read_matrix_f(frame_path(kExtract + "/keypoints", f));
       std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(m.rows()));
       for (Eigen::Index i = 0; i < m.rows(); ++i) pts[static_cast<std::size_t>(i)] = m.row(i).head<3>().transpose();
@@ -128,13 +143,15 @@ nlohmann::json read_figures(const io::H5Store& store, const std::string& t) {
 
 void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
-  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
+  const fs::path file = stage_file(job, seq.name(), kMap);
   const std::string hash = job.hash("map");
-  const bool had = store.is_complete(kMap, hash);
+  std::optional<io::H5Store> old;  // the figures of the last run, read-only
+  if (fs::exists(file)) old.emplace(file, io::H5Store::Mode::kRead);
+  const bool had = old && old->is_complete(kMap, hash);
   std::vector<Source> todo;
-  for (auto& s : sources(ctx, seq, store)) {
-    const bool fresh = had && store.has_attribute(kMap, s.name + "_poses_hash") &&
-                       store.string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
+  for (auto& s : sources(ctx, seq)) {
+    const bool fresh = had && old->has_attribute(kMap, s.name + "_poses_hash") &&
+                       old->string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
                        fs::exists(bt_path(job, seq.name(), s.name));
     if (fresh && !ctx.options.force) {
       spdlog::info("map {} {}: complete for this job, skipped", seq.name(), s.name);
@@ -144,15 +161,16 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   }
   if (todo.empty()) return;
 
-  // Figures of trajectories not remapped now survive the rewrite of the group.
+  // Figures of trajectories not remapped now survive the rewrite of the file.
   std::map<std::string, std::pair<nlohmann::json, std::string>> kept;
   if (had) {
     for (const auto& t : kTrajectories) {
       const bool redo = std::any_of(todo.begin(), todo.end(), [&](const Source& s) { return s.name == t; });
-      if (!redo && store.has_attribute(kMap, t + "_poses_hash"))
-        kept[t] = {read_figures(store, t), store.string_attribute(kMap, t + "_poses_hash")};
+      if (!redo && old->has_attribute(kMap, t + "_poses_hash"))
+        kept[t] = {read_figures(*old, t), old->string_attribute(kMap, t + "_poses_hash")};
     }
   }
+  old.reset();
 
   map::BuildConfig bc;
   bc.map.resolution = job.map.resolution;
@@ -170,13 +188,19 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
                bc.map.resolution, bc.map.max_range, job.map.keypoints_only ? "keypoints" : "all points");
   Progress progress("map " + seq.name(), mapped);
   std::size_t shown = 0;
-  auto built = map::build_maps(bc, seq.size(), loader(job, seq, store), trajs, [&](std::size_t done, std::size_t) {
+  std::optional<io::H5Store> extract;
+  if (job.map.keypoints_only && fs::exists(stage_file(job, seq.name(), kExtract)))
+    extract.emplace(stage_file(job, seq.name(), kExtract), io::H5Store::Mode::kRead);
+  auto built = map::build_maps(bc, seq.size(), loader(job, seq, extract), trajs, [&](std::size_t done, std::size_t) {
     progress.advance(done - shown);
     shown = done;
   });
   progress.finish();
 
-  store.begin_group(kMap, "map", hash);
+  Inputs inputs;
+  for (const auto& s : todo) inputs.add(s.name, s.poses_hash);
+  for (const auto& [t, fig] : kept) inputs.add(t, fig.second);
+  io::H5Store store = begin_stage_file(file, kMap, "map", hash, inputs);
   store.set_attribute(kMap, "resolution", job.map.resolution);
   store.set_attribute(kMap, "max_range", job.map.max_range);
   store.set_attribute(kMap, "min_range", kMinRange);
@@ -205,7 +229,7 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
     store.set_attribute(kMap, t + "_bt", fig.first.at("bt").get<std::string>());
     store.set_attribute(kMap, t + "_poses_hash", fig.second);
   }
-  store.commit_group(kMap);
+  publish_stage_file(store, kMap, job, seq.name());
 
   // Picture: every map of this sequence on disk, before (odometry) and after correction, then gt.
   std::vector<map::Panel> panels;
@@ -238,8 +262,8 @@ void write_report(const StageContext& ctx) {
   report["entropy_radius_m"] = map::EntropyConfig{}.radius;
   report["sequences"] = nlohmann::json::object();
   for (const auto& seq : ctx.sequences) {
-    if (!fs::exists(job.store_path(seq->name()))) continue;
-    const io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
+    if (!fs::exists(stage_file(job, seq->name(), kMap))) continue;
+    const io::H5Store store(stage_file(job, seq->name(), kMap), io::H5Store::Mode::kRead);
     if (!store.is_complete(kMap, job.hash("map"))) continue;
     nlohmann::json s = nlohmann::json::object();
     for (const auto& t : kTrajectories) {

@@ -8,6 +8,7 @@
 #include "debias/odometry/lidar_odometry.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "stage_files.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {
@@ -15,12 +16,15 @@ namespace {
 
 void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
-  io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
   const std::string hash = job.hash("odometry");
-  if (!ctx.options.force && store.is_complete(kOdometry, hash)) {
+  const fs::path in = stage_file(job, seq.name(), kExtract), out = stage_file(job, seq.name(), kOdometry);
+  Inputs inputs;
+  inputs.add_file("extract", in, kExtract, "run `debias extract` first");
+  if (!ctx.options.force && is_current(out, kOdometry, stage_key(hash, inputs))) {
     spdlog::info("odometry {}: complete for this job, skipped", seq.name());
     return;
   }
+  const io::H5Store store(in, io::H5Store::Mode::kRead);
   if (!store.is_complete(kExtract, job.hash("extract"))) {
     throw InputError("odometry " + seq.name() + ": " + store.path().string() +
                      " has no complete extract stage for this job; run `debias extract` first");
@@ -47,18 +51,18 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
     progress.advance();
   }
   progress.finish();
-  store.begin_group(kOdometry, "odometry", hash);
-  store.write(kOdometry + "/poses", poses,
-              {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
-  store.write(kOdometry + "/velocity", velocity, {"m/s|rad/s", "body", "varpi = [nu; omega] (STEAM)"});
-  store.write(kOdometry + "/stats", stats,
-              {"1|1|1|1|1|s|1|1|m|1", "none",
-               "columns: iterations, matches, keypoints, inlier_fraction, final_cost, seconds, "
-               "min_information_eigenvalue, fallback, gate, relative_degeneracy"});
-  store.set_attribute(kOdometry, "fallbacks", static_cast<std::int64_t>(fallbacks));
-  store.set_attribute(kOdometry, "degenerate_frames", static_cast<std::int64_t>(degenerate));
-  store.set_attribute(kOdometry, "seconds", progress.seconds());
-  store.commit_group(kOdometry);
+  io::H5Store result = begin_stage_file(out, kOdometry, "odometry", hash, inputs);
+  result.write(kOdometry + "/poses", poses,
+               {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});
+  result.write(kOdometry + "/velocity", velocity, {"m/s|rad/s", "body", "varpi = [nu; omega] (STEAM)"});
+  result.write(kOdometry + "/stats", stats,
+               {"1|1|1|1|1|s|1|1|m|1", "none",
+                "columns: iterations, matches, keypoints, inlier_fraction, final_cost, seconds, "
+                "min_information_eigenvalue, fallback, gate, relative_degeneracy"});
+  result.set_attribute(kOdometry, "fallbacks", static_cast<std::int64_t>(fallbacks));
+  result.set_attribute(kOdometry, "degenerate_frames", static_cast<std::int64_t>(degenerate));
+  result.set_attribute(kOdometry, "seconds", progress.seconds());
+  publish_stage_file(result, kOdometry, job, seq.name());
   io::write_poses(job.output / "poses" / "odometry" / (seq.name() + ".txt"), io::velodyne_to_camera(poses, seq.Tr()));
   spdlog::info("odometry {}: {} frames, {:.1f} frames/s, {} fallbacks, {} degenerate", seq.name(), n, progress.rate(),
                fallbacks, degenerate);

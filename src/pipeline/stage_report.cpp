@@ -26,10 +26,28 @@ double relative_change(double before, double after) {
   return before > 0 && std::isfinite(before) && std::isfinite(after) ? 100.0 * (after - before) / before : NAN;
 }
 
+/// What the report reads: each sequence's odometry and correction, and the cv stage.
+Inputs report_inputs(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  Inputs inputs;
+  for (const auto& seq : ctx.with_ground_truth()) {
+    const std::string& n = seq->name();
+    inputs.add_file(n + "/odometry", stage_file(job, n, kOdometry), kOdometry, "run `debias odometry` first");
+    inputs.add(n + "/corrected", identity_or_none(stage_file(job, n, kCorrected), kCorrected));
+  }
+  inputs.add("cv", identity_or_none(cv_store_path(job), "cv"));
+  return inputs;
+}
+
 }  // namespace
 
 void run_report(const StageContext& ctx) {
   const Job& job = ctx.job;
+  const Inputs inputs = report_inputs(ctx);
+  if (!ctx.options.force && record_is_current(job, "report", job.hash("cv"), inputs, job.output / "report.md")) {
+    spdlog::info("report: complete for this job, skipped");
+    return;
+  }
   eval::Run odo{"odometry", {}, {}}, cor{"corrected", {}, {}};
   std::vector<std::size_t> frames;
   double extract_s = 0, odometry_s = 0, total_frames = 0;
@@ -214,6 +232,7 @@ void run_report(const StageContext& ctx) {
   md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "
         "`poses/odometry/`, `poses/corrected/`.\n";
   io::write_file_atomically(job.output / "report.md", md.str());
+  write_record(job, "report", job.hash("cv"), inputs);
   spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(), pct(ta.t_err_pct),
                corrected ? pct(cor.totals.pooled.t_err_pct) : "n/a");
 }

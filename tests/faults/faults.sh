@@ -85,22 +85,31 @@ damaged() {
 seq=sequences/00
 
 expect baseline 0 -- run --set output="$out/run" --stages extract,odometry,errors
-store_sum=$(md5sum < "$out/run/store/00.h5")
+stage=store/00/odometry.h5  # one stage file of the store
+store_sum=$(md5sum < "$out/run/$stage")
 poses_sum=$(md5sum < "$out/run/poses/odometry/00.txt")
 
 # --- 1. HDF5 failures ---
-mkdir -p "$out/corrupt/store"
-cp "$out/run/store/00.h5" "$out/corrupt/store/00.h5"
-printf '%0256d' 0 | tr 0 '\0' | dd of="$out/corrupt/store/00.h5" bs=1 seek=2000 conv=notrunc status=none
-expect hdf5-corrupt-inspect 2 "corrupt/store/00.h5" "delete it to recompute its stages" -- \
-  "$debias" inspect "$out/corrupt/store/00.h5"
-expect hdf5-corrupt-run 2 "corrupt/store/00.h5" "delete it to recompute its stages" -- \
+mkdir -p "$out/corrupt"
+cp -r "$out/run/store" "$out/corrupt/store"
+damage() { printf '%0256d' 0 | tr 0 '\0' | dd of="$1" bs=1 seek=2000 conv=notrunc status=none; }
+damage "$out/corrupt/$stage"
+expect hdf5-corrupt-inspect 2 "corrupt/$stage" "delete it to recompute its stages" -- \
+  "$debias" inspect "$out/corrupt/$stage"
+expect hdf5-corrupt-run 2 "corrupt/$stage" "delete it to recompute its stages" -- \
   run --set output="$out/corrupt" --stages extract,odometry
-expect hdf5-corrupt-force 2 "corrupt/store/00.h5" "delete it" -- \
-  run --set output="$out/corrupt" --stages extract,odometry --force
-rm "$out/corrupt/store/00.h5"  # the advice
+rm "$out/corrupt/$stage"  # the advice
 expect hdf5-corrupt-deleted 0 -- run --set output="$out/corrupt" --stages extract,odometry
 same hdf5-corrupt-recomputed-identical "$out/corrupt/poses/odometry/00.txt" "$poses_sum"
+# --force never reads the stage's old file: a damaged one is simply replaced.
+damage "$out/corrupt/$stage"
+expect hdf5-corrupt-force 0 -- run --set output="$out/corrupt" --stages extract,odometry --force
+same hdf5-corrupt-force-identical "$out/corrupt/poses/odometry/00.txt" "$poses_sum"
+# A store of the older layout (one file per sequence, a group per stage) is named, with what to do.
+mkdir -p "$out/old/store"
+/usr/bin/python3 -c "import h5py, sys; h5py.File(sys.argv[1], 'w').create_group('extract')" "$out/old/store/00.h5"
+expect store-old-layout 2 "old/store/00.h5' has layout version 1" "delete '$out/old/store'" -- \
+  run --set output="$out/old" --stages extract
 
 if probe=$(tmpfs 64k); then
   umount "$probe"
@@ -124,9 +133,9 @@ if probe=$(tmpfs 64k); then
   dir=$(tmpfs "${need}k")
   cp -r "$out/run" "$dir/o"
   dd if=/dev/zero of="$dir/fill" bs=4k status=none 2> /dev/null
-  expect disk-full-rewrite 2 "no space left" "$dir/o/store/00.h5" -- \
+  expect disk-full-rewrite 2 "no space left" "$dir/o/$stage" -- \
     run --set output="$dir/o" --stages odometry,errors --force
-  same disk-full-store-unchanged "$dir/o/store/00.h5" "$store_sum"
+  same disk-full-store-unchanged "$dir/o/$stage" "$store_sum"
   same disk-full-poses-unchanged "$dir/o/poses/odometry/00.txt" "$poses_sum"
   ro=$(tmpfs 1m ro)
   expect output-read-only 2 "$ro/o" "Read-only file system" -- run --set output="$ro/o" --stages extract
@@ -195,6 +204,6 @@ expect output-under-file 2 "output folder '$out/afile/sub'" "cannot be created" 
 expect kappa-names-sequence 2 "sequence 00 has 16 frames, too few for kappa = 50" -- \
   run --set output="$out/run" --set kappa=50 --stages errors
 
-same store-unchanged-after-all "$out/run/store/00.h5" "$store_sum"
+same store-unchanged-after-all "$out/run/$stage" "$store_sum"
 echo "$passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ]

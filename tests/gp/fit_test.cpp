@@ -129,9 +129,13 @@ TEST(ModelIo, SaveLoadRoundTripPredictsIdentically) {
   std::filesystem::create_directories(dir);
   const auto file = dir / "model.h5";
   std::filesystem::remove(file);
-  save_model(file, "/models/fold0/z", m);
-  save_model(file, "/models/fold0/z", m);  // overwriting an existing group works
-  save_model(file, "/models/fold1/z", m);
+  {
+    debias::io::H5Store store(file, debias::io::H5Store::Mode::kWrite);
+    save_model(store, "/models/fold0/z", m);
+    save_model(store, "/models/fold0/z", m);  // overwriting an existing group works
+    save_model(store, "/models/fold1/z", m);
+    store.commit_file();
+  }
   const GpModel l = load_model(file, "/models/fold0/z");
   Eigen::VectorXd mu0, v0, mu1, v1;
   m.predict(Xt, mu0, v0);

@@ -21,7 +21,7 @@ TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
   geometry::Trajectory poses = {geometry::Mat4::Identity(),
                                 geometry::se3_exp((geometry::Vec6() << 1, 2, 3, .1, .2, .3).finished())};
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
+    H5Store s(file, H5Store::Mode::kWrite);
     s.begin_group("errors", "errors", "abc123");
     s.write("errors/xi", m, {"m|rad", "velodyne", "xi = ln(T_gt T_odom^-1)^vee, [rho; phi]"});
     s.write("errors/big", f, {"m", "sensor", ""});
@@ -46,44 +46,41 @@ TEST(Store, RoundTripsMatricesVectorsPosesAndAttributes) {
   EXPECT_NE(describe_store(file).find("xi  [300 x 6]"), std::string::npos);
 }
 
-TEST(Store, InterruptedWriteIsNeverReadAsCompleteAndLosesNothingCommitted) {
+TEST(Store, InterruptedWriteLeavesThePublishedFileAsItWas) {
   TempDir tmp;
-  const auto file = tmp.path() / "01.h5";
+  const auto file = tmp.path() / "odometry.h5";
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
+    H5Store s(file, H5Store::Mode::kWrite);
     s.begin_group("odometry", "odometry", "h1");
     s.write("odometry/t", std::vector<double>{1, 2, 3}, {});
     s.commit_group("odometry");
   }
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
+    H5Store s(file, H5Store::Mode::kWrite);
     s.begin_group("odometry", "odometry", "h2");
     s.write("odometry/t", std::vector<double>{4, 5}, {});
-    s.begin_group("errors", "errors", "h2");
-    s.write("errors/xi", std::vector<double>{9}, {});
     s.flush();
     // Destroyed without commit_group: what a failed or killed run leaves behind.
   }
-  EXPECT_FALSE(fs::exists(tmp.path() / "01.h5.writing"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "odometry.h5.writing"));
   {
     H5Store s(file, H5Store::Mode::kRead);
     EXPECT_TRUE(s.is_complete("odometry", "h1"));
     EXPECT_FALSE(s.is_complete("odometry", "h2"));
-    EXPECT_FALSE(s.is_complete("errors"));
-    EXPECT_FALSE(s.exists("odometry.partial"));
     EXPECT_EQ(s.read_vector("odometry/t"), (std::vector<double>{1, 2, 3}));
   }
-  // A stale working copy from a killed process (here: garbage) does not stop the next writer.
-  std::ofstream(tmp.path() / "01.h5.writing") << "half a file";
+  // A stale temporary file from a killed process (here: garbage) does not stop the next writer.
+  std::ofstream(tmp.path() / "odometry.h5.writing") << "half a file";
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
-    s.begin_group("errors", "errors", "h3");
-    s.write("errors/xi", std::vector<double>{7}, {});
-    s.commit_group("errors");
+    H5Store s(file, H5Store::Mode::kWrite);
+    s.begin_group("odometry", "odometry", "h3");
+    s.write("odometry/t", std::vector<double>{7}, {});
+    s.commit_group("odometry");
+    EXPECT_THROW(s.write("odometry/u", std::vector<double>{1}, {}), std::logic_error);  // published
   }
   H5Store s(file, H5Store::Mode::kRead);
-  EXPECT_TRUE(s.is_complete("errors", "h3"));
-  EXPECT_TRUE(s.is_complete("odometry", "h1"));
+  EXPECT_TRUE(s.is_complete("odometry", "h3"));
+  EXPECT_EQ(s.read_vector("odometry/t"), (std::vector<double>{7}));
 }
 
 TEST(Store, CorruptOrMissingFileGivesOneClearError) {
@@ -98,7 +95,7 @@ TEST(Store, CorruptOrMissingFileGivesOneClearError) {
     EXPECT_NE(std::string(e.what()).find("corrupt"), std::string::npos);
   }
   EXPECT_THROW(H5Store(tmp.path() / "missing.h5", H5Store::Mode::kRead), InputError);
-  H5Store s(tmp.path() / "ok.h5", H5Store::Mode::kReadWrite);
+  H5Store s(tmp.path() / "ok.h5", H5Store::Mode::kWrite);
   EXPECT_THROW((void)s.read_matrix("nothing/here"), InputError);
 }
 
@@ -106,7 +103,7 @@ TEST(Store, DamagedMetadataIsAnInputErrorNamingFileAndAdvice) {
   TempDir tmp;
   const auto file = tmp.path() / "s00.h5";
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
+    H5Store s(file, H5Store::Mode::kWrite);
     s.begin_group("odometry", "odometry", "h");
     for (int i = 0; i < 20; ++i) s.write("odometry/d" + std::to_string(i), std::vector<double>{1.0 * i}, {});
     s.commit_group("odometry");
@@ -132,13 +129,15 @@ TEST(Store, DamagedMetadataIsAnInputErrorNamingFileAndAdvice) {
     (void)s.is_complete("odometry", "h");
     for (int i = 0; i < 20; ++i) (void)s.read_vector("odometry/d" + std::to_string(i));
   });
-  expect_clean([&] {
-    H5Store s(file, H5Store::Mode::kReadWrite);
-    s.begin_group("errors", "errors", "h");
-    s.write("errors/xi", std::vector<double>{1}, {});
-    s.commit_group("errors");
-  });
+  {
+    // A writer never reads the old file: recomputing the stage replaces the damaged one.
+    H5Store s(file, H5Store::Mode::kWrite);
+    s.begin_group("odometry", "odometry", "h");
+    s.write("odometry/d0", std::vector<double>{1}, {});
+    s.commit_group("odometry");
+  }
   EXPECT_FALSE(fs::exists(tmp.path() / "s00.h5.writing"));
+  EXPECT_EQ(H5Store(file, H5Store::Mode::kRead).read_vector("odometry/d0"), (std::vector<double>{1}));
 }
 
 TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
@@ -146,14 +145,14 @@ TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
   RowMatrixXf big(20000, 7);  // large enough to be chunked and compressed
   big.setRandom();
   {
-    H5Store src(tmp.path() / "src.h5", H5Store::Mode::kReadWrite);
+    H5Store src(tmp.path() / "src.h5", H5Store::Mode::kWrite);
     src.write("keypoints/000003", big, {"m", "sensor", "x y z"});
     src.set_attribute("keypoints/000003", "has_times", std::int64_t{1});
     src.commit_file();
   }
   const H5Store src(tmp.path() / "src.h5", H5Store::Mode::kRead);
   {
-    H5Store dst(tmp.path() / "dst.h5", H5Store::Mode::kReadWrite);
+    H5Store dst(tmp.path() / "dst.h5", H5Store::Mode::kWrite);
     dst.begin_group("extract", "extract", "h");
     dst.write("extract/keypoints/000003", RowMatrixXf(RowMatrixXf::Zero(2, 2)), {});  // replaced by the copy
     dst.copy_from(src, "keypoints/000003", "extract/keypoints/000003");
@@ -167,28 +166,47 @@ TEST(Store, CopiesCompressedDatasetsWithTheirAttributesIntoAPartialGroup) {
   EXPECT_FALSE(dst.exists("extract/keypoints/000004"));
 }
 
-TEST(Store, AWriterThatOnlyReadsMakesNoWorkingCopy) {
+TEST(Store, RewritingAFileTenTimesLeavesItNoLarger) {
   TempDir tmp;
-  const auto file = tmp.path() / "00.h5";
-  {
-    H5Store s(file, H5Store::Mode::kReadWrite);
-    s.begin_group("odometry", "odometry", "h1");
-    s.write("odometry/v", std::vector<double>{1.0}, {});
-    s.commit_group("odometry");
-  }
+  const auto file = tmp.path() / "errors.h5";
+  auto write = [&](const std::string& hash) {
+    H5Store s(file, H5Store::Mode::kWrite);
+    s.begin_group("errors", "errors", hash);
+    s.write("errors/xi", RowMatrixXd(RowMatrixXd::Random(2000, 6)), {});
+    s.commit_group("errors");
+  };
+  write("h0");
   const auto before = fs::last_write_time(file);
+  const auto one = fs::file_size(file);
   {
-    H5Store s(file, H5Store::Mode::kReadWrite);
-    EXPECT_TRUE(s.is_complete("odometry", "h1"));
-    EXPECT_FALSE(s.is_complete("odometry", "h2"));
-    EXPECT_FALSE(s.is_complete("errors", "h1"));
-    EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // no copy of the store was made
-    // The first write makes it; what was read stays readable from the copy.
+    H5Store s(file, H5Store::Mode::kWrite);
     s.begin_group("errors", "errors", "h1");
-    EXPECT_TRUE(fs::exists(file.string() + ".writing"));
-    EXPECT_TRUE(s.is_complete("odometry", "h1"));
+    EXPECT_EQ(fs::last_write_time(file), before);  // nothing published until the commit
   }
-  EXPECT_FALSE(fs::exists(file.string() + ".writing"));  // dropped uncommitted
-  EXPECT_EQ(fs::last_write_time(file), before);
-  EXPECT_FALSE(H5Store(file, H5Store::Mode::kRead).exists("errors"));
+  for (int i = 1; i <= 10; ++i) write("h" + std::to_string(i));
+  EXPECT_LE(fs::file_size(file), one);
+  EXPECT_TRUE(H5Store(file, H5Store::Mode::kRead).is_complete("errors", "h10"));
+}
+
+TEST(Store, ExternalLinksMakeOneEntryPointToSeveralFiles) {
+  TempDir tmp;
+  for (const std::string g : {"extract", "odometry"}) {
+    H5Store s(tmp.path() / "00" / (g + ".h5"), H5Store::Mode::kWrite);
+    s.begin_group(g, g, "h");
+    s.write(g + "/v", std::vector<double>{g == "extract" ? 1.0 : 2.0}, {});
+    s.commit_group(g);
+  }
+  {
+    H5Store index(tmp.path() / "00.h5", H5Store::Mode::kWrite);
+    index.link_external("extract", "00/extract.h5", "/extract");
+    index.link_external("odometry", "00/odometry.h5", "/odometry");
+    index.commit_file();
+  }
+  const H5Store index(tmp.path() / "00.h5", H5Store::Mode::kRead);
+  EXPECT_TRUE(index.is_complete("odometry", "h"));
+  EXPECT_EQ(index.read_vector("odometry/v"), (std::vector<double>{2.0}));
+  EXPECT_TRUE(index.exists("extract/v"));
+  EXPECT_EQ(index.external_target("extract"), "00/extract.h5:/extract");
+  EXPECT_EQ(index.external_target("extract/v"), "");
+  EXPECT_NE(describe_store(tmp.path() / "00.h5").find("odometry/  -> 00/odometry.h5:/odometry"), std::string::npos);
 }

@@ -1,16 +1,12 @@
 #pragma once
-// The HDF5 store: one file per sequence (<out>/store/<seq>.h5) plus run-level files.
-// Layout in schemas/store.md. Every dataset carries `units`, `frame`, `convention`
-// attributes; every committed group carries the stage that wrote it, the job hash and the
-// software version.
+// An HDF5 file of the store (layout in schemas/store.md: one file per sequence and stage, plus
+// run-level files). Every dataset carries `units`, `frame`, `convention` attributes; every
+// committed group carries the stage that wrote it, its keys and the software version.
 //
-// Crash safety, two layers:
-// - A writer never modifies the file in place: it works on a private copy ("<file>.writing")
-//   that atomically replaces the file at commit_group() (or commit_file()). A process killed at
-//   any moment leaves the last committed file intact; what was not committed is dropped.
-// - Inside the file a stage writes "<group>.partial" and commit_group() renames it to "<group>"
-//   and stamps complete = 1, so a reader never takes unfinished work for a result.
-// Resumable work (extraction) keeps its progress in separate small files (see the extract stage).
+// Crash safety: a file is written whole, never edited. A writer (Mode::kWrite) fills a new file
+// under a temporary name ("<file>.writing") and publishes it with one rename at commit_group()
+// or commit_file(), so a process killed at any moment leaves the last published file intact and
+// a reader never sees half a file. What was not committed is dropped.
 #include <Eigen/Core>
 #include <filesystem>
 #include <memory>
@@ -33,12 +29,9 @@ using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 
 class H5Store {
  public:
-  enum class Mode { kRead, kReadWrite };
-
-  /// Opens (kReadWrite: creates when missing) an HDF5 file. A file that HDF5 cannot open is
-  /// reported as an InputError naming it. kReadWrite reads the published file until the first
-  /// write, which makes the private working copy (so a stage that finds its group complete and
-  /// returns copies nothing).
+  /// kRead opens a published file read-only; kWrite starts a new file that replaces `path` (if
+  /// any) only when committed. A file that HDF5 cannot open is an InputError naming it.
+  enum class Mode { kRead, kWrite };
   H5Store(const std::filesystem::path& path, Mode mode);
   ~H5Store();
   H5Store(H5Store&&) noexcept;
@@ -48,20 +41,24 @@ class H5Store {
 
   [[nodiscard]] const std::filesystem::path& path() const;
 
-  /// Starts writing group `name` as "<name>.partial" (a stale partial group is discarded).
+  /// Starts group `name`, stamped with the stage, the job hash and complete = 0.
   void begin_group(const std::string& name, const std::string& stage, const std::string& job_hash);
-  /// Publishes "<name>.partial" as "<name>" (replacing an older complete group) and marks it complete.
+  /// Marks group `name` complete and publishes the file (commit_file); the store is closed then.
   void commit_group(const std::string& name);
   /// True when `name` exists, is marked complete and (if job_hash is not empty) was written
   /// for that job hash.
   [[nodiscard]] bool is_complete(const std::string& name, const std::string& job_hash = "") const;
+  /// Makes `path` an external link to `object` in the HDF5 file `file` (relative to this file's
+  /// folder), so one file can be the entry point to several.
+  void link_external(const std::string& path, const std::string& file, const std::string& object);
+  /// "file:object" when `path` is an external link, else empty.
+  [[nodiscard]] std::string external_target(const std::string& path) const;
   void remove(const std::string& path);
   [[nodiscard]] bool exists(const std::string& path) const;
   /// Names of the members of a group ("/" for the root).
   [[nodiscard]] std::vector<std::string> list(const std::string& group) const;
 
-  /// Writes a dataset. `path` is "group/.../name"; when its first component is a group begun
-  /// with begin_group, the write goes to the partial group. Intermediate groups are created.
+  /// Writes a dataset. `path` is "group/.../name"; intermediate groups are created.
   /// Matrices are stored row-major [rows x cols]; large ones chunked and compressed.
   void write(const std::string& path, const RowMatrixXd& m, const DatasetMeta& meta);
   void write(const std::string& path, const RowMatrixXf& m, const DatasetMeta& meta);
@@ -93,9 +90,9 @@ class H5Store {
   /// Any attribute as text (integers, floats, strings), for listings.
   [[nodiscard]] std::string attribute_text(const std::string& path, const std::string& name) const;
 
-  /// Flushes HDF5's buffers of the working copy.
+  /// Flushes HDF5's buffers of the file being written.
   void flush();
-  /// Publishes the working copy without committing a group (attributes-only updates).
+  /// Publishes the file being written: flush, close, rename over `path`. Later writes throw.
   void commit_file();
 
  private:

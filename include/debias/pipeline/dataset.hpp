@@ -23,7 +23,15 @@ class SequenceSource {
   [[nodiscard]] virtual const geometry::Trajectory& ground_truth_velodyne() const = 0;
   /// Velodyne -> camera-0, for writing and scoring trajectories in the camera frame.
   [[nodiscard]] virtual const geometry::Mat4& Tr() const = 0;
+  /// A digest of the data files the sequence is read from (name below the dataset root, size
+  /// and modification time of each scan, pose, calibration and time file): a changed file
+  /// changes the keys of every stage that depends on it. For a simulated sequence, only the
+  /// pose and calibration files it is driven by (the job's settings cover the rest).
+  [[nodiscard]] virtual std::string input_identity() const = 0;
 };
+
+/// "name size mtime" of a file (name relative to `root`), or "name missing".
+std::string file_identity(const fs::path& file, const fs::path& root);
 
 /// Opens every sequence of the job (training sequences first, then test sequences). Validation
 /// errors (missing folders, pose counts) are raised here, before any stage starts.

@@ -13,6 +13,7 @@ namespace debias::pipeline {
 
 struct StageOptions {
   bool force = false;                   ///< recompute even when complete
+  bool wait = false;                    ///< wait for another run on the same output instead of failing
   std::optional<std::string> sequence;  ///< only this sequence (where the stage is per sequence)
   std::optional<fs::path> model;        ///< apply: the model file (default <output>/model.h5)
   /// map: which trajectories to map ("odometry", "corrected", "gt"; empty = every one available).
