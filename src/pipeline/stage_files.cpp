@@ -88,7 +88,7 @@ io::H5Store begin_stage_file(const fs::path& file, const std::string& group, con
 void stamp(io::H5Store& store, const std::string& obj, const std::string& settings_hash, const Inputs& inputs) {
   const std::string key = stage_key(settings_hash, inputs);
   store.set_attribute(obj, "job_hash", settings_hash);
-  store.set_attribute(obj, "inputs", inputs.text());
+  store.set_attribute(obj, "sources", inputs.text());
   store.set_attribute(obj, "key", key);
   store.set_attribute(obj, "identity", digest(key + "|" + write_stamp()));
 }

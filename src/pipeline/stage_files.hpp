@@ -5,11 +5,11 @@
 // <output>/store/<stage>.h5 (cv, report, diagnose) or <output>/model.h5 per run. A file's group
 // is stamped with
 //   job_hash  the stage's settings hash (Job::hash),
-//   inputs    what the stage read: the data files' identity (extract) or the identity of each
+//   sources   what the stage read: the data files' identity (extract) or the identity of each
 //             upstream stage file,
-//   key       digest of job_hash and inputs: the stage is skipped when its file carries the key
+//   key       digest of job_hash and sources: the stage is skipped when its file carries the key
 //             computed now,
-//   identity  key and a stamp unique to the write: what later stages put in their inputs, so a
+//   identity  key and a stamp unique to the write: what later stages put in their sources, so a
 //             stage recomputed (even with --force) changes the keys of every stage after it.
 // store/<seq>.h5 is the entry point to a sequence: one external link per stage file.
 #include <string>
@@ -52,7 +52,7 @@ std::string identity_or_none(const fs::path& file, const std::string& group);
 /// True when `file` holds `group` complete under `key`.
 bool is_current(const fs::path& file, const std::string& group, const std::string& key);
 
-/// Stamps object `obj` of a store being written with job_hash, inputs, key and a new identity.
+/// Stamps object `obj` of a store being written with job_hash, sources, key and a new identity.
 void stamp(io::H5Store& store, const std::string& obj, const std::string& settings_hash, const Inputs& inputs);
 
 /// A new file for `group` (written under a temporary name), the group begun and stamped.

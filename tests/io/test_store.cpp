@@ -183,9 +183,9 @@ TEST(Store, RewritingAFileTenTimesLeavesItNoLarger) {
     s.begin_group("errors", "errors", "h1");
     EXPECT_EQ(fs::last_write_time(file), before);  // nothing published until the commit
   }
-  for (int i = 1; i <= 10; ++i) write("h" + std::to_string(i));
+  for (int i = 1; i <= 10; ++i) write(std::to_string(i));  // (a "h" + prefix trips GCC 12's -Wrestrict)
   EXPECT_LE(fs::file_size(file), one);
-  EXPECT_TRUE(H5Store(file, H5Store::Mode::kRead).is_complete("errors", "h10"));
+  EXPECT_TRUE(H5Store(file, H5Store::Mode::kRead).is_complete("errors", "10"));
 }
 
 TEST(Store, ExternalLinksMakeOneEntryPointToSeveralFiles) {
