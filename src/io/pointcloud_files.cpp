@@ -82,8 +82,8 @@ void check_pcd_sizes(const std::filesystem::path& path) {
     // ascii: PCL allocates what the header declares, so each value must take at least two bytes.
     if (points * elements_per_point * 2 > file_size) {
       throw InputError("point cloud file '" + path.string() + "' is truncated: its header declares " +
-                       std::to_string(points) + " points of " + std::to_string(elements_per_point) +
-                       " values in " + std::to_string(file_size) + " bytes");
+                       std::to_string(points) + " points of " + std::to_string(elements_per_point) + " values in " +
+                       std::to_string(file_size) + " bytes");
     }
     return;
   }
