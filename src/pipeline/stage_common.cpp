@@ -9,7 +9,7 @@ namespace debias::pipeline {
 
 geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
   io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
-  if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+  if (!store.is_complete(kOdometry, job.hash("odometry", seq))) {
     throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
   }
   return store.read_poses(kOdometry + "/poses");

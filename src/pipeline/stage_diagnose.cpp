@@ -144,7 +144,7 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
   }
   for (const auto& seq : ctx.with_ground_truth()) {
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
-    if (!store.is_complete(kErrors, job.hash("errors")))
+    if (!store.is_complete(kErrors, job.hash("errors", seq->name())))
       throw InputError("diagnose: sequence " + seq->name() + " has no complete errors stage in " +
                        store.path().string());
     SequenceInputs q;

@@ -25,9 +25,9 @@ void run_errors(const StageContext& ctx) {
   for (const auto& seq : ctx.selected()) {
     if (!seq->has_ground_truth()) continue;
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kReadWrite);
-    const std::string hash = job.hash("errors");
+    const std::string hash = job.hash("errors", seq->name());
     if (!ctx.options.force && store.is_complete(kErrors, hash)) continue;
-    if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+    if (!store.is_complete(kOdometry, job.hash("odometry", seq->name()))) {
       throw InputError("errors " + seq->name() + ": no complete odometry in " + store.path().string() +
                        "; run `debias odometry` first");
     }

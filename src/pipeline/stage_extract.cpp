@@ -108,7 +108,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const auto& stage = job.extract;
   const fs::path store_path = job.store_path(seq.name());
-  const std::string hash = job.hash("extract");
+  const std::string hash = job.hash("extract", seq.name());
   if (!ctx.options.force && fs::exists(store_path) &&
       io::H5Store(store_path, io::H5Store::Mode::kRead).is_complete(kExtract, hash)) {
     spdlog::info("extract {}: complete for this job, skipped", seq.name());

@@ -54,8 +54,8 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq, 
   const auto& wanted = explicit_list ? ctx.options.trajectories : kTrajectories;
   std::vector<Source> out;
   for (const auto& name : wanted) {
-    if (name == "odometry" && store.is_complete(kOdometry, job.hash("odometry"))) {
-      out.push_back({name, store.read_poses(kOdometry + "/poses"), job.hash("odometry")});
+    if (name == "odometry" && store.is_complete(kOdometry, job.hash("odometry", seq.name()))) {
+      out.push_back({name, store.read_poses(kOdometry + "/poses"), job.hash("odometry", seq.name())});
     } else if (name == "corrected" && store.is_complete(kCorrected, job.hash("cv"))) {
       out.push_back({name, store.read_poses(kCorrected + "/poses"), job.hash("cv")});
     } else if (name == "corrected" && store.is_complete(kApplied, job.hash("cv"))) {
@@ -79,7 +79,7 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq, 
 
 map::FrameLoader loader(const Job& job, const SequenceSource& seq, const io::H5Store& store) {
   if (job.map.keypoints_only) {
-    if (!store.is_complete(kExtract, job.hash("extract"))) {
+    if (!store.is_complete(kExtract, job.hash("extract", seq.name()))) {
       throw InputError("map " + seq.name() + ": keypoints_only needs a complete extract stage in " +
                        store.path().string());
     }
@@ -129,7 +129,7 @@ nlohmann::json read_figures(const io::H5Store& store, const std::string& t) {
 void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
-  const std::string hash = job.hash("map");
+  const std::string hash = job.hash("map", seq.name());
   const bool had = store.is_complete(kMap, hash);
   std::vector<Source> todo;
   for (auto& s : sources(ctx, seq, store)) {
@@ -240,7 +240,7 @@ void write_report(const StageContext& ctx) {
   for (const auto& seq : ctx.sequences) {
     if (!fs::exists(job.store_path(seq->name()))) continue;
     const io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
-    if (!store.is_complete(kMap, job.hash("map"))) continue;
+    if (!store.is_complete(kMap, job.hash("map", seq->name()))) continue;
     nlohmann::json s = nlohmann::json::object();
     for (const auto& t : kTrajectories) {
       auto f = read_figures(store, t);

@@ -16,12 +16,12 @@ namespace {
 void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   io::H5Store store(job.store_path(seq.name()), io::H5Store::Mode::kReadWrite);
-  const std::string hash = job.hash("odometry");
+  const std::string hash = job.hash("odometry", seq.name());
   if (!ctx.options.force && store.is_complete(kOdometry, hash)) {
     spdlog::info("odometry {}: complete for this job, skipped", seq.name());
     return;
   }
-  if (!store.is_complete(kExtract, job.hash("extract"))) {
+  if (!store.is_complete(kExtract, job.hash("extract", seq.name()))) {
     throw InputError("odometry " + seq.name() + ": " + store.path().string() +
                      " has no complete extract stage for this job; run `debias extract` first");
   }

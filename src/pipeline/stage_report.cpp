@@ -37,7 +37,7 @@ void run_report(const StageContext& ctx) {
   const fs::path plots = job.output / "plots";
   for (const auto& seq : ctx.with_ground_truth()) {
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
-    if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+    if (!store.is_complete(kOdometry, job.hash("odometry", seq->name()))) {
       throw InputError("report: sequence " + seq->name() + " has no complete odometry in " + store.path().string());
     }
     const auto gt_cam = io::velodyne_to_camera(seq->ground_truth_velodyne(), seq->Tr());

@@ -18,7 +18,7 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
                                 const std::set<std::string>& features, InputWindow window, int smoothing,
                                 int slow_average) {
   io::H5Store store(job.store_path(seq), io::H5Store::Mode::kRead);
-  if (!store.is_complete(kExtract, job.hash("extract"))) {
+  if (!store.is_complete(kExtract, job.hash("extract", seq))) {
     throw InputError("sequence " + seq + ": " + store.path().string() + " has no complete extract stage for this job");
   }
   SequenceData d;
@@ -33,7 +33,7 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
     d.inputs[f] = window_inputs(all, job.kappa, window, smoothing, slow_average);
   }
   if (with_errors) {
-    if (!store.is_complete(kErrors, job.hash("errors"))) {
+    if (!store.is_complete(kErrors, job.hash("errors", seq))) {
       throw InputError("sequence " + seq + ": no complete errors stage in " + store.path().string());
     }
     d.xi = store.read_matrix(kErrors + "/xi");

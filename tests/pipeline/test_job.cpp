@@ -122,8 +122,8 @@ TEST(Job, OverridesApplyBeforeValidationAndChangeTheHash) {
   const Job b = load_job(p, {"stages.odometry.max_iterations=20", "output=/x/y"});
   EXPECT_EQ(b.odometry.max_iterations, 20);
   EXPECT_EQ(b.output, fs::path("/x/y"));
-  EXPECT_EQ(a.hash("extract"), b.hash("extract"));  // extraction does not depend on odometry
-  EXPECT_NE(a.hash("odometry"), b.hash("odometry"));
+  EXPECT_EQ(a.hash("extract", "a"), b.hash("extract", "a"));  // extraction does not depend on odometry
+  EXPECT_NE(a.hash("odometry", "a"), b.hash("odometry", "a"));
   EXPECT_NE(a.hash("cv"), b.hash("cv"));
   const Job c = load_job(p, {"threads=1"});
   EXPECT_EQ(a.hash("cv"), c.hash("cv"));  // the thread count does not change results
@@ -166,7 +166,7 @@ TEST(Job, CvInputShapingKeysAreReadAndChangeOnlyTheCvHash) {
   EXPECT_EQ(a.cv.input_smoothing, 0);
   const Job off = load_job(p, {"stages.cv.slow_inputs=0"});
   EXPECT_EQ(off.cv.slow_inputs, 0);
-  EXPECT_EQ(a.hash("errors"), off.hash("errors"));
+  EXPECT_EQ(a.hash("errors", "a"), off.hash("errors", "a"));
   EXPECT_NE(a.hash("cv"), off.hash("cv"));  // a changed input shape refits the models
   const Job smooth = load_job(p, {"stages.cv.input_smoothing=5"});
   EXPECT_NE(a.hash("cv"), smooth.hash("cv"));

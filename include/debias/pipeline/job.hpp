@@ -1,6 +1,9 @@
 #pragma once
-// A job: what dataset to run on, each stage's parameters, where results go. Loaded from YAML
-// (schemas/job.schema.json documents it) and validated once here; every stage gets plain structs.
+// A job: what dataset to run on, each stage's parameters, where results go. Loaded from YAML and
+// validated once here; every stage gets plain structs. One field table per struct
+// (src/pipeline/job_tables.cpp) drives the reader, the checks, the stage hashes, `debias config`
+// and the generated schemas/job.schema.json.
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -18,6 +21,13 @@ namespace debias::pipeline {
 
 namespace fs = std::filesystem;
 
+/// The world seed as written: `shared` (the sim seed), `per_sequence` (mixed with the sequence
+/// name) or a number.
+struct WorldSeedChoice {
+  enum class Mode { kShared, kPerSequence, kExplicit } mode = Mode::kShared;
+  std::uint64_t value = 0;
+};
+
 /// One simulated sequence: a trajectory (KITTI pose file or built-in path) driven by the simulator.
 struct SimSequenceSpec {
   std::string name;
@@ -27,6 +37,7 @@ struct SimSequenceSpec {
   std::size_t max_frames = 0;               ///< 0 = every pose
   bool ground_truth = true;                 ///< false: treated like a test sequence (no gt used)
   sim::WorldConfig world;                   ///< the dataset's `sim.world`, with this sequence's `world:` overrides
+  WorldSeedChoice world_seed_choice;        ///< as written (the dataset's unless overridden)
   std::optional<std::uint64_t> world_seed;  ///< resolved world seed; unset = the sim seed
 };
 
@@ -42,14 +53,23 @@ struct DatasetSpec {
   double vertical_angle_correction_deg = 0.0;
   std::size_t max_frames = 0;  ///< kitti: cap frames per sequence (0 = all)
   sim::SimConfig sim;
+  WorldSeedChoice world_seed;  ///< sim.world.seed
   std::vector<SimSequenceSpec> sim_sequences;
 };
 
 /// stages.extract.ground_keypoints when the job does not set it.
 inline constexpr int kDefaultGroundKeypoints = 1000;
 
+/// Beyond the paper, on by default: ground samples for the odometry's z, roll and pitch
+/// (cloud::GroundSampleConfig; biased sim-kitti-short 0.70 -> 0.45 %).
+inline cloud::ExtractionConfig default_extraction_config() {
+  cloud::ExtractionConfig c;
+  c.ground_samples.count = kDefaultGroundKeypoints;
+  return c;
+}
+
 struct ExtractStage {
-  cloud::ExtractionConfig config;
+  cloud::ExtractionConfig config = default_extraction_config();
   bool auto_intensity = true;  ///< eps_I chosen per sequence
   bool auto_planarity = true;  ///< eps_p chosen per sequence
   double target_fraction = 0.05;
@@ -71,7 +91,9 @@ std::string to_string(InputWindow w);
 
 struct CvStage {
   std::vector<Dof> dofs = {Dof::kZ, Dof::kRoll, Dof::kPitch};
-  std::map<Dof, std::string> features = {{Dof::kZ, "normals3"}, {Dof::kRoll, "azimuth16"}, {Dof::kPitch, "normals3"}};
+  /// Every DOF has one, so that which DOF are corrected does not change what a fit sees.
+  std::map<Dof, std::string> features = {{Dof::kX, "normals3"},     {Dof::kY, "normals3"},     {Dof::kZ, "normals3"},
+                                         {Dof::kRoll, "azimuth16"}, {Dof::kPitch, "normals3"}, {Dof::kYaw, "normals3"}};
   gp::GpConfig gp;
   /// Beyond the paper: each predicted row m is shrunk to m * m^2 / (m^2 + variance_gate * var),
   /// var the GP's latent predictive variance there, so a correction fades where the model is
@@ -136,13 +158,51 @@ struct Job {
   int kappa = 10;
   CvStage cv;
   MapStage map;
-  /// Hash of everything that determines a stage's output (that stage and those before it).
-  std::map<std::string, std::string> stage_hash;
 
   [[nodiscard]] fs::path store_dir() const { return output / "store"; }
   [[nodiscard]] fs::path store_path(const std::string& seq) const { return store_dir() / (seq + ".h5"); }
-  [[nodiscard]] std::string hash(const std::string& stage) const { return stage_hash.at(stage); }
+  /// Fingerprint of everything that determines a run-level stage's output (cv, cv_fit, correct,
+  /// train, apply, report, diagnose): its settings, those of the stages before it, and the
+  /// per-sequence hashes of the sequences that enter it. Throws std::logic_error for a
+  /// per-sequence stage.
+  [[nodiscard]] std::string hash(const std::string& stage) const;
+  /// Fingerprint of a per-sequence stage (extract, odometry, errors, map) of one sequence: that
+  /// sequence's identity and settings and the stage settings, not the dataset root or the other
+  /// sequences. The input files' content enters on top of it (the store's business).
+  [[nodiscard]] std::string hash(const std::string& stage, const std::string& sequence) const;
 };
+
+/// A stage of the hash graph: per sequence or over the run, and the stages it reads.
+struct StageInfo {
+  std::string name;
+  bool per_sequence = false;
+  std::vector<std::string> inputs;
+  /// A run-level stage reading per-sequence ones reads those of these sequences: "training"
+  /// (with ground truth) or "test" (without).
+  std::string over;
+};
+/// Every stage with a hash, each after the stages it reads.
+const std::vector<StageInfo>& stage_graph();
+
+/// Sequences with ground truth (what cv and train learn from) and those without, in job order.
+std::vector<std::string> training_sequences(const Job& job);
+std::vector<std::string> test_sequences(const Job& job);
+
+/// One resolved setting of a job, as `debias config` prints it. Values are JSON text.
+struct Setting {
+  std::string key;       ///< YAML path, e.g. stages.odometry.voxel_size or dataset.sim.sequences[0].name
+  std::string value;     ///< resolved value
+  std::string fallback;  ///< the struct's default
+  std::string schema;    ///< JSON schema of the value (type, range, allowed values)
+  std::string range;     ///< the same, for people: "[0.01, 100]", "vfe | exact | subset"
+  std::string doc;
+  std::string stage;     ///< the hash it enters; "" = does not change results; "sequences" = names sequences
+  std::string sequence;  ///< the sequence it belongs to; "" = every sequence
+};
+std::vector<Setting> job_settings(const Job& job);
+
+/// The JSON schema of a job file (schemas/job.schema.json), generated from the field tables.
+std::string job_schema();
 
 /// Loads and validates a job. `overrides` are "key.path=value" strings (e.g. dataset.root=/data)
 /// applied before validation. Every error is an InputError "<file>:<line>: <yaml.path>: <what>".
