@@ -301,10 +301,12 @@ TEST(JobTables, TheDriftsOfIssue17AreGone) {
   const Job again = load_job(p, sets);
   EXPECT_EQ(hashes(base), hashes(again));
   // voxel_size: the schema's minimum is the reader's.
-  EXPECT_NE(job_schema().find(R"("voxel_size": {
-                "type": "number",
-                "minimum": 0.01)"),
-            std::string::npos);
+  for (const auto& s : job_settings(base)) {
+    if (s.key == "stages.odometry.voxel_size") {
+      EXPECT_EQ(json::parse(s.schema).at("minimum"), 0.01);
+    }
+  }
+  EXPECT_THROW(load_job(p, {"stages.odometry.voxel_size=0.009"}), InputError);
 }
 
 TEST(JobTables, ListElementsCanBeOverridden) {
