@@ -33,7 +33,7 @@ geometry::Trajectory read_odometry(const Job& job, const std::string& seq) {
   const fs::path file = stage_file(job, seq, kOdometry);
   if (!fs::exists(file)) throw InputError("sequence " + seq + ": no odometry (" + file.string() + ")");
   const io::H5Store store(file, io::H5Store::Mode::kRead);
-  if (!store.is_complete(kOdometry, job.hash("odometry"))) {
+  if (!store.is_complete(kOdometry, job.hash("odometry", seq))) {
     throw InputError("sequence " + seq + ": no complete odometry in " + store.path().string());
   }
   return store.read_poses(kOdometry + "/poses");

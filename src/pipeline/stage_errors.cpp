@@ -25,7 +25,7 @@ void run_errors(const StageContext& ctx) {
   const Job& job = ctx.job;
   for (const auto& seq : ctx.selected()) {
     if (!seq->has_ground_truth()) continue;
-    const std::string hash = job.hash("errors");
+    const std::string hash = job.hash("errors", seq->name());
     const fs::path in = stage_file(job, seq->name(), kOdometry), out = stage_file(job, seq->name(), kErrors);
     Inputs inputs;
     inputs.add_file("odometry", in, kOdometry, "run `debias odometry` first");
@@ -34,7 +34,7 @@ void run_errors(const StageContext& ctx) {
       continue;
     }
     const io::H5Store odometry(in, io::H5Store::Mode::kRead);
-    if (!odometry.is_complete(kOdometry, job.hash("odometry"))) {
+    if (!odometry.is_complete(kOdometry, job.hash("odometry", seq->name()))) {
       throw InputError("errors " + seq->name() + ": no complete odometry in " + odometry.path().string() +
                        "; run `debias odometry` first");
     }

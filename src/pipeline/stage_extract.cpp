@@ -103,7 +103,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const auto& stage = job.extract;
   const fs::path file = stage_file(job, seq.name(), kExtract);
-  const std::string hash = job.hash("extract");
+  const std::string hash = job.hash("extract", seq.name());
   Inputs inputs;
   inputs.add("data", seq.input_identity());
   const std::string key = stage_key(hash, inputs);

@@ -69,7 +69,7 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq) 
   std::vector<Source> out;
   for (const auto& name : wanted) {
     std::optional<Source> found;
-    if (name == "odometry") found = stored(job, seq, name, kOdometry, job.hash("odometry"));
+    if (name == "odometry") found = stored(job, seq, name, kOdometry, job.hash("odometry", seq.name()));
     if (name == "corrected") found = stored(job, seq, name, kCorrected, job.hash("cv"));
     if (name == "corrected" && !found) found = stored(job, seq, name, kApplied, job.hash("cv"));
     if (found) {
@@ -94,7 +94,7 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq) 
 /// The scans (or, keypoints_only, the keypoints of `extract`) frame by frame.
 map::FrameLoader loader(const Job& job, const SequenceSource& seq, const std::optional<io::H5Store>& extract) {
   if (job.map.keypoints_only) {
-    if (!extract || !extract->is_complete(kExtract, job.hash("extract"))) {
+    if (!extract || !extract->is_complete(kExtract, job.hash("extract", seq.name()))) {
       throw InputError("map " + seq.name() + ": keypoints_only needs a complete extract stage in " +
                        stage_file(job, seq.name(), kExtract).string());
     }
@@ -144,7 +144,7 @@ nlohmann::json read_figures(const io::H5Store& store, const std::string& t) {
 void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const fs::path file = stage_file(job, seq.name(), kMap);
-  const std::string hash = job.hash("map");
+  const std::string hash = job.hash("map", seq.name());
   std::optional<io::H5Store> old;  // the figures of the last run, read-only
   if (fs::exists(file)) old.emplace(file, io::H5Store::Mode::kRead);
   const bool had = old && old->is_complete(kMap, hash);
@@ -264,7 +264,7 @@ void write_report(const StageContext& ctx) {
   for (const auto& seq : ctx.sequences) {
     if (!fs::exists(stage_file(job, seq->name(), kMap))) continue;
     const io::H5Store store(stage_file(job, seq->name(), kMap), io::H5Store::Mode::kRead);
-    if (!store.is_complete(kMap, job.hash("map"))) continue;
+    if (!store.is_complete(kMap, job.hash("map", seq->name()))) continue;
     nlohmann::json s = nlohmann::json::object();
     for (const auto& t : kTrajectories) {
       auto f = read_figures(store, t);

@@ -16,7 +16,7 @@ namespace {
 
 void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
-  const std::string hash = job.hash("odometry");
+  const std::string hash = job.hash("odometry", seq.name());
   const fs::path in = stage_file(job, seq.name(), kExtract), out = stage_file(job, seq.name(), kOdometry);
   Inputs inputs;
   inputs.add_file("extract", in, kExtract, "run `debias extract` first");
@@ -25,7 +25,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
     return;
   }
   const io::H5Store store(in, io::H5Store::Mode::kRead);
-  if (!store.is_complete(kExtract, job.hash("extract"))) {
+  if (!store.is_complete(kExtract, job.hash("extract", seq.name()))) {
     throw InputError("odometry " + seq.name() + ": " + store.path().string() +
                      " has no complete extract stage for this job; run `debias extract` first");
   }
