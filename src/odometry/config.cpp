@@ -52,6 +52,9 @@ void OdometryConfig::validate() const {
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
   require(std::isfinite(degeneracy_ratio) && degeneracy_ratio >= 0.0, "degeneracy_ratio", degeneracy_ratio, ">= 0");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
+  require(std::isfinite(basin_retry_ratio) && basin_retry_ratio >= 0.0 && basin_retry_ratio <= 1.0,
+          "basin_retry_ratio", basin_retry_ratio, "in [0, 1]");
+  require(basin_retry_window >= 1, "basin_retry_window", static_cast<double>(basin_retry_window), ">= 1");
 }
 
 std::string OdometryConfig::fingerprint() const {
@@ -89,7 +92,9 @@ std::string OdometryConfig::fingerprint() const {
                            static_cast<double>(min_matches),
                            degeneracy_eigenvalue,
                            degeneracy_ratio,
-                           static_cast<double>(block_size)};
+                           static_cast<double>(block_size),
+                           basin_retry_ratio,
+                           static_cast<double>(basin_retry_window)};
   for (const double f : fields) out << f << ' ';
   out << "speeds";
   for (const double v : initial_speeds) out << ' ' << v;

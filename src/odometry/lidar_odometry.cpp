@@ -170,6 +170,41 @@ RegistrationResult LidarOdometry::register_from_speeds(const std::vector<Sample>
   return out;
 }
 
+void LidarOdometry::retry_from_wide_basin(const std::vector<Sample>& samples, const Window& predicted,
+                                          const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
+                                          RegistrationResult& reg, FrameResult& out) {
+  if (!reg.ok || config_.basin_retry_ratio <= 0.0 || recent_inlier_fractions_.size() < 5 || samples.empty()) return;
+  std::vector<double> recent(recent_inlier_fractions_.begin(), recent_inlier_fractions_.end());
+  std::nth_element(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(recent.size() / 2), recent.end());
+  const double typical = recent[recent.size() / 2];
+  const auto fraction = [&](const RegistrationResult& r) {
+    return static_cast<double>(r.inliers) / static_cast<double>(samples.size());
+  };
+  const double before = fraction(reg);
+  if (before >= config_.basin_retry_ratio * typical) return;
+  RegistrationOptions wide = opt;
+  wide.gate = std::max(opt.gate, config_.gate_sigmas * config_.initial_threshold);
+  wide.gm_scale = std::max(opt.gm_scale, config_.initial_threshold / (3.0 * config_.plane_sigma));
+  const RegistrationResult coarse = register_frame_window(samples, map_, predicted, wide, config);
+  if (coarse.ok) {
+    Window from = predicted;
+    from.current = coarse.current;
+    RegistrationResult fine = register_frame_window(samples, map_, from, opt, config);
+    fine.iterations += coarse.iterations + reg.iterations;
+    if (fine.ok && fine.inliers > reg.inliers) {
+      reg = fine;
+      out.retried = true;
+    }
+  }
+  const double after = fraction(reg);
+  out.suspect = after < config_.basin_retry_ratio * typical;
+  add_warning(out, fmt::format("frame {}: inlier fraction {:.3f}, under {} x the recent median {:.3f}; {}", k, before,
+                               config_.basin_retry_ratio, typical,
+                               out.retried ? fmt::format("solved again from the wide gate: {:.3f}", after)
+                                           : std::string("solving again from the wide gate did not fit better")) +
+                       (out.suspect ? " (suspect: the motion of this frame is not to be trusted)" : ""));
+}
+
 FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints, double timestamp) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t k = poses_.size();
@@ -229,6 +264,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
   }
 
   const Mat4 predicted = window.current.T;
+  const Window predicted_window = window;
   RegistrationResult reg;
   if (k == 1 && !config_.initial_speeds.empty()) {
     reg = register_from_speeds(samples, window, opt, frame_config);
@@ -261,6 +297,11 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
       again.iterations += reg.iterations;
       reg = again;
     }
+  }
+  if (k > 2) retry_from_wide_basin(samples, predicted_window, opt, frame_config, k, reg, out);
+  if (reg.ok && !samples.empty()) {
+    recent_inlier_fractions_.push_back(static_cast<double>(reg.inliers) / static_cast<double>(samples.size()));
+    while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
   }
   out.iterations = reg.iterations;
   out.matches = reg.matches;

@@ -260,6 +260,8 @@ const FieldTable<sim::PathConfig>& path_table() {
       number<P>("hill_amplitude", &P::hill_amplitude, {0.0, 100.0}, "hills: height amplitude [m]"),
       number<P>("hill_wavelength", &P::hill_wavelength, {1.0, 1e5}, "hills: wavelength [m]"),
       number<P>("stop_seconds", &P::stop_seconds, {0.0, 600.0}, "stop_and_go: how long each stop stands still [s]"),
+      number<P>("turn_ramp_seconds", &P::turn_ramp_seconds, {0.0, 2.0},
+                "stop_and_go: the turn on the spot's yaw-rate ramp [s]; 0 = a step (a skid-steer robot)"),
   }};
   return t;
 }
@@ -456,6 +458,9 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
       integer<O>("min_matches", &O::min_matches, {0, kUnbounded}, "fewer matches: the motion prior alone"),
       number<O>("degeneracy_eigenvalue", &O::degeneracy_eigenvalue, {0.0, 1e12}, "smallest information eigenvalue"),
       number<O>("degeneracy_ratio", &O::degeneracy_ratio, {0.0, 1.0}, "relative degeneracy below this warns"),
+      number<O>("basin_retry_ratio", &O::basin_retry_ratio, {0.0, 1.0},
+                "inlier fraction under this x the recent median: solve again from the wide gate; 0 = off"),
+      integer<O>("basin_retry_window", &O::basin_retry_window, {1, 100000}, "frames in that recent median"),
       integer<O>("block_size", &O::block_size, {1, 1 << 20}, "points per parallel block (fixes the sum order)"),
   }};
   return t;

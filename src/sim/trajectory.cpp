@@ -86,37 +86,59 @@ struct Command {
   double speed = 0, yaw_rate = 0;
 };
 
-/// One phase of the schedule: `seconds` long, the speed ramping linearly from the previous
-/// phase's end to `speed`, turning at `yaw_rate`.
+/// One phase of the schedule: `seconds` long, speed and yaw rate ramping linearly from the
+/// previous phase's end values to `speed` and `yaw_rate`.
 struct Phase {
   double seconds, speed, yaw_rate;
 };
 
 /// The stop-and-go schedule: cruise, brake to a stop, stand, pull away, creep at walking speed,
-/// stop, reverse 2 m, stop, turn 90 degrees on the spot, pull away and cruise. Ramps take
-/// speed / 2 s (2 m/s^2); the cruise phases fill what `length` leaves.
+/// stop, reverse 2 m, stop, turn 90 degrees on the spot, pull away and cruise. Speed ramps take
+/// speed / 2 s (2 m/s^2), the turn's yaw rate ramps turn_ramp_seconds; the cruise phases fill
+/// what `length` leaves.
 std::vector<Phase> stop_and_go_schedule(const PathConfig& cfg) {
   const double v = cfg.speed, ramp = v / 2.0, stop = cfg.stop_seconds;
   const double creep = std::min(1.4, v), back = -std::min(1.0, v);
-  const double turn_rate = std::numbers::pi / 2.0 / 4.0;  // 90 degrees in 4 s
+  const double turn_rate = std::numbers::pi / 2.0 / 4.0;  // 90 degrees in 4 s, ramps included
+  const double turn_ramp = std::clamp(cfg.turn_ramp_seconds, 0.0, 2.0);
   // Distance covered outside the two cruise phases.
   const double fixed =
       4 * (v * ramp / 2.0) + 2 * (creep * 0.7 / 2.0) + creep * 5.0 + 2 * (back * 0.5 / 2.0) + back * 2.0;
   const double cruise = std::max(2.0, (cfg.length - fixed) / (2.0 * v));
-  return {{0.0, v, 0}, {cruise, v, 0},  {ramp, 0, 0},        {stop, 0, 0}, {ramp, v, 0}, {2.0, v, 0},    {ramp, 0, 0},
-          {1.0, 0, 0}, {0.7, creep, 0}, {5.0, creep, 0},     {0.7, 0, 0},  {stop, 0, 0}, {0.5, back, 0}, {2.0, back, 0},
-          {0.5, 0, 0}, {stop, 0, 0},    {4.0, 0, turn_rate}, {1.0, 0, 0},  {ramp, v, 0}, {cruise, v, 0}};
+  return {{0.0, v, 0},
+          {cruise, v, 0},
+          {ramp, 0, 0},
+          {stop, 0, 0},
+          {ramp, v, 0},
+          {2.0, v, 0},
+          {ramp, 0, 0},
+          {1.0, 0, 0},
+          {0.7, creep, 0},
+          {5.0, creep, 0},
+          {0.7, 0, 0},
+          {stop, 0, 0},
+          {0.5, back, 0},
+          {2.0, back, 0},
+          {0.5, 0, 0},
+          {stop, 0, 0},
+          {turn_ramp, 0, turn_rate},
+          {4.0 - turn_ramp, 0, turn_rate},
+          {turn_ramp, 0, 0},
+          {1.0, 0, 0},
+          {ramp, v, 0},
+          {cruise, v, 0}};
 }
 
 Command command_at(const std::vector<Phase>& schedule, double t) {
-  double start = 0, from = schedule.front().speed;
+  double start = 0, speed = schedule.front().speed, yaw_rate = schedule.front().yaw_rate;
   for (const Phase& p : schedule) {
     if (t < start + p.seconds) {
       const double f = p.seconds > 0 ? (t - start) / p.seconds : 1.0;
-      return {from + f * (p.speed - from), p.yaw_rate};
+      return {speed + f * (p.speed - speed), yaw_rate + f * (p.yaw_rate - yaw_rate)};
     }
     start += p.seconds;
-    from = p.speed;
+    speed = p.speed;
+    yaw_rate = p.yaw_rate;
   }
   return {schedule.back().speed, 0};
 }

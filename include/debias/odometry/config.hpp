@@ -102,6 +102,15 @@ struct OdometryConfig {
   /// every direction, results/sim/degenerate.md); this is relative to the total.
   double degeneracy_ratio = 0.02;
 
+  /// A frame whose inlier fraction falls below this fraction of the median of the last
+  /// `basin_retry_window` frames is solved again from the same prediction with the initial wide
+  /// gate and kernel (initial_threshold), then refined with the adaptive ones, and the fit with
+  /// more inliers is kept. The constant-velocity prediction misses a turn on the spot or a start
+  /// from standing, and the adaptive kernel, narrow after a stop, then treats every displaced
+  /// wall as an outlier and keeps the ground's answer (no yaw). 0 = off.
+  double basin_retry_ratio = 0.6;
+  std::size_t basin_retry_window = 50;
+
   // --- parallelism ---
   std::size_t block_size = 512;  ///< points per TBB block (fixed; makes sums thread-count independent)
 
@@ -132,7 +141,11 @@ struct FrameResult {
   double gate = 0.0;        ///< metres, the correspondence distance used
   bool fallback = false;    ///< true when the pose came from the motion prior alone
   bool degenerate = false;  ///< min_eigenvalue below degeneracy_eigenvalue or degeneracy below degeneracy_ratio
-  std::string warning;      ///< empty, or why this frame is suspect
+  bool retried = false;     ///< solved again from the wide basin (OdometryConfig::basin_retry_ratio)
+  /// The fit stayed far worse than the recent frames' even after the retry: its motion is not to
+  /// be trusted (warned).
+  bool suspect = false;
+  std::string warning;  ///< empty, or why this frame is suspect
 };
 
 }  // namespace debias::odometry

@@ -17,6 +17,7 @@
 // or a non-finite solve takes the motion-prior prediction (FrameResult::fallback, counted and logged). A pose is never
 // NaN.
 #include <cstddef>
+#include <deque>
 
 #include "debias/cloud/keypoint.hpp"
 #include "debias/odometry/config.hpp"
@@ -50,6 +51,11 @@ class LidarOdometry {
   RegistrationResult register_from_speeds(const std::vector<Sample>& samples, Window& window,
                                           const RegistrationOptions& opt, const OdometryConfig& config);
   void update_threshold(const Mat4& predicted, const Mat4& registered);
+  /// The basin retry of OdometryConfig::basin_retry_ratio, when `reg` fits far worse than the
+  /// recent frames; sets out.retried / out.suspect.
+  void retry_from_wide_basin(const std::vector<Sample>& samples, const Window& predicted,
+                             const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
+                             RegistrationResult& reg, FrameResult& out);
 
   OdometryConfig config_;
   VoxelMap map_;
@@ -61,6 +67,7 @@ class LidarOdometry {
   std::size_t fallbacks_ = 0;
   double model_sse_ = 0.0;
   std::size_t model_samples_ = 0;
+  std::deque<double> recent_inlier_fractions_;  // of the last basin_retry_window registered frames
 };
 
 }  // namespace debias::odometry

@@ -50,6 +50,9 @@ struct PathConfig {
   double hill_amplitude = 3.0;
   double hill_wavelength = 120.0;
   double stop_seconds = 3.0;  ///< kStopAndGo: how long each stop stands still [s]
+  /// kStopAndGo: how long the turn on the spot takes to reach its yaw rate and to stop [s];
+  /// 0 = a step, as a skid-steer robot turns (a car's steering takes about half a second).
+  double turn_ramp_seconds = 0.5;
 };
 
 /// Poses every 1/rate_hz seconds along the path (first pose = identity), calib = KITTI 00.
