@@ -194,6 +194,25 @@ std::vector<float> read_point_times(const fs::path& path, std::size_t expected_p
   const std::size_t got = std::fread(t.data(), sizeof(float), t.size(), f);
   std::fclose(f);
   if (got != t.size()) throw InputError("short read on point times " + quoted(path));
+  // Times are seconds from the frame's time stamp, which is mid-sweep (the sensor looking
+  // forward): t in [-period/2, period/2). A value beyond a quarter second is no sweep of a
+  // spinning lidar at 2 Hz or faster: most likely absolute times or another unit.
+  constexpr float kMaxSweepOffset = 0.25f;
+  float lo = 0, hi = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || std::abs(t[i]) > kMaxSweepOffset) {
+      throw InputError("point times " + quoted(path) + " point " + std::to_string(i) + ": " + std::to_string(t[i]) +
+                       " s is outside one sweep (expected float32 seconds from the frame's time stamp, within +-" +
+                       std::to_string(kMaxSweepOffset) + " s)");
+    }
+    lo = std::min(lo, t[i]), hi = std::max(hi, t[i]);
+  }
+  if (lo >= 0.0f && hi > 0.06f) {
+    spdlog::warn(
+        "point times {} run from {} to {} s: they look measured from the start of the sweep, while debias "
+        "takes them from the frame's time stamp at mid-sweep (a half-sweep offset biases the deskew)",
+        quoted(path), lo, hi);
+  }
   return t;
 }
 

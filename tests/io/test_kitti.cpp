@@ -220,3 +220,14 @@ TEST(PointCloudFiles, ReadsPcdAndPlyOfTheGicpPair) {
   EXPECT_EQ(back.points[100].x, pcd.points[100].x);
   expect_input_error([&] { read_point_cloud_file(dir / "nope.pcd"); }, {"nope.pcd", "does not exist"});
 }
+
+TEST(Kitti, PointTimesOutsideOneSweepNameFileAndPoint) {
+  TempDir tmp;
+  const fs::path path = tmp.path() / "000000.bin";
+  write_point_times(path, {-0.05f, 0.0f, 0.049f});
+  EXPECT_EQ(read_point_times(path, 3).size(), 3u);
+  for (const float bad : {0.3f, -1.7e9f, std::numeric_limits<float>::quiet_NaN()}) {
+    write_point_times(path, {0.0f, bad, 0.01f});
+    expect_input_error([&] { (void)read_point_times(path, 3); }, {"000000.bin", "point 1", "outside one sweep"});
+  }
+}

@@ -20,7 +20,11 @@ using geometry::Trajectory;
 Scan read_velodyne_bin(const fs::path& path);
 /// Writes a scan as KITTI .bin (times are not part of the format; see write_point_times).
 void write_velodyne_bin(const fs::path& path, const Scan& scan);
-/// Per-point time stamps sidecar (float32 seconds relative to the frame time, one per point).
+/// Per-point time stamps sidecar velodyne_times/NNNNNN.bin: one float32 per point of the scan, in
+/// its order, seconds from the frame's time stamp (times.txt), which is mid-sweep, when the sensor
+/// looks forward: t in [-period/2, period/2), negative before. Values beyond +-0.25 s or not
+/// finite are an InputError naming the file and point; times all >= 0 reaching past 0.06 s
+/// (measured from the sweep's start) are warned.
 std::vector<float> read_point_times(const fs::path& path, std::size_t expected_points);
 void write_point_times(const fs::path& path, const std::vector<float>& times);
 
