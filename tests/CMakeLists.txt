@@ -35,22 +35,20 @@ if(TARGET test_pipeline)
   target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/src/pipeline)
 endif()
 
-# Integration tests that drive the `debias` command end to end (scripts in tests/integration).
-file(GLOB integration_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.sh)
-foreach(script ${integration_scripts})
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME integration.${name}
-    COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
-  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 900)
-endforeach()
-# The fault cases of issue #18 (results/reliability.md), driven the same way.
-file(GLOB fault_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/faults/*.sh)
-foreach(script ${fault_scripts})
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME faults.${name}
-    COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
-  set_tests_properties(faults.${name} PROPERTIES LABELS faults TIMEOUT 600)
-endforeach()
+# Tests that drive the `debias` command end to end: each script in tests/<folder> becomes
+# <label>.<name>, run as `bash script DEBIAS SOURCE_DIR DATA_DIR`. integration: end to end;
+# faults: the fault cases of issue #18 (results/reliability.md).
+function(add_script_tests folder label timeout)
+  file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.sh)
+  foreach(script ${scripts})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME ${label}.${name}
+      COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
+    set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+  endforeach()
+endfunction()
+add_script_tests(integration integration 900)
+add_script_tests(faults faults 600)
 # Debian's interpreter: it has numpy, h5py, jsonschema and sklearn (a pyenv python on PATH may not).
 find_program(DEBIAS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT DEBIAS_PYTHON)

@@ -7,6 +7,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
+#include "digest.hpp"
 
 namespace debias::pipeline {
 
@@ -20,15 +21,6 @@ std::string file_identity(const fs::path& file, const fs::path& root) {
 }
 
 namespace {
-
-// FNV-1a 64: the identity of thousands of listings in a line of hex.
-std::string digest(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 class KittiSource final : public SequenceSource {
  public:

@@ -9,22 +9,12 @@
 #include <stdexcept>
 
 #include "debias/version.hpp"
+#include "digest.hpp"
 #include "job_tables.hpp"
 #include "yaml_reader.hpp"
 
 namespace debias::pipeline {
 namespace {
-
-std::string fnv1a(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // "jobs/x.yaml (with --set a=1, --set b=2)": settings checked after reading may come from either.
 std::string with_overrides(const std::string& file, const std::vector<std::string>& overrides) {
@@ -161,7 +151,7 @@ std::string Job::hash(const std::string& stage, const std::string& sequence) con
   std::string text = std::string(kVersion) + "|" + stage + "|sequence=" + sequence + "\n";
   text += stage_settings(*this, stage, sequence);
   for (const auto& in : d.inputs) text += in + "=" + hash(in, sequence) + "\n";
-  return fnv1a(text);
+  return digest(text);
 }
 
 std::string Job::hash(const std::string& stage) const {
@@ -178,7 +168,7 @@ std::string Job::hash(const std::string& stage) const {
     }
     for (const auto& seq : over) text += in + "(" + seq + ")=" + hash(in, seq) + "\n";
   }
-  return fnv1a(text);
+  return digest(text);
 }
 
 namespace {

@@ -8,17 +8,10 @@
 #include <cstdio>
 
 #include "debias/io/error.hpp"
+#include "digest.hpp"
 
 namespace debias::pipeline {
 namespace {
-
-std::string digest(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // Unique to one write: the clock, the process and a counter.
 std::string write_stamp() {
