@@ -299,10 +299,6 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     }
   }
   if (k > 2) retry_from_wide_basin(samples, predicted_window, opt, frame_config, k, reg, out);
-  if (reg.ok && !samples.empty()) {
-    recent_inlier_fractions_.push_back(static_cast<double>(reg.inliers) / static_cast<double>(samples.size()));
-    while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
-  }
   out.iterations = reg.iterations;
   out.matches = reg.matches;
   State cur;
@@ -313,6 +309,10 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     if (!last_W_.allFinite()) last_W_ = window.previous_W;
     out.inlier_fraction =
         samples.empty() ? 0.0 : static_cast<double>(reg.inliers) / static_cast<double>(samples.size());
+    if (!samples.empty()) {
+      recent_inlier_fractions_.push_back(out.inlier_fraction);
+      while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
+    }
     out.final_cost = reg.cost;
     const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);
     out.min_eigenvalue = eig.eigenvalues()(0);
