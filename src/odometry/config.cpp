@@ -52,6 +52,8 @@ void OdometryConfig::validate() const {
   require(ceres_inner_iterations >= 1, "ceres_inner_iterations", ceres_inner_iterations, ">= 1");
   require(std::isfinite(degeneracy_ratio) && degeneracy_ratio >= 0.0, "degeneracy_ratio", degeneracy_ratio, ">= 0");
   require(block_size >= 1, "block_size", static_cast<double>(block_size), ">= 1");
+  require(std::isfinite(velocity_step_cost_ratio) && velocity_step_cost_ratio >= 0.0, "velocity_step_cost_ratio",
+          velocity_step_cost_ratio, ">= 0");
   require(std::isfinite(basin_retry_ratio) && basin_retry_ratio >= 0.0 && basin_retry_ratio <= 1.0, "basin_retry_ratio",
           basin_retry_ratio, "in [0, 1]");
   require(basin_retry_window >= 1, "basin_retry_window", static_cast<double>(basin_retry_window), ">= 1");
@@ -80,6 +82,8 @@ std::string OdometryConfig::fingerprint() const {
                            initial_velocity_sigma,
                            static_cast<double>(use_motion_prior),
                            static_cast<double>(continuous_time),
+                           static_cast<double>(velocity_from_scan),
+                           velocity_step_cost_ratio,
                            static_cast<double>(solver),
                            static_cast<double>(max_iterations),
                            static_cast<double>(first_frame_iterations),

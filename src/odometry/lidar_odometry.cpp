@@ -48,8 +48,9 @@ double relative_degeneracy(const Mat6& H) {
 }
 
 // A frame can be suspect for several reasons; keep them all.
+// The caller logs FrameResult::warning once, with the sequence it belongs to.
 void add_warning(FrameResult& out, const std::string& text) {
-  spdlog::warn("odometry: {}", text);
+  spdlog::debug("odometry: {}", text);
   out.warning = out.warning.empty() ? text : out.warning + "; " + text;
 }
 
@@ -170,6 +171,40 @@ RegistrationResult LidarOdometry::register_from_speeds(const std::vector<Sample>
   return out;
 }
 
+namespace {
+double median(const std::deque<double>& values) {
+  std::vector<double> v(values.begin(), values.end());
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+void LidarOdometry::resolve_velocity_step(const std::vector<Sample>& samples, const Window& window,
+                                          const RegistrationOptions& opt, const OdometryConfig& config,
+                                          RegistrationResult& reg, FrameResult& out) {
+  if (!reg.ok || config.velocity_from_scan || config.velocity_step_cost_ratio <= 0.0 ||
+      recent_costs_per_match_.size() < 5 || reg.matches == 0)
+    return;
+  const double typical = median(recent_costs_per_match_);
+  const double cost = reg.cost / static_cast<double>(reg.matches);
+  if (cost <= config.velocity_step_cost_ratio * typical) return;
+  // The scan was deskewed by the predicted velocity and fits far worse than usual: the velocity
+  // changed within a frame (a turn on the spot starting or stopping at once). Let this scan
+  // inform its own velocity, from the fit it has.
+  OdometryConfig joint = config;
+  joint.velocity_from_scan = true;
+  Window from = window;
+  from.current = reg.current;
+  RegistrationResult again = register_frame_window(samples, map_, from, opt, joint);
+  if (!again.ok || again.cost >= reg.cost) return;
+  again.iterations += reg.iterations;
+  reg = again;
+  out.velocity_resolved = true;
+  add_warning(out, fmt::format("frame {}: cost per match {:.3g}, over {} x the recent median {:.3g}: the scan's "
+                               "deskew velocity solved with the pose",
+                               poses_.size(), cost, config.velocity_step_cost_ratio, typical));
+}
+
 void LidarOdometry::retry_from_wide_basin(const std::vector<Sample>& samples, const Window& predicted,
                                           const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
                                           RegistrationResult& reg, FrameResult& out) {
@@ -225,7 +260,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     poses_.push_back(Mat4::Identity());
     if (samples.size() < config_.min_matches) {
       out.warning = fmt::format("frame 0: only {} keypoints", samples.size());
-      spdlog::warn("odometry: {}", out.warning);
+      spdlog::debug("odometry: {}", out.warning);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -234,7 +269,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
   double dt = timestamp - last_time_;
   if (!std::isfinite(dt) || dt <= 1e-6) {
     out.warning = fmt::format("frame {}: time stamp not increasing (dt = {}), using 0.1 s", k, dt);
-    spdlog::warn("odometry: {}", out.warning);
+    spdlog::debug("odometry: {}", out.warning);
     dt = 0.1;
   }
   Window window;
@@ -299,6 +334,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     }
   }
   if (k > 2) retry_from_wide_basin(samples, predicted_window, opt, frame_config, k, reg, out);
+  if (k > 2 && continuous) resolve_velocity_step(samples, window, opt, frame_config, reg, out);
   out.iterations = reg.iterations;
   out.matches = reg.matches;
   State cur;
@@ -312,6 +348,10 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     if (!samples.empty()) {
       recent_inlier_fractions_.push_back(out.inlier_fraction);
       while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
+    }
+    if (reg.matches > 0) {
+      recent_costs_per_match_.push_back(reg.cost / static_cast<double>(reg.matches));
+      while (recent_costs_per_match_.size() > config_.basin_retry_window) recent_costs_per_match_.pop_front();
     }
     out.final_cost = reg.cost;
     const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);

@@ -115,12 +115,14 @@ NormalEquations accumulate(const std::vector<Correspondence>& matches, const Sta
   std::vector<NormalEquations> parts(block_count(n, block));
   const double inv_plane = 1.0 / config.plane_sigma;
   const double inv_point = 1.0 / config.point_sigma;
+  const bool scan_informs_velocity = continuous && config.velocity_from_scan;
   for_blocks(n, block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     NormalEquations& ne = parts[b];
     Mat3x6 Je, Jw;
     for (std::size_t i = begin; i < end; ++i) {
       const Correspondence& c = matches[i];
       const Vec3 e = measurement_error(x.T, x.w, c.p, c.q, c.t, continuous, &Je, &Jw);
+      if (!scan_informs_velocity) Jw.setZero();
       if (c.planar) {
         const Vec3 nw = c.n * inv_plane;
         const double r = nw.dot(e);
@@ -158,10 +160,12 @@ NormalEquations accumulate(const std::vector<Correspondence>& matches, const Sta
 namespace {
 
 // Full window information and cost at (prev, cur) for the given matches.
+// `deskewed_by` is the state the scan's points are deskewed with: cur, or cur with the fixed
+// deskew velocity.
 void evaluate_window(const std::vector<Correspondence>& matches, const Window& window, const State& prev,
-                     const State& cur, const GemanMcClure& loss, const Mat12& W_motion, bool continuous,
-                     const OdometryConfig& config, RegistrationResult& res) {
-  const NormalEquations ne = accumulate(matches, cur, loss, continuous, config);
+                     const State& cur, const State& deskewed_by, const GemanMcClure& loss, const Mat12& W_motion,
+                     bool continuous, const OdometryConfig& config, RegistrationResult& res) {
+  const NormalEquations ne = accumulate(matches, deskewed_by, loss, continuous, config);
   Mat24 H = Mat24::Zero();
   Vec24 g = Vec24::Zero();
   H.bottomRightCorner<12, 12>() = ne.H;
@@ -197,13 +201,21 @@ void solve_ceres(const std::vector<Correspondence>& matches, const Window& windo
   problem.AddParameterBlock(p2, 12, &manifold);
   problem.AddParameterBlock(prev.w.data(), 6);
   problem.AddParameterBlock(cur.w.data(), 6);
+  // Without velocity_from_scan the points are deskewed by the predicted velocity, held fixed
+  // (see register_frame_window), so only the motion prior (the poses) moves the velocity.
+  Vec6 scan_w = window.current.w;
+  double* measured_w = config.velocity_from_scan ? cur.w.data() : scan_w.data();
+  if (!config.velocity_from_scan) {
+    problem.AddParameterBlock(scan_w.data(), 6);
+    problem.SetParameterBlockConstant(scan_w.data());
+  }
   for (const Correspondence& c : matches) {
     if (c.planar) {
       problem.AddResidualBlock(new PointToPlaneCost(c.p, c.q, c.n, c.t, options.continuous, config.plane_sigma), &loss,
-                               p2, cur.w.data());
+                               p2, measured_w);
     } else {
       problem.AddResidualBlock(new PointToPointCost(c.p, c.q, c.t, options.continuous, config.point_sigma), &loss, p2,
-                               cur.w.data());
+                               measured_w);
     }
   }
   problem.AddResidualBlock(new StatePriorCost(window.previous.T, window.previous.w, window.previous_W), nullptr, p1,
@@ -233,11 +245,21 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
   const Vec6 qc = (Vec6() << Vec3::Constant(config.qc_translation), Vec3::Constant(config.qc_rotation)).finished();
   const Mat12 W_motion = whitening(motion_prior_information(window.dt, qc));
   std::vector<Correspondence> matches;
+  // Without velocity_from_scan the scan is deskewed by the velocity predicted before the solve
+  // (the previous frame's), held fixed while the pose is solved: fed back within the solve, the
+  // pose-implied velocity shears the scan, which moves the pose (a z velocity shear reads as a
+  // roll), an unstable loop in the box-world test.
+  const auto measured = [&](const State& x) {
+    if (!options.continuous || config.velocity_from_scan) return x;
+    State m = x;
+    m.w = window.current.w;
+    return m;
+  };
   const bool may_skip =
       config.solver == SolverKind::kGaussNewton && config.rematch_translation > 0.0 && config.rematch_rotation > 0.0;
   bool rematch = true;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (rematch) matches = match(samples, map, cur, options.gate, options.continuous, config);
+    if (rematch) matches = match(samples, map, measured(cur), options.gate, options.continuous, config);
     res.iterations = it + 1;
     if (matches.size() < config.min_matches) {
       res.matches = matches.size();
@@ -247,7 +269,7 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
     if (config.solver == SolverKind::kCeres) {
       solve_ceres(matches, window, prev, cur, options, W_motion, config);
     } else {
-      const NormalEquations ne = accumulate(matches, cur, loss, options.continuous, config);
+      const NormalEquations ne = accumulate(matches, measured(cur), loss, options.continuous, config);
       Mat24 H = Mat24::Zero();
       Vec24 g = Vec24::Zero();
       H.bottomRightCorner<12, 12>() = ne.H;
@@ -269,12 +291,13 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
   }
   // Report cost and information at the solution with matches of the final estimate (those of
   // the last iteration when it moved the pose by less than the re-match threshold).
-  if (!(may_skip && res.converged)) matches = match(samples, map, cur, options.gate, options.continuous, config);
+  if (!(may_skip && res.converged))
+    matches = match(samples, map, measured(cur), options.gate, options.continuous, config);
   if (matches.size() < config.min_matches) {
     res.matches = matches.size();
     return res;
   }
-  evaluate_window(matches, window, prev, cur, loss, W_motion, options.continuous, config, res);
+  evaluate_window(matches, window, prev, cur, measured(cur), loss, W_motion, options.continuous, config, res);
   res.previous = prev;
   res.current = cur;
   res.ok = std::isfinite(res.cost);

@@ -33,7 +33,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   odometry::LidarOdometry odom(job.odometry);
   geometry::Trajectory poses;
   io::RowMatrixXd velocity(static_cast<Eigen::Index>(n), 6), stats(static_cast<Eigen::Index>(n), 10);
-  std::size_t fallbacks = 0, degenerate = 0, retried = 0, suspect = 0;
+  std::size_t fallbacks = 0, degenerate = 0, retried = 0, suspect = 0, velocity_resolved = 0;
   Progress progress("odometry " + seq.name(), n);
   for (std::size_t f = 0; f < n; ++f) {
     const std::string kp_path = frame_path(kExtract + "/keypoints", f);
@@ -50,6 +50,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
     degenerate += r.degenerate ? 1 : 0;
     retried += r.retried ? 1 : 0;
     suspect += r.suspect ? 1 : 0;
+    velocity_resolved += r.velocity_resolved ? 1 : 0;
     progress.advance();
   }
   progress.finish();
@@ -65,13 +66,14 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   result.set_attribute(kOdometry, "degenerate_frames", static_cast<std::int64_t>(degenerate));
   result.set_attribute(kOdometry, "retried_frames", static_cast<std::int64_t>(retried));
   result.set_attribute(kOdometry, "suspect_frames", static_cast<std::int64_t>(suspect));
+  result.set_attribute(kOdometry, "velocity_resolved_frames", static_cast<std::int64_t>(velocity_resolved));
   result.set_attribute(kOdometry, "seconds", progress.seconds());
   publish_stage_file(result, kOdometry, job, seq.name());
   io::write_poses(job.output / "poses" / "odometry" / (seq.name() + ".txt"), io::velodyne_to_camera(poses, seq.Tr()));
   spdlog::info(
       "odometry {}: {} frames, {:.1f} frames/s, {} fallbacks, {} degenerate, {} solved again from the wide "
-      "gate, {} suspect",
-      seq.name(), n, progress.rate(), fallbacks, degenerate, retried, suspect);
+      "gate, {} suspect, {} with the scan's own deskew velocity",
+      seq.name(), n, progress.rate(), fallbacks, degenerate, retried, suspect, velocity_resolved);
 }
 
 }  // namespace

@@ -154,6 +154,18 @@ void straight_drive(bool distorted, bool continuous, double tol_t, double tol_r,
 
 TEST(Odometry, SyntheticStraightDriveDiscrete) { straight_drive(false, false, 0.01, 0.05); }
 TEST(Odometry, SyntheticDistortedDriveContinuousTime) { straight_drive(true, true, 0.02, 0.05); }
+// The scan informing the velocity (the estimate before velocity_from_scan went off) and at
+// walking and town speeds: fed back into the deskew within the solve, the pose-implied velocity
+// made this drive diverge (a z velocity shear reads as a roll, 13 m off at frame 1).
+TEST(Odometry, SyntheticDistortedDriveVelocityFromScan) {
+  OdometryConfig c;
+  c.velocity_from_scan = true;
+  straight_drive(true, true, 0.02, 0.05, 10.0, c);
+}
+TEST(Odometry, SyntheticDistortedDriveSlow) {
+  straight_drive(true, true, 0.02, 0.05, 2.0);
+  straight_drive(true, true, 0.02, 0.05, 5.0);
+}
 // Frame 1 from standing still alone (the default) ends 2.7 m off: the 27-voxel search cannot
 // reach 2.5 m. Trying moving guesses finds it.
 TEST(Odometry, SyntheticDriveStartingAtHighwaySpeedWithSpeedGuesses) {

@@ -73,6 +73,17 @@ struct OdometryConfig {
   // --- continuous time ---
   /// When true and the keypoints carry times, each point's pose is T(t) = exp(t varpi^) T_k.
   bool continuous_time = true;
+  /// Whether the scan's points inform the velocity (through their deskew) or only the motion
+  /// prior does, the points being deskewed by the current velocity estimate (off, the default).
+  /// Near standstill a raw scan hardly constrains the velocity (an omega_z twist is almost a yaw
+  /// of the pose), so the sensor's biases push it away from the pose change and the next frames
+  /// are deskewed wrongly (results/odometry/stops.md).
+  bool velocity_from_scan = false;
+  /// Without velocity_from_scan, a frame whose final cost per match exceeds this multiple of the
+  /// median of the last basin_retry_window frames is solved again with its scan informing the
+  /// velocity: the predicted deskew cannot follow a velocity step (a skid-steer turn on the spot
+  /// stopping at once). 0 = never.
+  double velocity_step_cost_ratio = 3.0;
 
   // --- solver ---
   SolverKind solver = SolverKind::kGaussNewton;
@@ -142,6 +153,8 @@ struct FrameResult {
   bool fallback = false;    ///< true when the pose came from the motion prior alone
   bool degenerate = false;  ///< min_eigenvalue below degeneracy_eigenvalue or degeneracy below degeneracy_ratio
   bool retried = false;     ///< solved again from the wide basin (OdometryConfig::basin_retry_ratio)
+  /// solved again with the scan informing its velocity (OdometryConfig::velocity_step_cost_ratio)
+  bool velocity_resolved = false;
   /// The fit stayed far worse than the recent frames' even after the retry: its motion is not to
   /// be trusted (warned).
   bool suspect = false;

@@ -53,6 +53,11 @@ class LidarOdometry {
   void update_threshold(const Mat4& predicted, const Mat4& registered);
   /// The basin retry of OdometryConfig::basin_retry_ratio, when `reg` fits far worse than the
   /// recent frames; sets out.retried / out.suspect.
+  /// Without velocity_from_scan: a frame whose cost per match exceeds velocity_step_cost_ratio x
+  /// the recent median is solved again with the scan informing its velocity; sets
+  /// out.velocity_resolved.
+  void resolve_velocity_step(const std::vector<Sample>& samples, const Window& window, const RegistrationOptions& opt,
+                             const OdometryConfig& config, RegistrationResult& reg, FrameResult& out);
   void retry_from_wide_basin(const std::vector<Sample>& samples, const Window& predicted,
                              const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
                              RegistrationResult& reg, FrameResult& out);
@@ -68,6 +73,7 @@ class LidarOdometry {
   double model_sse_ = 0.0;
   std::size_t model_samples_ = 0;
   std::deque<double> recent_inlier_fractions_;  // of the last basin_retry_window registered frames
+  std::deque<double> recent_costs_per_match_;   // likewise, their final cost over their matches
 };
 
 }  // namespace debias::odometry

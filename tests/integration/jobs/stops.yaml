@@ -1,6 +1,7 @@
 # Raw scans through stops (tests/integration/stops.sh, issue #22): the built-in stop_and_go path
 # at 5 m/s (brake to a stop, stand 1 s, pull away, creep, reverse 2 m, turn 90 degrees on the
-# spot, its yaw rate a step as a skid-steer robot turns), every bias on, motion distortion on and the raw scans kept, at full resolution (at 900
+# spot, its yaw rate a step as a skid-steer robot turns), every bias on, motion distortion on and the
+# raw scans kept, at full resolution (at 900
 # firings a revolution the motion prior outweighs the fewer keypoints and the turn is missed, flagged suspect).
 name: stops
 threads: 2
