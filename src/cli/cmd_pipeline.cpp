@@ -19,6 +19,8 @@ struct PipelineArgs {
   bool force = false;
   bool wait = false;
   std::string sequence;
+  std::string fold;
+  bool merge = false;
   int threads = -1;
   std::string stages;
   std::string model;
@@ -36,6 +38,8 @@ pipeline::StageOptions options(const PipelineArgs& a) {
   o.force = a.force;
   o.wait = a.wait;
   if (!a.sequence.empty()) o.sequence = a.sequence;
+  if (!a.fold.empty()) o.fold = a.fold;
+  o.merge = a.merge;
   if (!a.model.empty()) o.model = a.model;
   return o;
 }
@@ -66,7 +70,6 @@ void add_pipeline_commands(CLI::App& app) {
       {"odometry",
        "lidar odometry per sequence (sequences in parallel) -> store/<seq>/odometry.h5, poses/odometry/<seq>.txt"},
       {"errors", "kappa-window odometry errors against ground truth -> store/<seq>/errors.h5"},
-      {"cv", "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5"},
       {"correct",
        "Algorithm 1 with the cross-validated predictions -> store/<seq>/corrected.h5, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
@@ -81,6 +84,19 @@ void add_pipeline_commands(CLI::App& app) {
       const auto job = load(*args);
       pipeline::run_job(job, options(*args), {name});
     });
+  }
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "cv",
+                          "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5; "
+                          "folds already computed by --fold are merged without refitting",
+                          args);
+    auto* fold = cmd->add_option("--fold", args->fold,
+                                 "only the fold holding out this sequence (all its DOF) -> store/cv/<seq>.h5");
+    cmd->add_flag("--merge", args->merge,
+                  "only combine the complete folds of store/cv/ into store/cv.h5; fails if one is missing")
+        ->excludes(fold);
+    cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"cv"}); });
   }
   {
     auto args = std::make_shared<PipelineArgs>();

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "debias/io/error.hpp"
 #include "debias/io/hdf5_exit.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "debias/version.hpp"
 
 namespace {
@@ -52,6 +53,7 @@ int run(int argc, char** argv) {
   debias::cli::add_bench_command(app);
   debias::cli::add_config_commands(app);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
+  debias::pipeline::install_stop_handlers();
 
   try {
     app.parse(argc, argv);
@@ -61,6 +63,9 @@ int run(int argc, char** argv) {
   } catch (const debias::InputError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const debias::pipeline::StopRequested& e) {
+    spdlog::error("{}", e.what());
+    return debias::pipeline::stop_exit_code(e);
   } catch (const std::filesystem::filesystem_error& e) {
     // A path that cannot be made or written (read-only, not a folder, disk full): the
     // environment, not a bug.

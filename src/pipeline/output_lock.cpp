@@ -22,35 +22,61 @@ std::string holder(int fd) {
   return pid.empty() ? "unknown" : pid;
 }
 
-}  // namespace
-
-OutputLock::OutputLock(const std::filesystem::path& output, bool wait) {
-  const std::filesystem::path path = output / ".lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError("cannot open the lock file '" + path.string() + "': " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    if (err != EWOULDBLOCK) {
-      ::close(fd_);
-      throw InputError("cannot lock '" + path.string() + "': " + std::strerror(err));
-    }
-    const std::string pid = holder(fd_);
-    if (!wait) {
-      ::close(fd_);
-      throw InputError("output folder '" + output.string() + "' is in use by another debias process (pid " + pid +
-                       ", lock " + path.string() + "): wait for it to finish, pass --wait, or use another output");
-    }
-    spdlog::info("output folder {} is in use by pid {}; waiting", output.string(), pid);
-    while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
-    }
-  }
+void write_pid(int fd, const std::filesystem::path& path) {
   const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
     spdlog::warn("cannot write the pid into {}: {}", path.string(), std::strerror(errno));
 }
 
+// Opens and locks `path` (LOCK_EX or LOCK_SH); `what` names it in messages.
+int take(const std::filesystem::path& path, int mode, bool wait, const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError("cannot open the lock file '" + path.string() + "': " + std::strerror(errno));
+  if (::flock(fd, mode | LOCK_NB) == 0) return fd;
+  const int err = errno;
+  if (err != EWOULDBLOCK) {
+    ::close(fd);
+    throw InputError("cannot lock '" + path.string() + "': " + std::strerror(err));
+  }
+  const std::string pid = holder(fd);
+  if (!wait) {
+    ::close(fd);
+    throw InputError(what + " is in use by another debias process (pid " + pid + ", lock " + path.string() +
+                     "): wait for it to finish, pass --wait, or use another output");
+  }
+  spdlog::info("{} is in use by pid {}; waiting", what, pid);
+  while (::flock(fd, mode) != 0 && errno == EINTR) {
+  }
+  return fd;
+}
+
+}  // namespace
+
+OutputLock::OutputLock(const std::filesystem::path& output, bool wait, const std::string& unit) {
+  const std::filesystem::path path = output / ".lock";
+  const std::string folder = "output folder '" + output.string() + "'";
+  if (unit.empty()) {
+    folder_fd_ = take(path, LOCK_EX, wait, folder);
+    write_pid(folder_fd_, path);
+    return;
+  }
+  folder_fd_ = take(path, LOCK_SH, wait, folder);
+  std::error_code ec;
+  std::filesystem::create_directories(output / ".locks", ec);
+  const std::filesystem::path unit_path = output / ".locks" / (unit + ".lock");
+  try {
+    unit_fd_ = take(unit_path, LOCK_EX, wait, "unit " + unit + " of " + folder);
+  } catch (...) {
+    ::close(folder_fd_);
+    throw;
+  }
+  write_pid(unit_fd_, unit_path);
+}
+
 OutputLock::~OutputLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the flock
+  // Closing the last descriptor releases the flock.
+  if (unit_fd_ >= 0) ::close(unit_fd_);
+  if (folder_fd_ >= 0) ::close(folder_fd_);
 }
 
 }  // namespace debias::pipeline

@@ -76,6 +76,15 @@ void check_kappa(const StageContext& ctx) {
   }
 }
 
+// The lock of a unit run (one sequence's per-sequence stages, one cv fold), "" for the folder.
+std::string lock_unit(const StageOptions& options, const std::vector<std::string>& stages) {
+  if (options.fold && stages == std::vector<std::string>{"cv"}) return "fold-" + *options.fold;
+  if (!options.sequence || stages.empty()) return "";
+  for (const auto& s : stages)
+    if (s != "extract" && s != "odometry" && s != "errors") return "";
+  return "sequence-" + *options.sequence;
+}
+
 }  // namespace
 
 void check_stage_names(const std::vector<std::string>& names) {
@@ -102,8 +111,11 @@ void run_stage(const std::string& name, const StageContext& ctx) {
 
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages) {
   check_stage_names(stages);
+  if (options.fold && stages != std::vector<std::string>{"cv"}) throw InputError("--fold is an option of the cv stage");
   prepare_output(job);
-  const OutputLock lock(job.output, options.wait);
+  // A unit (one sequence's per-sequence stages, one cv fold) writes only its own files, so units
+  // of one output run side by side, as a scheduler starts them.
+  const OutputLock lock(job.output, options.wait, lock_unit(options, stages));
   StageContext ctx{job, open_sequences(job), options};
   std::vector<std::string> names;
   for (const auto& s : ctx.sequences) names.push_back(s->name());

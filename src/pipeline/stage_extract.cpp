@@ -15,6 +15,7 @@
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"
 
@@ -167,6 +168,13 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const std::size_t batch = stage.batch_frames;
   std::future<void> writing;
   for (std::size_t b = 0; b < todo.size(); b += batch) {
+    // Before a batch: the batches written so far stay, and a rerun continues after them.
+    if (stop_signal() != 0) {
+      if (writing.valid()) writing.get();
+      stop_point("extract " + seq.name() + " frame " + std::to_string(todo[b]) + " (" +
+                 std::to_string(seq.size() - todo.size() + b) + " of " + std::to_string(seq.size()) +
+                 " frames stored in " + partial.dir.string() + ")");
+    }
     const std::size_t e = std::min(todo.size(), b + batch);
     auto outs = std::make_shared<std::vector<FrameOutput>>(e - b);
     tbb::parallel_for(b, e, [&](std::size_t i) {

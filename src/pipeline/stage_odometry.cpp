@@ -8,6 +8,7 @@
 #include "debias/odometry/lidar_odometry.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"
 
@@ -36,6 +37,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   std::size_t fallbacks = 0, degenerate = 0, retried = 0, suspect = 0;
   Progress progress("odometry " + seq.name(), n);
   for (std::size_t f = 0; f < n; ++f) {
+    stop_point("odometry " + seq.name() + " frame " + std::to_string(f) + " (the odometry restarts from frame 0)");
     const std::string kp_path = frame_path(kExtract + "/keypoints", f);
     cloud::KeypointCloud kp = keypoints_from_matrix(store.read_matrix_f(kp_path));
     kp.has_times = store.has_attribute(kp_path, "has_times") && store.int_attribute(kp_path, "has_times") == 1;

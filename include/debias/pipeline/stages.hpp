@@ -15,6 +15,8 @@ struct StageOptions {
   bool force = false;                   ///< recompute even when complete
   bool wait = false;                    ///< wait for another run on the same output instead of failing
   std::optional<std::string> sequence;  ///< only this sequence (where the stage is per sequence)
+  std::optional<std::string> fold;      ///< cv: only the fold holding out this sequence -> store/cv/<seq>.h5
+  bool merge = false;                   ///< cv: only combine complete folds, fail if one is missing
   std::optional<fs::path> model;        ///< apply: the model file (default <output>/model.h5)
   /// map: which trajectories to map ("odometry", "corrected", "gt"; empty = every one available).
   std::vector<std::string> trajectories;
