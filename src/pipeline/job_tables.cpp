@@ -591,6 +591,28 @@ const FieldTable<MapStage>& map_table() {
   return t;
 }
 
+const FieldTable<UnitResources>& unit_resources_table() {
+  using U = UnitResources;
+  static const FieldTable<U> t{{
+      integer<U>("cpus", &U::cpus, {1, 1024}, "cores (sbatch --cpus-per-task; also the unit's thread count)"),
+      integer<U>("memory_mb", &U::memory_mb, {16, 16777216}, "memory [MiB] (sbatch --mem)"),
+      integer<U>("time_minutes", &U::time_minutes, {1, 525600}, "time limit [min] (sbatch --time)"),
+  }};
+  return t;
+}
+
+const FieldTable<ClusterSpec>& cluster_table() {
+  using C = ClusterSpec;
+  static const FieldTable<C> t{{
+      nested<C>("sequence", &C::sequence, unit_resources_table(), "one sequence's extract, odometry and errors"),
+      nested<C>("fold", &C::fold, unit_resources_table(), "one cv fold: all DOF of one held-out sequence"),
+      nested<C>("finish", &C::finish, unit_resources_table(),
+                "cv merge, correct, train, apply, report, diagnose (and map)"),
+      flag<C>("map", &C::map, "the finish unit also builds the OctoMaps (debias map)"),
+  }};
+  return t;
+}
+
 const FieldTable<Job>& stages_table() {
   static const FieldTable<Job> errors{{
       integer<Job>("kappa", &Job::kappa, {1, 1000}, "window of the odometry errors (paper: 2..20)"),
@@ -649,6 +671,9 @@ const FieldTable<Job>& job_table() {
           .needed(),
       nested<Job>(
           "stages", [](auto& j) -> auto& { return j; }, stages_table(), "each stage's settings"),
+      nested<Job>("cluster", &Job::cluster, cluster_table(),
+                  "resources of the work units `debias submit` gives a scheduler (results do not depend on it)")
+          .in_stage(kNoHash),
   }};
   return t;
 }

@@ -147,6 +147,21 @@ struct MapStage {
   bool keypoints_only = false;
 };
 
+/// What a scheduler gives one work unit of `debias submit`.
+struct UnitResources {
+  int cpus = 2;
+  int memory_mb = 2048;
+  int time_minutes = 60;
+};
+
+/// The `cluster:` block: resources per kind of work unit, and whether the last unit maps.
+struct ClusterSpec {
+  UnitResources sequence{2, 1024, 60};  ///< extract, odometry and errors of one sequence
+  UnitResources fold{2, 1024, 60};      ///< one cv fold (all its DOF)
+  UnitResources finish{2, 2048, 60};    ///< cv merge, correct, train, apply, report, diagnose (map)
+  bool map = false;
+};
+
 struct Job {
   std::string name;
   fs::path source;  ///< the YAML file it came from
@@ -158,6 +173,7 @@ struct Job {
   int kappa = 10;
   CvStage cv;
   MapStage map;
+  ClusterSpec cluster;
 
   [[nodiscard]] fs::path store_dir() const { return output / "store"; }
   [[nodiscard]] fs::path store_path(const std::string& seq) const { return store_dir() / (seq + ".h5"); }
