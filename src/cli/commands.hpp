@@ -11,6 +11,7 @@ void add_evaluate_command(CLI::App& app);
 void add_pipeline_commands(CLI::App& app);  // extract, odometry, errors, cv, train, apply, correct, report, map, run
 void add_inspect_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
-void add_config_commands(CLI::App& app);  // config, schema
+void add_config_commands(CLI::App& app);   // config, schema
+void add_cluster_commands(CLI::App& app);  // submit, status
 
 }  // namespace debias::cli

@@ -52,6 +52,7 @@ int run(int argc, char** argv) {
   debias::cli::add_inspect_command(app);
   debias::cli::add_bench_command(app);
   debias::cli::add_config_commands(app);
+  debias::cli::add_cluster_commands(app);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
   debias::pipeline::install_stop_handlers();
 

@@ -9,6 +9,7 @@
 #include "debias/io/store.hpp"
 #include "debias/pipeline/dataset.hpp"
 #include "debias/pipeline/job.hpp"
+#include "debias/pipeline/stages.hpp"
 #include "stage_files.hpp"
 
 namespace debias::pipeline {
@@ -26,6 +27,13 @@ inline fs::path record_path(const Job& job, const std::string& stage) { return j
 bool record_is_current(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs,
                        const fs::path& output);
 void write_record(const Job& job, const std::string& stage, const std::string& settings_hash, const Inputs& inputs);
+
+/// True when the report (diagnose) record is current for what the stage would read now
+/// (stage_report.cpp, stage_diagnose.cpp): what `debias status` and `debias submit` ask.
+bool report_is_current(const StageContext& ctx);
+bool diagnose_is_current(const StageContext& ctx);
+/// The state of the cv fold holding out `seq` (stage_cv.cpp): complete, stale or missing.
+std::string fold_state(const StageContext& ctx, const std::string& seq);
 
 /// The odometry trajectory (T_w_velo) of `seq`; InputError when its stage is not complete.
 geometry::Trajectory read_odometry(const Job& job, const std::string& seq);

@@ -244,11 +244,16 @@ void run_cv_fold(const StageContext& ctx, const std::string& seq) {
 
 }  // namespace
 
-std::string fold_unit_status(const StageContext& ctx, const std::string& seq) {
-  const CvData d = cv_inputs(ctx);
+std::string fold_state(const StageContext& ctx, const std::string& seq) {
   const fs::path path = fold_path(ctx.job, seq);
-  if (is_current(path, kCvFold, stage_key(fold_hash(ctx.job, seq), d.inputs))) return "complete";
-  return fs::exists(path) ? "stale" : "missing";
+  if (!fs::exists(path)) return fs::exists(path.string() + ".writing") ? "partial" : "missing";
+  try {
+    const CvData d = cv_inputs(ctx);
+    if (is_current(path, kCvFold, stage_key(fold_hash(ctx.job, seq), d.inputs))) return "complete";
+  } catch (const InputError&) {
+    // An input stage not complete: the fold file is of older inputs.
+  }
+  return "stale";
 }
 
 void run_cv(const StageContext& ctx) {

@@ -175,12 +175,23 @@ std::vector<SequenceInputs> load(const StageContext& ctx, const std::vector<std:
   return seqs;
 }
 
+/// What diagnose reads: the training sequences' stage files and the cv stage.
+Inputs diagnose_inputs(const StageContext& ctx) {
+  Inputs inputs = training_inputs(ctx.job, ctx.with_ground_truth());
+  inputs.add("cv", identity_or_none(cv_store_path(ctx.job), "cv"));
+  return inputs;
+}
+
 }  // namespace
+
+bool diagnose_is_current(const StageContext& ctx) {
+  return record_is_current(ctx.job, "diagnose", ctx.job.hash("cv"), diagnose_inputs(ctx),
+                           ctx.job.output / "diagnosis.md");
+}
 
 void run_diagnose(const StageContext& ctx) {
   const Job& job = ctx.job;
-  Inputs inputs = training_inputs(job, ctx.with_ground_truth());
-  inputs.add("cv", identity_or_none(cv_store_path(job), "cv"));
+  const Inputs inputs = diagnose_inputs(ctx);
   if (!ctx.options.force && record_is_current(job, "diagnose", job.hash("cv"), inputs, job.output / "diagnosis.md")) {
     spdlog::info("diagnose: complete for this job, skipped");
     return;

@@ -41,6 +41,10 @@ Inputs report_inputs(const StageContext& ctx) {
 
 }  // namespace
 
+bool report_is_current(const StageContext& ctx) {
+  return record_is_current(ctx.job, "report", ctx.job.hash("cv"), report_inputs(ctx), ctx.job.output / "report.md");
+}
+
 void run_report(const StageContext& ctx) {
   const Job& job = ctx.job;
   const Inputs inputs = report_inputs(ctx);
