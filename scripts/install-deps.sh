@@ -10,6 +10,7 @@ PACKAGES=(
   libspdlog-dev libfmt-dev libnanoflann-dev libgtest-dev libgmock-dev
   libbenchmark-dev libembree-dev libopenmpi-dev
   clang-format python3 python3-jsonschema python3-yaml python3-numpy python3-h5py python3-sklearn
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -37,14 +37,15 @@ endif()
 
 # Tests that drive the `debias` command end to end: each script in tests/<folder> becomes
 # <label>.<name>, run as `bash script DEBIAS SOURCE_DIR DATA_DIR`. integration: end to end;
-# faults: the fault cases of issue #18 (results/reliability.md).
+# faults: the fault cases of issue #18 (results/reliability.md). A script exits 77 to be skipped
+# (integration.slurm without the Slurm binaries).
 function(add_script_tests folder label timeout)
   file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.sh)
   foreach(script ${scripts})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME ${label}.${name}
       COMMAND bash ${script} $<TARGET_FILE:debias> ${CMAKE_SOURCE_DIR} ${DEBIAS_SHARED_DATA})
-    set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+    set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
   endforeach()
 endfunction()
 add_script_tests(integration integration 900)
