@@ -14,6 +14,7 @@
 
 #include "debias/io/error.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "output_lock.hpp"
 #include "stage_files.hpp"
 
@@ -104,6 +105,7 @@ void run_stage(const std::string& name, const StageContext& ctx) {
   tbb::task_arena arena(threads);
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("stage {} ({} threads)", name, threads);
+  stop_point("the start of stage " + name);
   arena.execute([&] { it->second(ctx); });
   spdlog::info("stage {} done in {:.1f} s", name,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

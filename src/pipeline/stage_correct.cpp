@@ -11,6 +11,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "model_selection.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
@@ -98,6 +99,7 @@ void run_train(const StageContext& ctx) {
     Eigen::VectorXd y;
     const std::string& feature = job.cv.features.at(job.cv.dofs[k]);
     stack_training(all, feature, static_cast<int>(job.cv.dofs[k]), job.cv.target_clip, X, y);
+    stop_point("train " + to_string(job.cv.dofs[k]) + " (model.h5 is written only when every fit is done)");
     models[k] = gp::fit_gp(X, y, job.cv.gp);
     if (job.cv.select_by_inner_cv)
       inner[k] = inner_predictions(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.cv);

@@ -1,8 +1,8 @@
 """Compares two HDF5 files object by object: every dataset bit for bit, every attribute equal.
 
-Usage: compare_stores.py A B [--ignore-attr NAME ...]
+Usage: compare_stores.py A B [--ignore-attr NAME ...] [--ignore-object PATH ...]
 The attributes a write stamps (identity, and timings) differ between two runs of the same
-computation; name them with --ignore-attr.
+computation; name them with --ignore-attr, and datasets of timings with --ignore-object.
 """
 import sys
 
@@ -22,14 +22,18 @@ def walk(f):
 
 def main():
     args = sys.argv[1:]
-    ignore = set()
-    while "--ignore-attr" in args:
-        i = args.index("--ignore-attr")
-        ignore.add(args[i + 1])
-        del args[i : i + 2]
+    ignore, skip = set(), set()
+    for flag, into in (("--ignore-attr", ignore), ("--ignore-object", skip)):
+        while flag in args:
+            i = args.index(flag)
+            into.add(args[i + 1])
+            del args[i : i + 2]
     a_path, b_path = args
     a, b = h5py.File(a_path, "r"), h5py.File(b_path, "r")
     oa, ob = walk(a), walk(b)
+    for name in skip:
+        oa.pop(name, None)
+        ob.pop(name, None)
     problems = []
     if set(oa) != set(ob):
         problems.append(f"objects only in {a_path}: {sorted(set(oa) - set(ob))[:5]}, "
