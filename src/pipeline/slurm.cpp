@@ -163,6 +163,39 @@ std::string now_text() {
   return buf;
 }
 
+/// The latest job id of every unit recorded in submitted.json.
+std::map<std::string, std::string> latest_jobs(const Job& job) {
+  std::map<std::string, std::string> job_of;
+  for (const auto& rec : read_submitted(job))
+    for (const auto& [unit, id] : rec.at("units").items()) job_of[unit] = id.get<std::string>();
+  return job_of;
+}
+
+/// job id -> "STATE" or "STATE (reason)" for the jobs the controller still knows.
+std::map<std::string, std::string> scheduler_states(const std::map<std::string, std::string>& job_of) {
+  std::map<std::string, std::string> state_of;
+  if (job_of.empty()) return state_of;
+  std::string ids;
+  for (const auto& [unit, id] : job_of) ids += (ids.empty() ? "" : ",") + id;
+  // -t all: finished jobs too, while the controller remembers them (MinJobAge); -r: one line per array task.
+  const CommandResult r = run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i|%T|%r", "-j", ids});
+  if (r.status != 0) throw InputError("squeue failed (exit " + std::to_string(r.status) + "): " + trimmed(r.output));
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    const auto a = line.find('|'), b = line.rfind('|');
+    if (a == std::string::npos || a == b) continue;
+    const std::string reason = line.substr(b + 1);
+    state_of[line.substr(0, a)] = line.substr(a + 1, b - a - 1) + (reason == "None" ? "" : " (" + reason + ")");
+  }
+  return state_of;
+}
+
+bool still_queued(const std::string& state) {
+  for (const char* s : {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "SUSPENDED", "REQUEUED", "RESIZING"})
+    if (state.rfind(s, 0) == 0) return true;
+  return false;
+}
+
 }  // namespace
 
 void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
@@ -200,9 +233,23 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
     out << "every unit is complete in the stores; nothing submitted\n";
     return;
   }
-  if (!o.dry_run) fs::create_directories(slurm_dir(job) / "logs");
+  if (!o.dry_run) {
+    // Units of an earlier submit still queued or running would be submitted twice.
+    const auto job_of = latest_jobs(job);
+    const auto state_of = scheduler_states(job_of);
+    std::string queued;
+    for (const auto& [unit, id] : job_of)
+      if (const auto it = state_of.find(id); it != state_of.end() && still_queued(it->second))
+        queued += (queued.empty() ? "" : ", ") + unit + " (job " + id + " " + it->second + ")";
+    if (!queued.empty())
+      throw InputError("submit " + job.source.string() + ": units of an earlier submit are still queued or running: " +
+                       queued + "; wait for them (debias status --engine slurm) or scancel them, then submit again");
+    fs::create_directories(slurm_dir(job) / "logs");
+  }
 
-  json record = {{"time", now_text()}, {"job", fs::absolute(job.source).string()}, {"units", json::object()}};
+  json all = o.dry_run ? json::array() : read_submitted(job);
+  all.push_back({{"time", now_text()}, {"job", fs::absolute(job.source).string()}, {"units", json::object()}});
+  json& record = all.back();
   std::vector<std::string> waits;  // job ids the next batch waits for
   for (const Batch* b : todo) {
     const std::string script = sbatch_header(job, o, *b) + b->body;
@@ -230,7 +277,8 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
                        "): " + trimmed(r.output));
     std::string after;
     for (const auto& w : waits) after += (after.empty() ? " (after " : ", ") + w;
-    out << "submitted " << b->name << (b->tasks.empty() ? "" : " (" + std::to_string(b->tasks.size()) + " tasks)")
+    const std::size_t n = b->tasks.size();
+    out << "submitted " << b->name << (n == 0 ? "" : " (" + std::to_string(n) + (n == 1 ? " task)" : " tasks)"))
         << " as job " << id << (after.empty() ? "" : after + ")") << "\n";
     if (b->tasks.empty()) {
       record["units"][b->name] = id;
@@ -239,35 +287,17 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
         record["units"][(b->name == "sequences" ? "sequence " : "fold ") + b->table[t]] = id + "_" + std::to_string(t);
     }
     waits.push_back(id);
+    // Recorded after each sbatch: if a later one fails, the jobs already queued are still known.
+    io::write_file_atomically(submitted_path(job), all.dump(2) + "\n");
   }
-  if (o.dry_run) return;
-  json all = read_submitted(job);
-  all.push_back(record);
-  io::write_file_atomically(submitted_path(job), all.dump(2) + "\n");
 }
 
 void print_status(const Job& job, bool scheduler, std::ostream& out) {
   StageContext ctx{job, open_sequences(job), {}};
   const UnitStates units = unit_states(ctx);
-  std::map<std::string, std::string> job_of;  // unit -> latest job id
-  if (scheduler)
-    for (const auto& rec : read_submitted(job))
-      for (const auto& [unit, id] : rec.at("units").items()) job_of[unit] = id.get<std::string>();
-  std::map<std::string, std::string> state_of;  // job id -> scheduler state
-  if (scheduler && !job_of.empty()) {
-    std::string ids;
-    for (const auto& [unit, id] : job_of) ids += (ids.empty() ? "" : ",") + id;
-    // -t all: finished jobs too, while the controller remembers them (MinJobAge); -r: one line per array task.
-    const CommandResult r = run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i|%T|%r", "-j", ids});
-    if (r.status != 0) throw InputError("squeue failed (exit " + std::to_string(r.status) + "): " + trimmed(r.output));
-    std::istringstream lines(r.output);
-    for (std::string line; std::getline(lines, line);) {
-      const auto a = line.find('|'), b = line.rfind('|');
-      if (a == std::string::npos || a == b) continue;
-      const std::string reason = line.substr(b + 1);
-      state_of[line.substr(0, a)] = line.substr(a + 1, b - a - 1) + (reason == "None" ? "" : " (" + reason + ")");
-    }
-  }
+  const std::map<std::string, std::string> job_of =
+      scheduler ? latest_jobs(job) : std::map<std::string, std::string>{};  // unit -> latest job id
+  const std::map<std::string, std::string> state_of = scheduler_states(job_of);
   const auto sched = [&](const std::string& unit) -> std::string {
     if (!scheduler) return "";
     const auto it = job_of.find(unit);

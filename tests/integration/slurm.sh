@@ -131,6 +131,12 @@ grep -q "cv: .* folds from" "$tmp/one/slurm/logs/"finish-*.log || { echo "the fi
 out="$tmp/two"
 "$debias" submit "$job" --set output="$out" "${sets[@]}" > "$tmp/submit2.txt"
 task=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[-1]["units"]["sequence s01"])' "$out/slurm/submitted.json")
+# While its units are queued, a second submit is refused instead of submitting them twice.
+set +e
+"$debias" submit "$job" --set output="$out" "${sets[@]}" > "$tmp/twice.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "still queued or running" "$tmp/twice.txt" || { echo "a submit while queued: exit $rc"; cat "$tmp/twice.txt"; exit 1; }
 cancelled=0
 for _ in $(seq 3000); do
   if [ "$(squeue -h -t all -o %T -j "$task")" = RUNNING ] && ls "$out/store/s01/extract.partial/"batch_*.h5 > /dev/null 2>&1; then
