@@ -28,8 +28,10 @@ void write_pid(int fd, const std::filesystem::path& path) {
     spdlog::warn("cannot write the pid into {}: {}", path.string(), std::strerror(errno));
 }
 
-// Opens and locks `path` (LOCK_EX or LOCK_SH); `what` names it in messages.
-int take(const std::filesystem::path& path, int mode, bool wait, const std::string& what) {
+// Opens and locks `path` (LOCK_EX or LOCK_SH); `what` names it in messages, `no_pid` says who
+// holds it when the file names no pid (holders of a shared lock write none).
+int take(const std::filesystem::path& path, int mode, bool wait, const std::string& what,
+         const std::string& no_pid = "") {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError("cannot open the lock file '" + path.string() + "': " + std::strerror(errno));
   if (::flock(fd, mode | LOCK_NB) == 0) return fd;
@@ -39,12 +41,13 @@ int take(const std::filesystem::path& path, int mode, bool wait, const std::stri
     throw InputError("cannot lock '" + path.string() + "': " + std::strerror(err));
   }
   const std::string pid = holder(fd);
+  const std::string by = pid == "unknown" && !no_pid.empty() ? no_pid : "another debias process (pid " + pid;
   if (!wait) {
     ::close(fd);
-    throw InputError(what + " is in use by another debias process (pid " + pid + ", lock " + path.string() +
+    throw InputError(what + " is in use by " + by + ", lock " + path.string() +
                      "): wait for it to finish, pass --wait, or use another output");
   }
-  spdlog::info("{} is in use by pid {}; waiting", what, pid);
+  spdlog::info("{} is in use by {}); waiting", what, by);
   while (::flock(fd, mode) != 0 && errno == EINTR) {
   }
   return fd;
@@ -56,7 +59,8 @@ OutputLock::OutputLock(const std::filesystem::path& output, bool wait, const std
   const std::filesystem::path path = output / ".lock";
   const std::string folder = "output folder '" + output.string() + "'";
   if (unit.empty()) {
-    folder_fd_ = take(path, LOCK_EX, wait, folder);
+    folder_fd_ = take(path, LOCK_EX, wait, folder,
+                      "debias work units (their pids in " + (output / ".locks").string() + "/*.lock");
     write_pid(folder_fd_, path);
     return;
   }
@@ -74,8 +78,14 @@ OutputLock::OutputLock(const std::filesystem::path& output, bool wait, const std
 }
 
 OutputLock::~OutputLock() {
-  // Closing the last descriptor releases the flock.
-  if (unit_fd_ >= 0) ::close(unit_fd_);
+  // The pid is wiped before the lock is released, so a file naming a pid names a holder (a
+  // process killed keeps its pid there, until the next holder overwrites it).
+  if (unit_fd_ >= 0) {
+    [[maybe_unused]] const int rc = ::ftruncate(unit_fd_, 0);
+    ::close(unit_fd_);  // closing the last descriptor releases the flock
+  } else if (folder_fd_ >= 0) {
+    [[maybe_unused]] const int rc = ::ftruncate(folder_fd_, 0);
+  }
   if (folder_fd_ >= 0) ::close(folder_fd_);
 }
 

@@ -171,7 +171,7 @@ std::map<std::string, std::string> latest_jobs(const Job& job) {
   return job_of;
 }
 
-/// job id -> "STATE" or "STATE (reason)" for the jobs the controller still knows.
+/// job id -> "STATE" or "STATE (reason)" (squeue, else sacct) for the jobs the scheduler knows.
 std::map<std::string, std::string> scheduler_states(const std::map<std::string, std::string>& job_of) {
   std::map<std::string, std::string> state_of;
   if (job_of.empty()) return state_of;
@@ -179,13 +179,28 @@ std::map<std::string, std::string> scheduler_states(const std::map<std::string, 
   for (const auto& [unit, id] : job_of) ids += (ids.empty() ? "" : ",") + id;
   // -t all: finished jobs too, while the controller remembers them (MinJobAge); -r: one line per array task.
   const CommandResult r = run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i|%T|%r", "-j", ids});
-  if (r.status != 0) throw InputError("squeue failed (exit " + std::to_string(r.status) + "): " + trimmed(r.output));
+  // When the controller knows none of the ids, squeue fails with "Invalid job id specified".
+  if (r.status != 0 && r.output.find("Invalid job id") == std::string::npos)
+    throw InputError("squeue failed (exit " + std::to_string(r.status) + "): " + trimmed(r.output));
   std::istringstream lines(r.output);
   for (std::string line; std::getline(lines, line);) {
     const auto a = line.find('|'), b = line.rfind('|');
     if (a == std::string::npos || a == b) continue;
     const std::string reason = line.substr(b + 1);
     state_of[line.substr(0, a)] = line.substr(a + 1, b - a - 1) + (reason == "None" ? "" : " (" + reason + ")");
+  }
+  // Jobs the controller has forgotten (MinJobAge, 300 s by default) are in the accounting, where
+  // there is one; without (accounting_storage/none) sacct fails and they stay unknown.
+  std::string forgotten;
+  for (const auto& [unit, id] : job_of)
+    if (!state_of.count(id)) forgotten += (forgotten.empty() ? "" : ",") + id;
+  if (forgotten.empty()) return state_of;
+  const CommandResult acct = run_command({"sacct", "-n", "-P", "-X", "-o", "JobID,State", "-j", forgotten});
+  if (acct.status != 0) return state_of;
+  std::istringstream rows(acct.output);
+  for (std::string row; std::getline(rows, row);) {
+    const auto bar = row.find('|');
+    if (bar != std::string::npos) state_of.emplace(row.substr(0, bar), trimmed(row.substr(bar + 1)));
   }
   return state_of;
 }
@@ -309,7 +324,7 @@ void print_status(const Job& job, bool scheduler, std::ostream& out) {
   char line[256];
   std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-10s %-10s", "sequence", "extract", "odometry", "errors",
                 "fold");
-  out << line << (scheduler ? "  scheduler" : "") << "\n";
+  out << line << (scheduler ? "  scheduler: sequence unit; fold unit" : "") << "\n";
   for (std::size_t i = 0; i < ctx.sequences.size(); ++i) {
     const auto& s = *ctx.sequences[i];
     std::string fold = "n/a";

@@ -271,8 +271,9 @@ void run_cv(const StageContext& ctx) {
   std::vector<bool> from_file(d.gt.size(), false);
   for (std::size_t f = 0; f < d.gt.size(); ++f) {
     const std::string& seq = d.gt[f]->name();
-    from_file[f] =
-        !ctx.options.force && is_current(fold_path(job, seq), kCvFold, stage_key(fold_hash(job, seq), d.inputs));
+    // --force recomputes the folds, except with --merge, which only ever copies them.
+    from_file[f] = (ctx.options.merge || !ctx.options.force) &&
+                   is_current(fold_path(job, seq), kCvFold, stage_key(fold_hash(job, seq), d.inputs));
     if (!from_file[f]) todo.push_back(f);
   }
   if (ctx.options.merge && !todo.empty()) {

@@ -28,3 +28,19 @@ for name in a["extract/features"]:
 assert np.array_equal(a["odometry/poses"][:], b["odometry/poses"][:]), "odometry differs"
 print("lock: outputs identical to a run alone")
 PY
+
+# A work unit (one sequence's stages, one cv fold) holds the folder's lock shared and its own
+# exclusively: the same unit again and a whole run are refused, naming who holds the lock.
+"$debias" run "$job" --set output="$out/units" --stages extract,odometry --sequence r0 2> "$out/unit.log" &
+unit=$!
+for _ in $(seq 100); do [ -s "$out/units/.locks/sequence-r0.lock" ] && break; sleep 0.1; done
+rc=0
+"$debias" run "$job" --set output="$out/units" --stages extract --sequence r0 2> "$out/unit2.log" || rc=$?
+[ "$rc" -eq 2 ] && grep -q "unit sequence-r0 of output folder .* in use by another debias process (pid $unit" "$out/unit2.log" || {
+  echo "FAIL: the same unit twice: exit $rc"; cat "$out/unit2.log"; exit 1; }
+rc=0
+"$debias" run "$job" --set output="$out/units" --stages extract,odometry 2> "$out/whole.log" || rc=$?
+[ "$rc" -eq 2 ] && grep -q "in use by debias work units" "$out/whole.log" || {
+  echo "FAIL: a whole run beside a unit: exit $rc"; cat "$out/whole.log"; exit 1; }
+wait "$unit"
+echo "ok   a unit excludes the same unit and a whole run"
