@@ -4,7 +4,8 @@
 #   1. every unit submitted, run to the end: report.json and every trajectory identical to a
 #      local `debias run` of the same job;
 #   2. one sequence task cancelled (scancel) mid-extract: its dependents are cancelled, a second
-#      `debias submit` resubmits only the incomplete units, and the end is identical again.
+#      `debias submit` resubmits only the incomplete units; the resubmitted task is requeued
+#      (scontrol requeue, as on preemption) mid-extract and resumes; the end is identical again.
 # `debias status` is shown before and after. Skipped (exit 77) without the Slurm binaries.
 # Usage: slurm.sh DEBIAS SOURCE_DIR DATA_DIR
 set -euo pipefail
@@ -158,9 +159,30 @@ grep -q "stopped by SIGTERM" "$out/slurm/logs/sequences-"*_1.log || { echo "no c
 grep -q "1 of 5 sequence units, 4 of 4 fold units, 1 of 1 finish unit" "$tmp/resubmit.txt" || {
   echo "the resubmission is not just the incomplete units"; exit 1; }
 grep -q "^#SBATCH --array=1$" "$out/slurm/sequences.sbatch" || { echo "sequences.sbatch: not only s01"; exit 1; }
+# The resubmitted task requeued by the scheduler (as on preemption) once it stored another batch:
+# SIGTERM, back to the queue (released at once instead of after Slurm's requeue delay), resumed.
+task=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[-1]["units"]["sequence s01"])' "$out/slurm/submitted.json")
+stored=$(ls "$out/store/s01/extract.partial/" | grep -c "^batch_" || true)
+for _ in $(seq 3000); do
+  now=$(ls "$out/store/s01/extract.partial/" 2> /dev/null | grep -c "^batch_" || true)
+  [ "$(squeue -h -t all -o %T -j "$task")" = RUNNING ] && [ "$now" -gt "$stored" ] && break
+  sleep 0.1
+done
+scontrol requeue "$task"
+for _ in $(seq 200); do  # until it is back in the queue, held by the requeue delay; then released
+  case "$(squeue -h -t all -o '%T %r' -j "$task")" in
+    "PENDING BeginTime") scontrol update JobId="$task" StartTime=now ;;
+    "PENDING "* | RUNNING* | COMPLETED*) break ;;
+  esac
+  sleep 0.1
+done
+echo "case 2: requeued $task after $now of 15 batches"
 wait_idle || { show_logs "$out"; exit 1; }
+log=$(ls "$out/slurm/logs/sequences-${task%_*}_1.log")
+grep -q "stopped by SIGTERM" "$log" || { echo "the requeued task did not stop cleanly"; cat "$log"; exit 1; }
+echo "case 2: the requeued task ran $(grep -c 'stage extract (' "$log") times, extraction resumed $(grep -c '(resuming)' "$log") times"
 "$debias" status "$job" --set output="$out" "${sets[@]}" --engine slurm | tee "$tmp/status-after.txt"
 grep -q "units: 5 of 5 sequence, 4 of 4 fold, finish complete" "$tmp/status-after.txt"
-grep -q "extract s01: .*(resuming)" "$out/slurm/logs/sequences-"*_1.log || { echo "s01 did not resume its extraction"; exit 1; }
+grep -q "extract s01: .*(resuming)" "$log" || { echo "s01 did not resume its extraction"; exit 1; }
 identical "$out"
 echo "slurm: ok"
