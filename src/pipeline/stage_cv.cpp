@@ -1,6 +1,9 @@
 // cv: leave-one-sequence-out cross-validation. For each sequence with ground truth and each
 // corrected DOF, fit the GP on the other sequences and predict the held-out one. (fold, DOF)
-// pairs run as parallel TBB tasks; the GP's own restarts nest inside.
+// pairs run as parallel TBB tasks; the GP's own restarts nest inside. A fold can also run as its
+// own unit (`cv --fold SEQ` -> store/cv/<seq>.h5); the plain stage then copies it into cv.h5.
+// Both write a fold through write_fold(), and a fold's seeds depend only on its index in the
+// job's sequences with ground truth, so the two give the same bits.
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
