@@ -14,6 +14,7 @@
 
 #include "debias/io/error.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
 #include "output_lock.hpp"
 #include "stage_files.hpp"
 
@@ -76,6 +77,15 @@ void check_kappa(const StageContext& ctx) {
   }
 }
 
+// The lock of a unit run (one sequence's per-sequence stages, one cv fold), "" for the folder.
+std::string lock_unit(const StageOptions& options, const std::vector<std::string>& stages) {
+  if (options.fold && stages == std::vector<std::string>{"cv"}) return "fold-" + *options.fold;
+  if (!options.sequence || stages.empty()) return "";
+  for (const auto& s : stages)
+    if (s != "extract" && s != "odometry" && s != "errors") return "";
+  return "sequence-" + *options.sequence;
+}
+
 }  // namespace
 
 void check_stage_names(const std::vector<std::string>& names) {
@@ -95,6 +105,7 @@ void run_stage(const std::string& name, const StageContext& ctx) {
   tbb::task_arena arena(threads);
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("stage {} ({} threads)", name, threads);
+  stop_point("the start of stage " + name);
   arena.execute([&] { it->second(ctx); });
   spdlog::info("stage {} done in {:.1f} s", name,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -102,8 +113,11 @@ void run_stage(const std::string& name, const StageContext& ctx) {
 
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages) {
   check_stage_names(stages);
+  if (options.fold && stages != std::vector<std::string>{"cv"}) throw InputError("--fold is an option of the cv stage");
   prepare_output(job);
-  const OutputLock lock(job.output, options.wait);
+  // A unit (one sequence's per-sequence stages, one cv fold) writes only its own files, so units
+  // of one output run side by side, as a scheduler starts them.
+  const OutputLock lock(job.output, options.wait, lock_unit(options, stages));
   StageContext ctx{job, open_sequences(job), options};
   std::vector<std::string> names;
   for (const auto& s : ctx.sequences) names.push_back(s->name());
