@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Which bias source of the simulated sensor moves the odometry most (issue #22): runs
-# jobs/bench-odometry-bias.yaml (KITTI 07 and 05 paths, 800 frames each, deskewed) with every
+# jobs/bench-odometry-bias.yaml (KITTI 07 and 05 paths, 400 frames each, deskewed) with every
 # source on, with each source alone at its default size and with none, then tabulates the devkit
 # drift per sequence into results/odometry/bias-sources.md.
 #   scripts/bench_bias_sources.sh [--set key=value ...]   # extra settings for every run (e.g. odometry)
@@ -28,7 +28,7 @@ done
 import json, sys
 root = sys.argv[1]
 print("# Which bias source moves the odometry most\n")
-print("Written by `scripts/bench_bias_sources.sh` from `jobs/bench-odometry-bias.yaml`: the first 800")
+print("Written by `scripts/bench_bias_sources.sh` from `jobs/bench-odometry-bias.yaml`: the first 400")
 print("frames of the KITTI 07 and 05 paths, deskewed scans, each bias source of the simulated HDL-64E")
 print("alone at its default size. Devkit t_err (%) and r_err (deg/100 m) of the odometry.\n")
 print("| biases | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
