@@ -147,18 +147,21 @@ struct MapStage {
   bool keypoints_only = false;
 };
 
-/// What a scheduler gives one work unit of `debias submit`.
+/// What a scheduler gives one work unit of `debias submit`. One default for every kind of unit
+/// (the field tables take a struct's own initializers as the defaults), sized from the costs
+/// measured in results/cluster.md: the largest KITTI sequence, fold or finish needs well under
+/// 1 GiB and 20 minutes of 2 cores.
 struct UnitResources {
   int cpus = 2;
-  int memory_mb = 2048;
+  int memory_mb = 1024;
   int time_minutes = 60;
 };
 
 /// The `cluster:` block: resources per kind of work unit, and whether the last unit maps.
 struct ClusterSpec {
-  UnitResources sequence{2, 1024, 60};  ///< extract, odometry and errors of one sequence
-  UnitResources fold{2, 1024, 60};      ///< one cv fold (all its DOF)
-  UnitResources finish{2, 2048, 60};    ///< cv merge, correct, train, apply, report, diagnose (map)
+  UnitResources sequence;  ///< extract, odometry and errors of one sequence
+  UnitResources fold;      ///< one cv fold (all its DOF)
+  UnitResources finish;    ///< cv merge, correct, train, apply, report, diagnose (map)
   bool map = false;
 };
 
