@@ -209,9 +209,7 @@ void LidarOdometry::retry_from_wide_basin(const std::vector<Sample>& samples, co
                                           const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
                                           RegistrationResult& reg, FrameResult& out) {
   if (!reg.ok || config_.basin_retry_ratio <= 0.0 || recent_inlier_fractions_.size() < 5 || samples.empty()) return;
-  std::vector<double> recent(recent_inlier_fractions_.begin(), recent_inlier_fractions_.end());
-  std::nth_element(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(recent.size() / 2), recent.end());
-  const double typical = recent[recent.size() / 2];
+  const double typical = median(recent_inlier_fractions_);
   const auto fraction = [&](const RegistrationResult& r) {
     return static_cast<double>(r.inliers) / static_cast<double>(samples.size());
   };

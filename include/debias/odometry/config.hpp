@@ -74,7 +74,8 @@ struct OdometryConfig {
   /// When true and the keypoints carry times, each point's pose is T(t) = exp(t varpi^) T_k.
   bool continuous_time = true;
   /// Whether the scan's points inform the velocity (through their deskew) or only the motion
-  /// prior does, the points being deskewed by the current velocity estimate (off, the default).
+  /// prior does, the points being deskewed by the velocity predicted before the solve and held
+  /// fixed (off, the default).
   /// Near standstill a raw scan hardly constrains the velocity (an omega_z twist is almost a yaw
   /// of the pose), so the sensor's biases push it away from the pose change and the next frames
   /// are deskewed wrongly (results/odometry/stops.md).
