@@ -4,7 +4,8 @@
 # source on, with each source alone at its default size and with none, then tabulates the devkit
 # drift per sequence into results/odometry/bias-sources.md.
 #   scripts/bench_bias_sources.sh [--set key=value ...]   # extra settings for every run (e.g. odometry)
-#   DEBIAS_BIAS_OUT=/tmp/b scripts/bench_bias_sources.sh  # another output root
+#   DEBIAS_BIAS_OUT=/tmp/b scripts/bench_bias_sources.sh  # another output root (table: /tmp/b.md)
+#   DEBIAS_BIAS_OUT=results/odometry/bias-sources-X scripts/bench_bias_sources.sh --set stages.odometry.KEY=VALUE
 set -euo pipefail
 cd "$(dirname "$0")/.."
 debias=${DEBIAS_BUILD:-build}/debias
@@ -24,11 +25,12 @@ for name in none calibration footprint range_walk all; do
   echo "== $name: ${sources[$name]} ${extra[*]}" >&2
   "$debias" run "$job" "${sets[@]}" "${extra[@]}" --stages extract,odometry,errors,report
 done
-"${DEBIAS_PYTHON:-/usr/bin/python3}" - "$root" > "$root/../bias-sources.md" <<'PY'
+"${DEBIAS_PYTHON:-/usr/bin/python3}" - "$root" "${extra[*]}" > "$root.md" <<'PY'
 import json, sys
-root = sys.argv[1]
+root, settings = sys.argv[1], sys.argv[2]
 print("# Which bias source moves the odometry most\n")
-print("Written by `scripts/bench_bias_sources.sh` from `jobs/bench-odometry-bias.yaml`: the first 400")
+command = ("scripts/bench_bias_sources.sh " + settings).strip()
+print(f"Written by `{command}` from `jobs/bench-odometry-bias.yaml`: the first 400")
 print("frames of the KITTI 07 and 05 paths, deskewed scans, each bias source of the simulated HDL-64E")
 print("alone at its default size. Devkit t_err (%) and r_err (deg/100 m) of the odometry.\n")
 print("| biases | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
@@ -41,4 +43,4 @@ for name in ["none", "calibration", "footprint", "range_walk", "all"]:
     print(f"| {name} | {m('07','t_err_pct'):.4f} % | {m('05','t_err_pct'):.4f} % | "
           f"{m('07','r_err_deg_per_100m'):.4f} | {m('05','r_err_deg_per_100m'):.4f} |")
 PY
-echo "table: $root/../bias-sources.md" >&2
+echo "table: $root.md" >&2

@@ -66,6 +66,19 @@ void apply_step(const Vec24& dx, State& prev, State& cur) {
 
 bool finite_state(const State& x) { return x.T.allFinite() && x.w.allFinite(); }
 
+/// sqrt(1 + (r n.e / elevation_weight_range)^2) for a point p (sensor frame) on a plane of world
+/// normal n, with e the unit direction in which p moves when its laser's elevation angle grows.
+double elevation_sigma_scale(const Vec3& p, const Mat4& T_w_s, const Vec3& n_world, const OdometryConfig& config) {
+  const double horizontal = p.head<2>().norm();
+  const double r = p.norm();
+  if (r <= 0.0 || horizontal <= 0.0) return 1.0;
+  const double sin_el = p.z() / r, cos_el = horizontal / r;
+  const Vec3 e(-sin_el * p.x() / horizontal, -sin_el * p.y() / horizontal, cos_el);
+  const Vec3 n = T_w_s.topLeftCorner<3, 3>().transpose() * n_world;
+  const double lever = r * n.dot(e) / config.elevation_weight_range;
+  return std::sqrt(1.0 + lever * lever);
+}
+
 }  // namespace
 
 std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map, const State& x, double gate,
@@ -97,6 +110,7 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
         c.planar = s.planar && nb.point->planar;
         c.n = nb.point->normal;
       }
+      if (c.planar && config.elevation_weight_range > 0.0) c.sigma_scale = elevation_sigma_scale(s.p, Ti, c.n, config);
       out.push_back(c);
     }
   });
@@ -124,7 +138,7 @@ NormalEquations accumulate(const std::vector<Correspondence>& matches, const Sta
       const Vec3 e = measurement_error(x.T, x.w, c.p, c.q, c.t, continuous, &Je, &Jw);
       if (!scan_informs_velocity) Jw.setZero();
       if (c.planar) {
-        const Vec3 nw = c.n * inv_plane;
+        const Vec3 nw = c.n * (inv_plane / c.sigma_scale);
         const double r = nw.dot(e);
         Eigen::Matrix<double, 1, 12> J;
         J << nw.transpose() * Je, nw.transpose() * Jw;
@@ -211,8 +225,9 @@ void solve_ceres(const std::vector<Correspondence>& matches, const Window& windo
   }
   for (const Correspondence& c : matches) {
     if (c.planar) {
-      problem.AddResidualBlock(new PointToPlaneCost(c.p, c.q, c.n, c.t, options.continuous, config.plane_sigma), &loss,
-                               p2, measured_w);
+      problem.AddResidualBlock(
+          new PointToPlaneCost(c.p, c.q, c.n, c.t, options.continuous, config.plane_sigma * c.sigma_scale), &loss, p2,
+          measured_w);
     } else {
       problem.AddResidualBlock(new PointToPointCost(c.p, c.q, c.t, options.continuous, config.point_sigma), &loss, p2,
                                measured_w);

@@ -433,6 +433,8 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
       choice<O>("normal_source", &O::normal_source, kNormals, "keypoint (the paper) or map normal"),
       number<O>("plane_sigma", &O::plane_sigma, {0.0, 100.0, true}, "point-to-plane whitening [m]"),
       number<O>("point_sigma", &O::point_sigma, {0.0, 100.0, true}, "point-to-point whitening [m]"),
+      number<O>("elevation_weight_range", &O::elevation_weight_range, {0.0, 1e6},
+                "> 0: point-to-plane sigma grows with the lever of a laser elevation error [m]; 0 = off"),
       number<O>("gm_scale", &O::gm_scale, {-1.0, 1e6}, "Geman-McClure scale; <= 0 = adaptive"),
       flag<O>("use_nonplanar", &O::use_nonplanar, "point-to-point terms for the non-planar keypoints"),
       integer<O>("min_planar_keypoints", &O::min_planar_keypoints, {0, kUnbounded},

@@ -230,6 +230,27 @@ TEST(Odometry, FingerprintSeesEveryChange) {
   EXPECT_NE(a.fingerprint(), b.fingerprint());
 }
 
+TEST(Registration, ElevationWeightWidensFarGroundTermsOnly) {
+  // A laser's elevation error moves a ground point along its normal by r delta, a wall point
+  // within its plane: only the first term's sigma grows, by sqrt(1 + (r n.e / range)^2).
+  OdometryConfig config;
+  config.elevation_weight_range = 20.0;
+  VoxelMap map(config.voxel_size, config.max_points_per_voxel, config.min_point_distance);
+  const Vec3 ground(40.0, 0.0, -1.7), wall(0.0, 15.0, 0.0);
+  map.add({{ground, Vec3::UnitZ(), true}, {wall, -Vec3::UnitY(), true}});
+  std::vector<Sample> samples = {{ground, Vec3::UnitZ(), 0.0, true}, {wall, -Vec3::UnitY(), 0.0, true}};
+  State x;
+  x.T = Mat4::Identity();
+  x.w = Vec6::Zero();
+  const auto matches = match(samples, map, x, 1.0, false, config);
+  ASSERT_EQ(matches.size(), 2U);
+  const double r = ground.norm(), cos_el = ground.head<2>().norm() / r;
+  EXPECT_NEAR(matches[0].sigma_scale, std::sqrt(1.0 + std::pow(r * cos_el / 20.0, 2)), 1e-12);
+  EXPECT_NEAR(matches[1].sigma_scale, 1.0, 1e-12);
+  config.elevation_weight_range = 0.0;
+  for (const auto& c : match(samples, map, x, 1.0, false, config)) EXPECT_EQ(c.sigma_scale, 1.0);
+}
+
 TEST(Odometry, InvalidConfigThrows) {
   OdometryConfig c;
   c.voxel_size = -1.0;

@@ -40,6 +40,12 @@ struct OdometryConfig {
   NormalSource normal_source = NormalSource::kKeypoint;
   double plane_sigma = 1.0;  ///< metres; u = |n^T e| / plane_sigma (1 = the paper literally)
   double point_sigma = 1.0;  ///< metres; R = point_sigma^2 I for point-to-point terms
+  /// Beyond the paper: > 0 widens each point-to-plane term's sigma by sqrt(1 + (r n.e / this)^2)
+  /// (metres), r the point's range and e the direction an error of its laser's elevation angle
+  /// moves it. Such an error displaces a point by r delta along e: on the ground (n along e) a
+  /// bias along the normal that grows with range, on a wall (n across e) a shift within the plane.
+  /// 0 = every term alike, the paper.
+  double elevation_weight_range = 0.0;
   /// Geman-McClure scale c in whitened units; <= 0 means adaptive: c = sigma / (3 * plane_sigma),
   /// with sigma the adaptive gate (KISS-ICP's kernel choice).
   double gm_scale = -1.0;

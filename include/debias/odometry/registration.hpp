@@ -44,6 +44,7 @@ struct Correspondence {
   Vec3 p, q, n;
   double t = 0.0;
   bool planar = false;
+  double sigma_scale = 1.0;  ///< the point-to-plane sigma's factor (OdometryConfig::elevation_weight_range)
 };
 
 /// The sliding window of two states.
