@@ -51,7 +51,11 @@ endfunction()
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp @ONLY)
 
 debias_module(geometry   PUBLIC_DEPS Eigen3::Eigen)
-debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} spdlog::spdlog fmt::fmt)
+debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} ${DEBIAS_ROSBAG}
+                                   spdlog::spdlog fmt::fmt)
+# ROS 1's generated message headers use std::allocator<void>::rebind, which C++20 removed: the one
+# translation unit that includes them is compiled as C++17 (its own header is C++17 too).
+set_source_files_properties(src/io/rosbag.cpp TARGET_DIRECTORY debias_io PROPERTIES COMPILE_OPTIONS -std=c++17)
 debias_module(cloud      PUBLIC_DEPS debias::io PRIVATE_DEPS TBB::tbb spdlog::spdlog)
 debias_module(features   PUBLIC_DEPS debias::cloud)
 debias_module(odometry   PUBLIC_DEPS debias::cloud PRIVATE_DEPS Ceres::ceres TBB::tbb spdlog::spdlog fmt::fmt)

@@ -47,3 +47,29 @@ if(NOT TARGET debias_octomap)
 endif()
 set(DEBIAS_OCTOMAP debias_octomap)
 set(DEBIAS_EMBREE embree)
+
+# ROS 1 bags (Debian's librosbag-dev, libsensor-msgs-dev, libnav-msgs-dev): the storage library
+# alone, without roscpp. Found by path: Debian's rosbag_storage.pc requires a pluginlib.pc that
+# Debian does not ship, and its CMake configs expect a catkin workspace.
+if(NOT TARGET debias_rosbag)
+  find_path(DEBIAS_ROSBAG_INCLUDE_DIR rosbag/view.h REQUIRED)
+  find_path(DEBIAS_ROS_MSGS_INCLUDE_DIR sensor_msgs/PointCloud2.h nav_msgs/Odometry.h REQUIRED)
+  # rosbag/bag.h includes pluginlib, which includes class_loader, rcpputils, rcutils and
+  # ament_index_cpp: Debian puts each of them one folder deeper (/usr/include/<name>/<name>/).
+  set(debias_rosbag_includes ${DEBIAS_ROSBAG_INCLUDE_DIR} ${DEBIAS_ROS_MSGS_INCLUDE_DIR})
+  foreach(dep pluginlib/class_loader.hpp class_loader/multi_library_class_loader.hpp rcpputils/shared_library.hpp
+              rcutils/types.h ament_index_cpp/get_package_prefix.hpp)
+    get_filename_component(name ${dep} DIRECTORY)
+    find_path(DEBIAS_ROS_${name}_INCLUDE_DIR ${dep} PATH_SUFFIXES ${name} REQUIRED)
+    list(APPEND debias_rosbag_includes ${DEBIAS_ROS_${name}_INCLUDE_DIR})
+  endforeach()
+  set(debias_rosbag_libraries)
+  foreach(lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge)
+    find_library(DEBIAS_ROS_${lib}_LIBRARY ${lib} REQUIRED)
+    list(APPEND debias_rosbag_libraries ${DEBIAS_ROS_${lib}_LIBRARY})
+  endforeach()
+  add_library(debias_rosbag INTERFACE IMPORTED)
+  target_include_directories(debias_rosbag INTERFACE ${debias_rosbag_includes})
+  target_link_libraries(debias_rosbag INTERFACE ${debias_rosbag_libraries} Boost::headers)
+endif()
+set(DEBIAS_ROSBAG debias_rosbag)

@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev libpcl-dev libceres-dev libtbb-dev liboctomap-dev
   libhdf5-dev hdf5-tools libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev libnanoflann-dev libgtest-dev libgmock-dev
+  librosbag-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev python3-rosbag python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
   libbenchmark-dev libembree-dev libopenmpi-dev
   clang-format python3 python3-jsonschema python3-yaml python3-numpy python3-h5py python3-sklearn
   slurmctld slurmd slurm-client munge

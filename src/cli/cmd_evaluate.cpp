@@ -19,6 +19,7 @@
 #include "debias/eval/report.hpp"
 #include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
+#include "debias/io/tum.hpp"
 
 namespace debias::cli {
 namespace {
@@ -28,7 +29,8 @@ using geometry::Trajectory;
 
 struct EvaluateArgs {
   std::string gt, result, name, gt_frame = "camera", result_frame = "camera", calib;
-  std::string gt_dir, result_dir, calib_dir, out, label = "result";
+  std::string gt_dir, result_dir, calib_dir, out, label = "result", format = "auto";
+  double max_time_diff = 0.01;
   std::vector<std::string> sequences;
   bool no_plots = false;
   bool double_distances = false;
@@ -41,13 +43,58 @@ struct Pair {
 
 std::string in_quotes(const fs::path& p) { return "'" + p.string() + "'"; }
 
+// Folder mode reads NN.txt, or NN.tum with --format tum (debias writes both).
+std::string extension(const EvaluateArgs& a) { return a.format == "tum" ? ".tum" : ".txt"; }
+
 bool needs_calib(const EvaluateArgs& a) { return a.gt_frame == "velodyne" || a.result_frame == "velodyne"; }
 
-Trajectory load(const fs::path& file, const std::string& frame, const fs::path& calib) {
-  Trajectory poses = io::read_poses(file);
-  if (poses.empty()) throw InputError("pose file " + in_quotes(file) + " holds no poses");
-  if (frame == "velodyne") poses = io::velodyne_to_camera(poses, io::read_calib(calib).Tr);
-  return poses;
+struct Loaded {
+  Trajectory poses;
+  std::vector<double> times;  // TUM only
+};
+
+Loaded load(const fs::path& file, const std::string& frame, const fs::path& calib, const std::string& format) {
+  if (!fs::exists(file)) throw InputError("pose file " + in_quotes(file) + " does not exist");
+  const bool tum = format == "tum" || (format == "auto" && io::detect_pose_format(file) == io::PoseFormat::kTum);
+  Loaded out;
+  if (tum) {
+    io::StampedTrajectory t = io::read_tum(file);
+    out.poses = std::move(t.poses);
+    out.times = std::move(t.times);
+  } else {
+    out.poses = io::read_poses(file);
+  }
+  if (out.poses.empty()) throw InputError("pose file " + in_quotes(file) + " holds no poses");
+  if (frame == "velodyne") out.poses = io::velodyne_to_camera(out.poses, io::read_calib(calib).Tr);
+  return out;
+}
+
+// Two TUM files are paired by time (each result pose with the nearest ground-truth pose within
+// max_diff, as evo associates); otherwise pose k with pose k.
+std::pair<Trajectory, Trajectory> associate(const Pair& p, Loaded gt, Loaded result, double max_diff) {
+  if (gt.times.empty() || result.times.empty()) {
+    if (gt.poses.size() != result.poses.size())
+      throw InputError(fmt::format("sequence {}: ground truth {} has {} poses but result {} has {}", p.name,
+                                   in_quotes(p.gt), gt.poses.size(), in_quotes(p.result), result.poses.size()));
+    return {std::move(gt.poses), std::move(result.poses)};
+  }
+  const std::vector<long> match = io::associate_by_time(gt.times, result.times, max_diff);
+  Trajectory g, r;
+  long last = -1;
+  for (std::size_t k = 0; k < match.size(); ++k) {
+    if (match[k] < 0 || match[k] == last) continue;
+    last = match[k];
+    g.push_back(gt.poses[static_cast<std::size_t>(match[k])]);
+    r.push_back(result.poses[k]);
+  }
+  if (g.size() < 2)
+    throw InputError(
+        fmt::format("sequence {}: only {} of the {} poses of {} have a ground-truth pose in {} within {} s", p.name,
+                    g.size(), result.poses.size(), in_quotes(p.result), in_quotes(p.gt), max_diff));
+  if (g.size() < result.poses.size())
+    spdlog::warn("evaluate: {} of the {} poses of {} have a ground-truth pose within {} s; the others are left out",
+                 g.size(), result.poses.size(), in_quotes(p.result), max_diff);
+  return {std::move(g), std::move(r)};
 }
 
 std::vector<Pair> collect_pairs(const EvaluateArgs& a) {
@@ -62,7 +109,7 @@ std::vector<Pair> collect_pairs(const EvaluateArgs& a) {
   std::vector<std::string> names = a.sequences;
   if (names.empty()) {
     for (const auto& e : fs::directory_iterator(a.result_dir))
-      if (e.is_regular_file() && e.path().extension() == ".txt") {
+      if (e.is_regular_file() && e.path().extension() == extension(a)) {
         if (fs::exists(fs::path(a.gt_dir) / e.path().filename()))
           names.push_back(e.path().stem().string());
         else
@@ -74,7 +121,7 @@ std::vector<Pair> collect_pairs(const EvaluateArgs& a) {
                        in_quotes(a.gt_dir));
   }
   for (const std::string& n : names) {
-    Pair p{n, fs::path(a.gt_dir) / (n + ".txt"), fs::path(a.result_dir) / (n + ".txt"), {}};
+    Pair p{n, fs::path(a.gt_dir) / (n + extension(a)), fs::path(a.result_dir) / (n + extension(a)), {}};
     for (const fs::path& f : {p.gt, p.result})
       if (!fs::exists(f)) throw InputError("sequence " + n + ": missing pose file " + in_quotes(f));
     if (needs_calib(a)) p.calib = a.calib.empty() ? fs::path(a.calib_dir) / n / "calib.txt" : fs::path(a.calib);
@@ -109,11 +156,8 @@ void run_evaluate(const EvaluateArgs& a) {
   std::vector<std::pair<Trajectory, Trajectory>> trajectories;
   std::string fills;
   for (const Pair& p : collect_pairs(a)) {
-    Trajectory gt = load(p.gt, a.gt_frame, p.calib);
-    Trajectory result = load(p.result, a.result_frame, p.calib);
-    if (gt.size() != result.size())
-      throw InputError(fmt::format("sequence {}: ground truth {} has {} poses but result {} has {}", p.name,
-                                   in_quotes(p.gt), gt.size(), in_quotes(p.result), result.size()));
+    auto [gt, result] = associate(p, load(p.gt, a.gt_frame, p.calib, a.format),
+                                  load(p.result, a.result_frame, p.calib, a.format), a.max_time_diff);
     for (const auto& r : eval::find_repeated_motion(gt)) {
       spdlog::warn(
           "evaluate: ground truth {} repeats one motion over frames {}..{} (a constant-velocity fill, not "
@@ -161,11 +205,19 @@ void add_evaluate_command(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();
   auto* cmd = app.add_subcommand(
       "evaluate", "KITTI odometry metric (devkit definition) of result trajectories against ground truth");
-  cmd->add_option("--gt", args->gt, "ground-truth poses (KITTI format)");
-  cmd->add_option("--result", args->result, "result poses (KITTI format, as many as the ground truth)");
+  cmd->add_option("--gt", args->gt, "ground-truth poses (KITTI or TUM format)");
+  cmd->add_option("--result", args->result,
+                  "result poses (KITTI: as many as the ground truth; TUM: associated with a TUM ground truth by time)");
+  cmd->add_option("--format", args->format, "pose file format: auto (told by the lines), kitti or tum")
+      ->check(CLI::IsMember({"auto", "kitti", "tum"}))
+      ->capture_default_str();
+  cmd->add_option("--max-time-diff", args->max_time_diff,
+                  "TUM pairs: the largest time difference of an associated pose pair [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--name", args->name, "sequence name in the report (default: the result's file stem)");
-  cmd->add_option("--gt-dir", args->gt_dir, "folder of ground-truth NN.txt (folder mode)");
-  cmd->add_option("--result-dir", args->result_dir, "folder of result NN.txt (folder mode)");
+  cmd->add_option("--gt-dir", args->gt_dir, "folder of ground-truth NN.txt (NN.tum with --format tum; folder mode)");
+  cmd->add_option("--result-dir", args->result_dir, "folder of result NN.txt (NN.tum with --format tum; folder mode)");
   cmd->add_option("--sequences", args->sequences, "sequences to evaluate in folder mode, e.g. 00,01 (default: all)")
       ->delimiter(',');
   cmd->add_option("--gt-frame", args->gt_frame, "frame of the ground-truth poses")

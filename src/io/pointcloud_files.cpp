@@ -137,31 +137,23 @@ pcl::PCLPointCloud2 load_blob(const std::filesystem::path& path) {
 
 }  // namespace
 
-Scan read_point_cloud_file(const std::filesystem::path& path) {
+DecodedCloud read_point_cloud_fields(const std::filesystem::path& path, const PointTimeOptions& times) {
   if (!std::filesystem::exists(path)) throw InputError("point cloud file '" + path.string() + "' does not exist");
   const pcl::PCLPointCloud2 blob = load_blob(path);
-  bool has_intensity = false;
-  for (const auto& f : blob.fields) has_intensity = has_intensity || f.name == "intensity";
-  Scan scan;
-  auto keep = [&](float x, float y, float z, float i) {
-    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(i)) {
-      scan.points.push_back({x, y, z, i});
-    } else {
-      ++scan.dropped_nonfinite;
-    }
-  };
-  if (has_intensity) {
-    pcl::PointCloud<pcl::PointXYZI> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    scan.points.reserve(cloud.size());
-    for (const auto& p : cloud) keep(p.x, p.y, p.z, p.intensity);
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    scan.points.reserve(cloud.size());
-    for (const auto& p : cloud) keep(p.x, p.y, p.z, 0.0F);
-  }
-  return scan;
+  CloudLayout layout;
+  layout.width = blob.width;
+  layout.height = blob.height;
+  layout.point_step = blob.point_step;
+  layout.row_step = blob.row_step;
+  layout.big_endian = blob.is_bigendian != 0;
+  for (const auto& f : blob.fields) layout.fields.push_back({f.name, f.offset, f.datatype, f.count});
+  return decode_cloud(layout, blob.data.data(), blob.data.size(), "point cloud file '" + path.string() + "'", times);
+}
+
+Scan read_point_cloud_file(const std::filesystem::path& path) {
+  PointTimeOptions no_times;
+  no_times.enabled = false;
+  return read_point_cloud_fields(path, no_times).scan;
 }
 
 void write_pcd(const std::filesystem::path& path, const Scan& scan) {

@@ -118,9 +118,9 @@ std::string run_bench(const Job& job, const BenchOptions& options) {
       "| extract + odometry, one sequence | {:.2f} | {:.1f} |\n",
       job.name, seq->name(), n, static_cast<double>(pts) / static_cast<double>(n),
       static_cast<double>(kp) / static_cast<double>(n), threads, options.repeats,
-      job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "read from .bin", read_s,
-      static_cast<double>(n) / read_s, threads, ex, static_cast<double>(n) / ex, od, static_cast<double>(n) / od,
-      ex + od, combined);
+      job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "read from " + to_string(job.dataset.kind) + " files",
+      read_s, static_cast<double>(n) / read_s, threads, ex, static_cast<double>(n) / ex, od,
+      static_cast<double>(n) / od, ex + od, combined);
   const auto out = options.out.empty() ? std::filesystem::path("results") / "bench" / job.name : options.out;
   std::filesystem::create_directories(out);
   io::write_file_atomically(out / ("bench_" + seq->name() + ".json"), j.dump(2) + "\n");

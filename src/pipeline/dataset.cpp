@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <mutex>
 
+#include "dataset_sources.hpp"
 #include "debias/io/kitti.hpp"
+#include "debias/io/tum.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
 #include "digest.hpp"
@@ -114,6 +116,12 @@ class SimSource final : public SequenceSource {
 
 }  // namespace
 
+void write_trajectory_files(const fs::path& dir, const SequenceSource& seq, const geometry::Trajectory& T_w_velo) {
+  const geometry::Trajectory cam = io::velodyne_to_camera(T_w_velo, seq.Tr());
+  io::write_poses(dir / (seq.name() + ".txt"), cam);
+  io::write_tum(dir / (seq.name() + ".tum"), seq.times(), cam);
+}
+
 void correct_vertical_angle(io::Scan& scan, double degrees) {
   const double angle = degrees * M_PI / 180.0;
   for (auto& p : scan.points) {
@@ -133,6 +141,10 @@ std::vector<std::shared_ptr<SequenceSource>> open_sequences(const Job& job) {
   if (d.kind == DatasetSpec::Kind::kKitti) {
     for (const auto& s : d.sequences) out.push_back(std::make_shared<KittiSource>(d, s, true));
     for (const auto& s : d.test_sequences) out.push_back(std::make_shared<KittiSource>(d, s, false));
+  } else if (d.kind == DatasetSpec::Kind::kFolder) {
+    for (const auto& s : d.folder_sequences) out.push_back(open_folder_sequence(d, s));
+  } else if (d.kind == DatasetSpec::Kind::kRosbag) {
+    for (const auto& s : d.bag_sequences) out.push_back(open_bag_sequence(d, s));
   } else {
     for (const auto& s : d.sim_sequences) out.push_back(std::make_shared<SimSource>(d, s));
   }

@@ -134,6 +134,10 @@ std::vector<std::string> training_sequences(const Job& job) {
   std::vector<std::string> out;
   for (const auto& s : job.dataset.sim_sequences)
     if (s.ground_truth) out.push_back(s.name);
+  for (const auto& s : job.dataset.folder_sequences)
+    if (s.poses) out.push_back(s.name);
+  for (const auto& s : job.dataset.bag_sequences)
+    if (s.has_ground_truth()) out.push_back(s.name);
   return out;
 }
 
@@ -142,6 +146,10 @@ std::vector<std::string> test_sequences(const Job& job) {
   std::vector<std::string> out;
   for (const auto& s : job.dataset.sim_sequences)
     if (!s.ground_truth) out.push_back(s.name);
+  for (const auto& s : job.dataset.folder_sequences)
+    if (!s.poses) out.push_back(s.name);
+  for (const auto& s : job.dataset.bag_sequences)
+    if (!s.has_ground_truth()) out.push_back(s.name);
   return out;
 }
 

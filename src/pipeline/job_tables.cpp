@@ -19,7 +19,18 @@ constexpr long long kUnbounded = 1LL << 53;
 const std::string kNoHash;
 const std::string kSequences = "sequences";
 
-const Names<DatasetSpec::Kind> kKinds{{{DatasetSpec::Kind::kKitti, {"kitti"}}, {DatasetSpec::Kind::kSim, {"sim"}}}};
+const Names<DatasetSpec::Kind> kKinds{{{DatasetSpec::Kind::kKitti, {"kitti"}},
+                                       {DatasetSpec::Kind::kSim, {"sim"}},
+                                       {DatasetSpec::Kind::kFolder, {"folder"}},
+                                       {DatasetSpec::Kind::kRosbag, {"rosbag"}}}};
+const Names<io::TimeUnit> kTimeUnits{{{io::TimeUnit::kAuto, {"auto"}},
+                                      {io::TimeUnit::kSeconds, {"s"}},
+                                      {io::TimeUnit::kMilliseconds, {"ms"}},
+                                      {io::TimeUnit::kMicroseconds, {"us"}},
+                                      {io::TimeUnit::kNanoseconds, {"ns"}}}};
+const Names<io::TimeReference> kTimeReferences{{{io::TimeReference::kAuto, {"auto"}},
+                                                {io::TimeReference::kStamp, {"stamp"}},
+                                                {io::TimeReference::kSweepStart, {"sweep_start"}}}};
 const Names<sim::SensorModel> kSensors{{{sim::SensorModel::kHdl64, {"hdl64"}},
                                         {sim::SensorModel::kHdl32, {"hdl32"}},
                                         {sim::SensorModel::kVlp16, {"vlp16"}}}};
@@ -99,7 +110,9 @@ geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
 Field<DatasetSpec> tr_field() {
   const json type = {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 12}, {"maxItems", 12}};
   return leaf<DatasetSpec>(
-      "Tr", &DatasetSpec::Tr, type, "fallback velodyne->camera calibration (3x4 row-major) when calib.txt has no Tr",
+      "Tr", &DatasetSpec::Tr, type,
+      "kitti: fallback velodyne->camera calibration (3x4 row-major) when calib.txt has no Tr; folder, rosbag: "
+      "the sensor->ground truth frame extrinsic (identity when unset)",
       [](YamlReader& r, const std::string& k, std::optional<geometry::Mat4>& out) {
         r.mark_seen(k);
         if (r.has(k) && !r.node()[k].IsNull()) out = read_Tr(r, k);
@@ -321,11 +334,86 @@ const FieldTable<DatasetSpec>& sim_table() {
   return t;
 }
 
+// --- folders of scans and ROS bags (dataset.folder, dataset.rosbag) ---
+
+const FieldTable<io::PointTimeOptions>& point_time_table() {
+  using T = io::PointTimeOptions;
+  static const FieldTable<T> t{{
+      flag<T>("enabled", &T::enabled, "read a per-point time field when the scans have one (false: taken as deskewed)"),
+      text<T>("field", &T::field, "the time field; empty = the first of t, time, timestamp, offset_time"),
+      choice<T>("unit", &T::unit, kTimeUnits, "auto: told by the span of the first scan's times (one sweep)"),
+      choice<T>("reference", &T::reference, kTimeReferences,
+                "stamp: seconds from the frame's mid-sweep stamp (debias'); sweep_start: from the first firing "
+                "(frames then stamped half a period later); auto: sweep_start when no time is negative"),
+  }};
+  return t;
+}
+
+const FieldTable<FolderSequenceSpec>& folder_sequence_table() {
+  using Q = FolderSequenceSpec;
+  static const FieldTable<Q> t{{
+      text<Q>("name", &Q::name, "the sequence's name in the store and results").in_stage(kSequences).needed(),
+      path<Q>("scans", &Q::scans, "folder of .bin, .pcd or .ply scans, one a frame, ordered by name")
+          .in_stage(kNoHash)  // enters through the files' identity
+          .needed(),
+      path<Q>("times", &Q::times, "times file: one time a line (scans in name order) or 'name time' a line")
+          .in_stage(kNoHash),
+      path<Q>("poses", &Q::poses, "ground truth, KITTI (one pose a scan) or TUM (by time); none = a test sequence")
+          .in_stage(kNoHash),
+      number<Q>("rate_hz", &Q::rate_hz, {0.0, 1000.0, true}, "frame rate without a times file"),
+  }};
+  return t;
+}
+
+const FieldTable<BagSequenceSpec>& bag_sequence_table() {
+  using Q = BagSequenceSpec;
+  static const FieldTable<Q> t{{
+      text<Q>("name", &Q::name, "the sequence's name in the store and results").in_stage(kSequences).needed(),
+      path<Q>("bag", &Q::bag, "ROS 1 bag file").in_stage(kNoHash).needed(),
+      text<Q>("topic", &Q::topic, "the sensor_msgs/PointCloud2 topic").needed(),
+      path<Q>("poses", &Q::poses, "ground truth file, KITTI (one pose a cloud) or TUM (by time)").in_stage(kNoHash),
+      text<Q>("pose_topic", &Q::pose_topic,
+              "or ground truth from a geometry_msgs/PoseStamped or nav_msgs/Odometry topic (by time)"),
+  }};
+  return t;
+}
+
+template <class E>
+auto sequence_list(std::vector<E> DatasetSpec::*member, const FieldTable<E>& table, const std::string& doc) {
+  return list<DatasetSpec>(
+      "sequences", member, table, [](const DatasetSpec&, E&) {}, [](const DatasetSpec&, E&, YamlReader&) {},
+      [](const E& q) { return q.name; }, doc);
+}
+
+const FieldTable<DatasetSpec>& folder_table() {
+  static const FieldTable<DatasetSpec> t{
+      {sequence_list(&DatasetSpec::folder_sequences, folder_sequence_table(), "one folder of scans a sequence")}};
+  return t;
+}
+
+const FieldTable<DatasetSpec>& rosbag_table() {
+  static const FieldTable<DatasetSpec> t{
+      {sequence_list(&DatasetSpec::bag_sequences, bag_sequence_table(), "one bag and topic a sequence")}};
+  return t;
+}
+
 // --- dataset ---
 
 void check_dataset(YamlReader& r, DatasetSpec& d) {
   if (d.kind == DatasetSpec::Kind::kSim) {
     if (d.sim_sequences.empty()) r.fail(r.node(), "a sim dataset needs sim.sequences");
+    return;
+  }
+  if (d.kind == DatasetSpec::Kind::kFolder || d.kind == DatasetSpec::Kind::kRosbag) {
+    const bool folder = d.kind == DatasetSpec::Kind::kFolder;
+    const std::string list = folder ? "folder.sequences" : "rosbag.sequences";
+    if (!d.sequences.empty() || !d.test_sequences.empty()) {
+      r.fail(r.node(), "a " + std::string(folder ? "folder" : "rosbag") + " dataset lists its sequences under " + list +
+                           " (name, " + (folder ? "scans" : "bag, topic") + ", ...), not under sequences");
+    }
+    if (folder ? d.folder_sequences.empty() : d.bag_sequences.empty()) {
+      r.fail(r.node(), "a " + std::string(folder ? "folder" : "rosbag") + " dataset needs " + list);
+    }
     return;
   }
   if (d.root.empty()) r.fail(r.node(), "a kitti dataset needs 'root' (e.g. --set dataset.root=/data/kitti)");
@@ -335,17 +423,34 @@ void check_dataset(YamlReader& r, DatasetSpec& d) {
 const FieldTable<DatasetSpec>& dataset_table() {
   using D = DatasetSpec;
   const auto is_sim = [](const D& d) { return d.kind == D::Kind::kSim; };
+  const auto is_folder = [](const D& d) { return d.kind == D::Kind::kFolder; };
+  const auto is_rosbag = [](const D& d) { return d.kind == D::Kind::kRosbag; };
+  const auto reads_point_times = [](const D& d) { return d.kind == D::Kind::kFolder || d.kind == D::Kind::kRosbag; };
   static const FieldTable<D> t{{
-      choice<D>("kind", &D::kind, kKinds, "kitti: KITTI-layout data on disk; sim: simulated while running").needed(),
-      path<D>("root", &D::root, "kitti: root with sequences/ and poses/ (enters through the files read)")
+      choice<D>("kind", &D::kind, kKinds,
+                "kitti: KITTI-layout data on disk; folder: folders of .bin/.pcd/.ply scans; rosbag: ROS 1 bags; "
+                "sim: simulated while running")
+          .needed(),
+      path<D>("root", &D::root,
+              "kitti: root with sequences/ and poses/; folder, rosbag: where relative paths start (enters through "
+              "the files read)")
           .in_stage(kNoHash),
       texts<D>("sequences", &D::sequences, "kitti: sequences with ground truth to run").in_stage(kSequences),
       texts<D>("test_sequences", &D::test_sequences, "kitti: sequences without ground truth (train/apply flow)")
           .in_stage(kSequences),
       number<D>("vertical_angle_correction_deg", &D::vertical_angle_correction_deg, {-5.0, 5.0},
                 "KISS-ICP's KITTI vertical-angle fix (0.205); 0 = off (the paper's setting)"),
-      integer<D>("max_frames", &D::max_frames, {0, kUnbounded}, "kitti: cap frames per sequence, 0 = all"),
+      integer<D>("max_frames", &D::max_frames, {0, kUnbounded},
+                 "kitti, folder, rosbag: cap frames per sequence, 0 = all"),
       tr_field(),
+      nested<D>("point_time", &D::point_time, point_time_table(), "folder, rosbag: per-point time fields")
+          .only_if(reads_point_times, "only allowed with kind: folder or rosbag"),
+      nested<D>(
+          "folder", [](auto& d) -> auto& { return d; }, folder_table(), "folders of scans (kind: folder)")
+          .only_if(is_folder, "only allowed with kind: folder"),
+      nested<D>(
+          "rosbag", [](auto& d) -> auto& { return d; }, rosbag_table(), "ROS 1 bags (kind: rosbag)")
+          .only_if(is_rosbag, "only allowed with kind: rosbag"),
       nested<D>(
           "sim", [](auto& d) -> auto& { return d; }, sim_table(), "the simulator (kind: sim)")
           .only_if(is_sim, "only allowed with kind: sim"),
@@ -649,6 +754,8 @@ const Names<InputWindow>& input_window_names() {
   static const Names<InputWindow> n{{{InputWindow::kFrame, {"frame"}}, {InputWindow::kKappa, {"window"}}}};
   return n;
 }
+
+std::string to_string(DatasetSpec::Kind kind) { return kKinds.to(kind); }
 
 Dof dof_from_string(const std::string& s) {
   if (const auto d = dof_names().from(s)) return *d;

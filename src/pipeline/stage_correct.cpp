@@ -33,8 +33,7 @@ void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedO
   store.set_attribute(g, "kappa", static_cast<std::int64_t>(job.kappa));
   if (seconds >= 0.0) store.set_attribute(g, "seconds", seconds);
   publish_stage_file(store, g, job, seq.name());
-  io::write_poses(job.output / "poses" / out.folder / (seq.name() + ".txt"),
-                  io::velodyne_to_camera(corrected, seq.Tr()));
+  write_trajectory_files(job.output / "poses" / out.folder, seq, corrected);
 }
 
 /// The identity of a model file: its stamp, or for a file written elsewhere its size and time.

@@ -71,7 +71,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   result.set_attribute(kOdometry, "velocity_resolved_frames", static_cast<std::int64_t>(velocity_resolved));
   result.set_attribute(kOdometry, "seconds", progress.seconds());
   publish_stage_file(result, kOdometry, job, seq.name());
-  io::write_poses(job.output / "poses" / "odometry" / (seq.name() + ".txt"), io::velodyne_to_camera(poses, seq.Tr()));
+  write_trajectory_files(job.output / "poses" / "odometry", seq, poses);
   spdlog::info(
       "odometry {}: {} frames, {:.1f} frames/s, {} fallbacks, {} degenerate, {} solved again from the wide "
       "gate, {} suspect, {} with the scan's own deskew velocity",

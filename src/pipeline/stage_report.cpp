@@ -74,7 +74,7 @@ void run_report(const StageContext& ctx) {
       }
     }
     // The ground truth beside the results, so `debias evaluate` can rescore them alone.
-    io::write_poses(job.output / "poses" / "ground_truth" / (seq->name() + ".txt"), gt_cam);
+    write_trajectory_files(job.output / "poses" / "ground_truth", *seq, seq->ground_truth_velodyne());
     const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
     odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
     std::vector<eval::LabelledTrajectory> traj = {{"ground truth", gt_cam}, {"odometry", odom_cam}};
@@ -105,7 +105,7 @@ void run_report(const StageContext& ctx) {
   meta.title = "debias report: " + job.name;
   meta.notes.push_back({"kappa", std::to_string(job.kappa)});
   meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
-  meta.notes.push_back({"dataset", job.dataset.kind == DatasetSpec::Kind::kSim ? "sim" : "kitti"});
+  meta.notes.push_back({"dataset", to_string(job.dataset.kind)});
   if (!fills.empty()) meta.notes.push_back({"ground_truth_fills", fills});
   eval::write_runs_json(job.output / "report.json", runs, meta);
 
@@ -113,7 +113,10 @@ void run_report(const StageContext& ctx) {
   std::ostringstream md;
   md << "# " << meta.title << "\n\n";
   md << "Dataset: "
-     << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
+     << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated"
+         : job.dataset.kind == DatasetSpec::Kind::kKitti
+             ? "KITTI " + job.dataset.root.string()
+             : to_string(job.dataset.kind) + " " + job.dataset.root.string())
      << "; kappa = " << job.kappa << "; KITTI vertical-angle correction: "
      << (job.dataset.vertical_angle_correction_deg != 0.0
              ? fmt::format("on ({} deg)", job.dataset.vertical_angle_correction_deg)

@@ -108,8 +108,9 @@ TEST(Job, UnknownKeysWrongTypesAndBadEnumsAreRejected) {
   EXPECT_EQ(load_job(write_job(tmp, speeds)).odometry.initial_speeds, (std::vector<double>{0, 10, 25.5}));
   std::string kind = kGood;
   kind.replace(kind.find("kind: sim"), 9, "kind: lidar");
-  EXPECT_NE(error_of(write_job(tmp, kind)).find("dataset.kind: expected one of kitti, sim, got 'lidar'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(write_job(tmp, kind)).find("dataset.kind: expected one of kitti, sim, folder, rosbag, got 'lidar'"),
+      std::string::npos);
   EXPECT_NE(error_of(write_job(tmp, "dataset: {kind: kitti}\n")).find("needs 'root'"), std::string::npos);
   EXPECT_NE(error_of(write_job(tmp, "a: [1,\n")).find("not valid YAML"), std::string::npos);
   EXPECT_NE(error_of(tmp.path() / "missing.yaml").find("does not exist"), std::string::npos);

@@ -30,6 +30,10 @@ class SequenceSource {
   [[nodiscard]] virtual std::string input_identity() const = 0;
 };
 
+/// Writes T_w_velo of `seq` as <dir>/<seq>.txt (KITTI, camera-0 frame through Tr()) and
+/// <dir>/<seq>.tum (TUM: the same camera-frame poses stamped with the frame times).
+void write_trajectory_files(const fs::path& dir, const SequenceSource& seq, const geometry::Trajectory& T_w_velo);
+
 /// "name size mtime" of a file (name relative to `root`), or "name missing".
 std::string file_identity(const fs::path& file, const fs::path& root);
 

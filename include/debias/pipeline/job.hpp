@@ -13,6 +13,7 @@
 #include "debias/cloud/extract.hpp"
 #include "debias/geometry/se3.hpp"
 #include "debias/gp/model.hpp"
+#include "debias/io/point_fields.hpp"
 #include "debias/odometry/config.hpp"
 #include "debias/sim/config.hpp"
 #include "debias/sim/trajectory.hpp"
@@ -41,13 +42,34 @@ struct SimSequenceSpec {
   std::optional<std::uint64_t> world_seed;  ///< resolved world seed; unset = the sim seed
 };
 
+/// One sequence of a `folder` dataset: a folder of scans (.bin, .pcd or .ply).
+struct FolderSequenceSpec {
+  std::string name;
+  fs::path scans;                 ///< the folder of scans (below dataset.root when relative)
+  std::optional<fs::path> times;  ///< one time a line in name order, or "name time" a line
+  std::optional<fs::path> poses;  ///< ground truth, KITTI or TUM (told apart by its lines)
+  double rate_hz = 10.0;          ///< frame rate without a times file
+};
+
+/// One sequence of a `rosbag` dataset: a sensor_msgs/PointCloud2 topic of a ROS 1 bag.
+struct BagSequenceSpec {
+  std::string name;
+  fs::path bag;                   ///< below dataset.root when relative
+  std::string topic;              ///< the PointCloud2 topic
+  std::optional<fs::path> poses;  ///< ground truth file, KITTI (one pose a message) or TUM
+  std::string pose_topic;         ///< or ground truth from a PoseStamped / Odometry topic of the bag
+  [[nodiscard]] bool has_ground_truth() const { return poses || !pose_topic.empty(); }
+};
+
 struct DatasetSpec {
-  enum class Kind { kKitti, kSim };
+  enum class Kind { kKitti, kSim, kFolder, kRosbag };
   Kind kind = Kind::kSim;
-  fs::path root;                            ///< kitti: dataset root (sequences/, poses/)
+  fs::path root;  ///< kitti: dataset root (sequences/, poses/); folder, rosbag: what relative paths start from
   std::vector<std::string> sequences;       ///< kitti: sequences to process
   std::vector<std::string> test_sequences;  ///< kitti: sequences without ground truth (apply flow)
-  std::optional<geometry::Mat4> Tr;         ///< fallback calibration when calib.txt lacks Tr
+  /// kitti: fallback calibration when calib.txt lacks Tr; folder, rosbag: the sensor -> ground
+  /// truth (vehicle) frame extrinsic, identity when unset.
+  std::optional<geometry::Mat4> Tr;
   /// KISS-ICP's fix for the KITTI vertical-angle calibration error (degrees; 0 = off, the
   /// paper's setting; KISS-ICP uses 0.205).
   double vertical_angle_correction_deg = 0.0;
@@ -55,7 +77,18 @@ struct DatasetSpec {
   sim::SimConfig sim;
   WorldSeedChoice world_seed;  ///< sim.world.seed
   std::vector<SimSequenceSpec> sim_sequences;
+  std::vector<FolderSequenceSpec> folder_sequences;
+  std::vector<BagSequenceSpec> bag_sequences;
+  /// folder, rosbag: how per-point time fields are read (unit, reference resolved per sequence).
+  io::PointTimeOptions point_time;
+  /// `path` below `root` when relative and root is set.
+  [[nodiscard]] fs::path resolve(const fs::path& path) const {
+    return path.is_absolute() || root.empty() ? path : root / path;
+  }
 };
+
+/// kitti, sim, folder or rosbag: the kind as a job spells it.
+std::string to_string(DatasetSpec::Kind kind);
 
 /// stages.extract.ground_keypoints when the job does not set it.
 inline constexpr int kDefaultGroundKeypoints = 1000;

@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Every input format on the same frames: KITTI snippet 01 converted (convert_scans.py) into a
+# folder of .bin, binary and ASCII PCD, binary and ASCII PLY (other field orders, extra fields)
+# and a ROS bag must give the KITTI layout's odometry bit for bit (the same float32 points, the
+# same times); the ground truth as a TUM file and as a bag's PoseStamped topic gives the KITTI
+# file's to 1e-5 (the quaternions' rotations are orthonormal, KITTI's 7-digit ones are not). Every trajectory comes as KITTI and TUM, and `debias evaluate` on the TUM pair
+# of a published result reproduces its KITTI-format figures.
+# Usage: formats.sh DEBIAS SOURCE_DIR DATA_DIR
+set -euo pipefail
+debias=$1 src=$2 data=$3
+out=$(mktemp -d /tmp/debias-formats.XXXXXX)
+trap '[ -n "${DEBIAS_KEEP:-}" ] || rm -rf "$out"' EXIT  # DEBIAS_KEEP=1 keeps it for a look
+py=/usr/bin/python3
+frames=10
+"$py" "$src/tests/integration/convert_scans.py" "$data/kitti-snippets" 01 "$frames" "$out/in" > /dev/null
+test -f "$out/in/scans.bag" || { echo "no bag written (python3-rosbag missing?)"; exit 1; }
+stages=extract,odometry,errors,report
+run() {  # run NAME JOB [--set ...]
+  local name=$1 job=$2
+  shift 2
+  "$debias" run "$job" --set output="$out/$name" --set threads=2 --stages "$stages" "$@" 2> "$out/$name.log" ||
+    { tail -30 "$out/$name.log"; exit 1; }
+}
+run kitti "$src/jobs/kitti-snippets.yaml" --set dataset.root="$data/kitti-snippets" --set 'dataset.sequences=["01"]' \
+  --set dataset.max_frames=$frames
+tr=$(cat "$out/in/Tr.yaml")
+cat > "$out/folder.yaml" <<YAML
+name: formats-folder
+kappa: 2
+dataset:
+  kind: folder
+  root: $out/in
+  Tr: $tr
+  folder:
+    sequences:
+      - {name: bin, scans: bin, times: times.txt, poses: poses.txt}
+      - {name: pcd_binary, scans: pcd_binary, times: times.txt, poses: poses.txt}
+      - {name: pcd_ascii, scans: pcd_ascii, times: times.txt, poses: poses.tum}
+      - {name: ply_binary, scans: ply_binary, times: times.txt, poses: poses.txt}
+      - {name: ply_ascii, scans: ply_ascii, times: times.txt, poses: poses.txt}
+stages:
+  extract: {eps_intensity: auto, eps_planarity: auto, target_fraction: 0.05}
+YAML
+run folder "$out/folder.yaml"
+cat > "$out/bag.yaml" <<YAML
+name: formats-rosbag
+kappa: 2
+dataset:
+  kind: rosbag
+  root: $out/in
+  Tr: $tr
+  rosbag:
+    sequences:
+      - {name: bag, bag: scans.bag, topic: /velodyne_points, pose_topic: /ground_truth}
+      - {name: bag_posefile, bag: scans.bag, topic: /velodyne_points, poses: poses.txt}
+stages:
+  extract: {eps_intensity: auto, eps_planarity: auto, target_fraction: 0.05}
+YAML
+run rosbag "$out/bag.yaml"
+
+"$py" - "$out" <<'PY'
+import sys, h5py, numpy as np
+out = sys.argv[1]
+def poses(run, seq, stage="odometry"):
+    with h5py.File(f"{out}/{run}/store/{seq}/{stage}.h5", "r") as f:
+        return f[f"{stage}/poses"][()]
+def text(path):
+    return open(path).read()
+ref = poses("kitti", "01")
+ref_txt = text(f"{out}/kitti/poses/odometry/01.txt")
+gt_txt = text(f"{out}/kitti/poses/ground_truth/01.txt")
+runs = [("folder", s) for s in ("bin", "pcd_binary", "pcd_ascii", "ply_binary", "ply_ascii")] + \
+       [("rosbag", "bag"), ("rosbag", "bag_posefile")]
+for run, seq in runs:
+    p = poses(run, seq)
+    assert p.shape == ref.shape, (seq, p.shape, ref.shape)
+    assert np.array_equal(p, ref), f"{seq}: odometry differs from the KITTI layout's by {np.abs(p - ref).max():.3g}"
+    assert text(f"{out}/{run}/poses/odometry/{seq}.txt") == ref_txt, f"{seq}: poses/odometry/{seq}.txt differs"
+    gt = np.loadtxt(f"{out}/{run}/poses/ground_truth/{seq}.txt")
+    ref_gt = np.loadtxt(f"{out}/kitti/poses/ground_truth/01.txt")
+    if seq in ("pcd_ascii", "bag"):
+        # TUM file, PoseStamped topic: frame 0 moved to the identity, and a quaternion is a true
+        # rotation where KITTI's 7-digit matrices are orthonormal only to ~1e-7.
+        ref_gt = np.array([np.linalg.solve(np.vstack([ref_gt[0].reshape(3, 4), [0, 0, 0, 1]]),
+                                           np.vstack([r.reshape(3, 4), [0, 0, 0, 1]]))[:3].ravel() for r in ref_gt])
+        assert np.abs(gt - ref_gt).max() < 1e-5, f"{seq}: ground truth differs by {np.abs(gt - ref_gt).max():.3g}"
+    else:
+        assert text(f"{out}/{run}/poses/ground_truth/{seq}.txt") == gt_txt, f"{seq}: ground truth differs"
+    # The TUM twin: the same poses, stamped with the frame times.
+    tum = np.loadtxt(f"{out}/{run}/poses/odometry/{seq}.tum")
+    kitti_tum = np.loadtxt(f"{out}/kitti/poses/odometry/01.tum")
+    assert tum.shape == (len(ref), 8) and np.abs(tum - kitti_tum).max() < 1e-12, f"{seq}: .tum differs"
+print(f"formats: {len(runs)} inputs give the KITTI layout's odometry bit for bit over {len(ref)} frames")
+PY
+
+# evaluate: a published result and its ground truth, as KITTI and as TUM files.
+ref="$data/reference-trajectories"
+"$py" - "$ref/ground_truth_pose_06.txt" "$ref/data_06_pred.txt" "$out" <<'PY'
+import sys, numpy as np
+sys.path.insert(0, sys.argv[0])
+def quaternion(R):
+    t = np.trace(R)
+    if t > 0:
+        s = 2.0 * np.sqrt(1.0 + t)
+        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s)
+    i = int(np.argmax(np.diag(R))); j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+    q = [0.0] * 4
+    q[i] = 0.25 * s; q[j] = (R[j, i] + R[i, j]) / s; q[k] = (R[k, i] + R[i, k]) / s; q[3] = (R[k, j] - R[j, k]) / s
+    return q
+for src, name in ((sys.argv[1], "gt"), (sys.argv[2], "result")):
+    with open(f"{sys.argv[3]}/{name}.tum", "w") as f:
+        for k, row in enumerate(np.loadtxt(src)):
+            P = row.reshape(3, 4)
+            f.write("%.9f %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n" % ((0.1 * k,) + tuple(P[:, 3]) + tuple(quaternion(P[:, :3]))))
+PY
+"$debias" evaluate --gt "$ref/ground_truth_pose_06.txt" --result "$ref/data_06_pred.txt" --name 06 \
+  --out "$out/eval-kitti" --no-plots > "$out/eval-kitti.txt"
+"$debias" evaluate --gt "$out/gt.tum" --result "$out/result.tum" --name 06 --out "$out/eval-tum" --no-plots \
+  > "$out/eval-tum.txt"
+diff "$out/eval-kitti.txt" "$out/eval-tum.txt" || { echo "evaluate: the TUM pair's table differs"; exit 1; }
+grep -q "0.3373" "$out/eval-tum.txt" || { echo "evaluate: TUM pair does not give the published 0.3373 %"; cat "$out/eval-tum.txt"; exit 1; }
+# The folder mode reads NN.tum with --format tum; a debias run's own outputs pair by time.
+"$debias" evaluate --gt-dir "$out/folder/poses/ground_truth" --result-dir "$out/folder/poses/odometry" --format tum \
+  --no-plots > "$out/eval-folder.txt" || { echo "evaluate --format tum on a run's outputs failed"; exit 1; }
+grep -q "pcd_binary" "$out/eval-folder.txt" || { echo "evaluate --format tum: no pcd_binary row"; cat "$out/eval-folder.txt"; exit 1; }
+echo "formats: ok"
