@@ -93,6 +93,70 @@ for run, seq in runs:
 print(f"formats: {len(runs)} inputs give the KITTI layout's odometry bit for bit over {len(ref)} frames")
 PY
 
+# The real HDL-32E pair (gicp-pair) as PCD (intensity) and as PLY (scalar_intensity), ordered by
+# a "name time" times file: the same odometry from both files, near the pair's reference pose.
+mkdir -p "$out/gicp/pcd" "$out/gicp/ply"
+ln -s "$data"/gicp-pair/fast_gicp_*.pcd "$out/gicp/pcd/"
+ln -s "$data"/gicp-pair/small_gicp_*.ply "$out/gicp/ply/"
+printf 'fast_gicp_251370668.pcd 0.0\nfast_gicp_251371071.pcd 0.1\n' > "$out/gicp/pcd_times.txt"
+printf 'small_gicp_target.ply 0.0\nsmall_gicp_source.ply 0.1\n' > "$out/gicp/ply_times.txt"
+cat > "$out/gicp.yaml" <<YAML
+name: formats-gicp
+dataset:
+  kind: folder
+  root: $out/gicp
+  folder:
+    sequences:
+      - {name: pcd, scans: pcd, times: pcd_times.txt}
+      - {name: ply, scans: ply, times: ply_times.txt}
+stages:
+  extract: {eps_intensity: auto, eps_planarity: auto, target_fraction: 0.05}
+YAML
+stages=extract,odometry run gicp "$out/gicp.yaml"
+"$py" - "$out" "$data/gicp-pair/small_gicp_T_target_source.txt" <<'PY'
+import sys, numpy as np
+out = sys.argv[1]
+pcd = np.loadtxt(f"{out}/gicp/poses/odometry/pcd.txt")
+ply = np.loadtxt(f"{out}/gicp/poses/odometry/ply.txt")
+assert np.array_equal(pcd, ply), "the PCD and PLY of the gicp pair give different odometry"
+T = np.vstack([pcd[1].reshape(3, 4), [0, 0, 0, 1]])
+ref = np.loadtxt(sys.argv[2])
+E = np.linalg.solve(ref, T)
+dt, dr = np.linalg.norm(E[:3, 3]), np.degrees(np.arccos(min(1.0, (np.trace(E[:3, :3]) - 1) / 2)))
+# Measured with the KITTI-tuned defaults on this HDL-32E pair: 7.9 cm, 0.17 deg from the reference
+# (itself a GICP estimate).
+assert dt < 0.1 and dr < 0.5, f"gicp pair: {dt:.3f} m, {dr:.3f} deg from the reference pose"
+print(f"gicp pair: PCD = PLY, {dt * 100:.1f} cm and {dr:.2f} deg from the reference")
+PY
+
+# Bad input: one error naming the file and what is wrong, exit 2, before any stage runs.
+expect_error() {  # expect_error JOB TEXT [--set ...]
+  local job=$1 text=$2
+  shift 2
+  set +e
+  "$debias" run "$job" --set output="$out/bad" --stages extract "$@" > "$out/bad.log" 2>&1
+  local rc=$?
+  set -e
+  test $rc -eq 2 || { echo "expected exit 2, got $rc: $*"; cat "$out/bad.log"; exit 1; }
+  grep -qF -- "$text" "$out/bad.log" || { echo "expected '$text': $*"; cat "$out/bad.log"; exit 1; }
+}
+expect_error "$out/bag.yaml" "has no topic '/nope' (topics: " --set 'dataset.rosbag.sequences[0].topic=/nope'
+expect_error "$out/bag.yaml" "topic '/velodyne_points' is of type sensor_msgs/PointCloud2, not geometry_msgs/PoseStamped" \
+  --set 'dataset.rosbag.sequences[0].pose_topic=/velodyne_points'
+expect_error "$out/bag.yaml" "times.txt': cannot open it as a ROS 1 bag" --set 'dataset.rosbag.sequences[0].bag=times.txt' \
+  --set 'dataset.rosbag.sequences[1].bag=times.txt'
+"$py" -c 'import sys
+for l in open(sys.argv[1]):
+    if not l.startswith("#"):
+        t, rest = l.split(" ", 1)
+        print("%.9f %s" % (float(t) + 5, rest), end="")' "$out/in/poses.tum" > "$out/in/late.tum"
+expect_error "$out/folder.yaml" "frame 0: time 0 s is outside the ground truth's 5 .. " \
+  --set 'dataset.folder.sequences[2].poses=late.tum'
+cp "$out/in/pcd_binary/000000.pcd" "$out/in/ply_binary/"
+expect_error "$out/folder.yaml" "mixes scan formats (1 .pcd, 10 .ply)"
+rm "$out/in/ply_binary/000000.pcd"
+expect_error "$out/folder.yaml" "a folder dataset lists its sequences under folder.sequences" --set 'dataset.sequences=["01"]'
+
 # evaluate: a published result and its ground truth, as KITTI and as TUM files.
 ref="$data/reference-trajectories"
 "$py" - "$ref/ground_truth_pose_06.txt" "$ref/data_06_pred.txt" "$out" <<'PY'
