@@ -432,8 +432,9 @@ const FieldTable<DatasetSpec>& dataset_table() {
                 "sim: simulated while running")
           .needed(),
       path<D>("root", &D::root,
-              "kitti: root with sequences/ and poses/; folder, rosbag: where relative paths start (enters through "
-              "the files read)")
+              "kitti: root with sequences/NN/{velodyne/, calib.txt, times.txt, optional velodyne_times/ (per-point "
+              "times, float32 s from the mid-sweep stamp)} and poses/; folder, rosbag: where relative paths start "
+              "(enters through the files read)")
           .in_stage(kNoHash),
       texts<D>("sequences", &D::sequences, "kitti: sequences with ground truth to run").in_stage(kSequences),
       texts<D>("test_sequences", &D::test_sequences, "kitti: sequences without ground truth (train/apply flow)")
