@@ -78,7 +78,9 @@ class SimSource final : public SequenceSource {
     }
     Tr_ = traj.calib.Tr;
     times_ = traj.times;
-    if (seq.ground_truth) gt_ = traj.T_w_s;
+    // The scans see the world from the simulator's poses; the ground truth is the same motion
+    // seen from frame 0, where the odometry starts.
+    if (seq.ground_truth) gt_ = sim::from_first_pose(traj.T_w_s);
     config_ = spec.sim;
     config_.world = seq.world;
     config_.world_seed = seq.world_seed;

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "debias/sim/simulator.hpp"
+#include "debias/sim/trajectory.hpp"
 
 namespace debias::sim {
 
@@ -17,15 +18,12 @@ void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& roo
   const bool times = sim.writes_point_times();
   if (times) std::filesystem::create_directories(dir / "velodyne_times");
 
-  // A sub-range starts its own world at its first frame, as every KITTI sequence does.
-  const geometry::Mat4 base_inv =
-      first > 0 ? geometry::se3_inverse(sim.poses()[first]) : geometry::Mat4(geometry::Mat4::Identity());
-  geometry::Trajectory velo;
-  std::vector<double> stamps;
-  for (std::size_t k = first; k < last; ++k) {
-    velo.push_back(first > 0 ? geometry::Mat4(base_inv * sim.poses()[k]) : sim.poses()[k]);
-    stamps.push_back(sim.times()[k]);
-  }
+  // A sequence (or a sub-range) starts its own world at its first frame, as every KITTI
+  // sequence does.
+  const geometry::Trajectory velo = from_first_pose(geometry::Trajectory(
+      sim.poses().begin() + static_cast<long>(first), sim.poses().begin() + static_cast<long>(last)));
+  const std::vector<double> stamps(sim.times().begin() + static_cast<long>(first),
+                                   sim.times().begin() + static_cast<long>(last));
   io::write_calib(dir / "calib.txt", options.calib);
   io::write_times(dir / "times.txt", stamps);
   io::write_poses(root / "poses" / (name + ".txt"), io::velodyne_to_camera(velo, options.calib.Tr));

@@ -71,6 +71,15 @@ SimTrajectory load_kitti_trajectory(const fs::path& poses, const std::optional<f
   return out;
 }
 
+geometry::Trajectory from_first_pose(const geometry::Trajectory& poses) {
+  if (poses.empty() || (poses.front() - geometry::Mat4::Identity()).cwiseAbs().maxCoeff() <= 1e-9) return poses;
+  const geometry::Mat4 first_inv = geometry::se3_inverse(poses.front());
+  geometry::Trajectory out;
+  out.reserve(poses.size());
+  for (const auto& T : poses) out.push_back(first_inv * T);
+  return out;
+}
+
 PathKind parse_path_kind(const std::string& name) {
   if (name == "straight") return PathKind::kStraight;
   if (name == "loop") return PathKind::kLoop;

@@ -2,7 +2,9 @@
 """Converts the first frames of a KITTI-layout sequence into every input format debias reads:
 folders of .bin, binary and ASCII PCD, binary and ASCII PLY (each with its own field order and
 an extra field), and a ROS 1 bag (PointCloud2, with the ground truth as a PoseStamped topic);
-the ground truth as KITTI and TUM files. Every coordinate stays the same float32.
+the ground truth as KITTI and TUM files. Every coordinate stays the same float32. A sequence with
+per-point times (velodyne_times/, the simulator's raw frames) gets them as a float32 field
+`time` in the binary PCD and `t` in the bag, seconds from the mid-sweep stamp as in the sidecar.
 
 Usage: convert_scans.py KITTI_ROOT SEQ FRAMES OUT
 Writes OUT/{bin,pcd_binary,pcd_ascii,ply_binary,ply_ascii}/, OUT/times.txt, OUT/poses.txt,
@@ -60,16 +62,25 @@ scans = []
 for name in names:
     shutil.copy(os.path.join(src, "velodyne", name), os.path.join(out, "bin", name))
     pts = np.fromfile(os.path.join(src, "velodyne", name), dtype=np.float32).reshape(-1, 4)
-    scans.append(pts)
+    sidecar = os.path.join(src, "velodyne_times", name)
+    times = np.fromfile(sidecar, dtype=np.float32) if os.path.exists(sidecar) else None
+    scans.append((pts, times))
     stem = os.path.splitext(name)[0]
     n = len(pts)
     ring = (np.arange(n) % 64).astype(np.uint16)
     # Binary PCD: intensity first, then y x z, then a uint16 field debias does not read.
-    rec = np.zeros(n, dtype=[("intensity", "<f4"), ("y", "<f4"), ("x", "<f4"), ("z", "<f4"), ("ring", "<u2")])
+    fields = [("intensity", "<f4"), ("y", "<f4"), ("x", "<f4"), ("z", "<f4"), ("ring", "<u2")]
+    if times is not None:
+        fields.append(("time", "<f4"))
+    rec = np.zeros(n, dtype=fields)
     rec["intensity"], rec["y"], rec["x"], rec["z"], rec["ring"] = pts[:, 3], pts[:, 1], pts[:, 0], pts[:, 2], ring
+    header = ("FIELDS intensity y x z ring\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n" if times is None else
+              "FIELDS intensity y x z ring time\nSIZE 4 4 4 4 2 4\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\n")
+    if times is not None:
+        rec["time"] = times
     with open(os.path.join(out, "pcd_binary", stem + ".pcd"), "wb") as f:
-        f.write(("VERSION 0.7\nFIELDS intensity y x z ring\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
-                 "WIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA binary\n" % (n, n)).encode())
+        f.write(("VERSION 0.7\n%sWIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA binary\n"
+                 % (header, n, n)).encode())
         f.write(rec.tobytes())
     # '%.9g' prints a float32 so that it reads back as the same float.
     rows = "\n".join("%.9g %.9g %.9g %.9g" % tuple(p) for p in pts.astype(np.float64))
@@ -109,14 +120,17 @@ def stamp(text):
 # carry the frame times.
 received = genpy.Duration(1000)
 with rosbag.Bag(os.path.join(out, "scans.bag"), "w") as bag:
-    for t, pts, P in zip(time_text, scans, poses):
+    for t, (pts, times), P in zip(time_text, scans, poses):
         msg = PointCloud2()
         msg.header.stamp = stamp(t)
         msg.header.frame_id = "velodyne"
         msg.height, msg.width = 1, len(pts)
-        msg.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate(("x", "y", "z", "intensity"))]
-        msg.is_bigendian, msg.point_step, msg.row_step, msg.is_dense = False, 16, 16 * len(pts), True
-        msg.data = pts.tobytes()
+        names = ("x", "y", "z", "intensity") + (("t",) if times is not None else ())
+        msg.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate(names)]
+        step = 4 * len(names)
+        msg.is_bigendian, msg.point_step, msg.row_step, msg.is_dense = False, step, step * len(pts), True
+        msg.data = (pts.tobytes() if times is None else
+                    np.hstack([pts, times.reshape(-1, 1)]).astype(np.float32).tobytes())
         bag.write("/velodyne_points", msg, msg.header.stamp + received)
         gt = PoseStamped()
         gt.header.stamp = msg.header.stamp

@@ -93,6 +93,36 @@ for run, seq in runs:
 print(f"formats: {len(runs)} inputs give the KITTI layout's odometry bit for bit over {len(ref)} frames")
 PY
 
+# Raw frames with per-point times (the simulator's, motion distortion on): the sidecar of the KITTI
+# layout, a PCD `time` field and a bag's `t` field (unit and reference inferred) give the same
+# deskewed odometry, which differs from the same scans taken as deskewed.
+"$debias" simulate --trajectory "$data/kitti-gt/poses/00.txt" --out "$out/raw" --sequence 00 --frames $frames \
+  --biases motion --azimuth-steps 1000 --threads 2 > "$out/raw.log" 2>&1 || { tail "$out/raw.log"; exit 1; }
+"$py" "$src/tests/integration/convert_scans.py" "$out/raw" 00 "$frames" "$out/rawin" > /dev/null
+run raw-kitti "$src/jobs/kitti-snippets.yaml" --set dataset.root="$out/raw" --set 'dataset.sequences=["00"]'
+sed -e "s|root: $out/in|root: $out/rawin|" -e "s|Tr: .*|Tr: $(cat "$out/rawin/Tr.yaml")|" "$out/folder.yaml" > "$out/rawfolder.yaml"
+run raw-folder "$out/rawfolder.yaml" --set 'dataset.folder.sequences=[{name: pcd, scans: pcd_binary, times: times.txt, poses: poses.txt}]'
+run raw-flat "$out/rawfolder.yaml" --set 'dataset.folder.sequences=[{name: pcd, scans: pcd_binary, times: times.txt, poses: poses.txt}]' \
+  --set dataset.point_time.enabled=false
+sed -e "s|root: $out/in|root: $out/rawin|" -e "s|Tr: .*|Tr: $(cat "$out/rawin/Tr.yaml")|" "$out/bag.yaml" > "$out/rawbag.yaml"
+run raw-bag "$out/rawbag.yaml"
+grep -q "per-point times from field 't' in s, from the stamp" "$out/raw-bag.log" || { echo "bag: times not read"; exit 1; }
+"$py" - "$out" <<'PY'
+import sys, h5py, numpy as np
+out = sys.argv[1]
+def poses(run, seq):
+    with h5py.File(f"{out}/{run}/store/{seq}/odometry.h5", "r") as f:
+        return f["odometry/poses"][()]
+ref = poses("raw-kitti", "00")
+for run, seq in (("raw-folder", "pcd"), ("raw-bag", "bag"), ("raw-bag", "bag_posefile")):
+    p = poses(run, seq)
+    assert np.array_equal(p, ref), f"{run} {seq}: deskewed odometry differs by {np.abs(p - ref).max():.3g}"
+flat = poses("raw-flat", "pcd")
+assert np.abs(flat - ref).max() > 1e-6, "the per-point times changed nothing"
+print(f"raw frames: PCD time field and bag t field give the sidecar's deskewed odometry bit for bit "
+      f"(without the times it moves by {np.abs(flat - ref).max():.2g})")
+PY
+
 # The real HDL-32E pair (gicp-pair) as PCD (intensity) and as PLY (scalar_intensity), ordered by
 # a "name time" times file: the same odometry from both files, near the pair's reference pose.
 mkdir -p "$out/gicp/pcd" "$out/gicp/ply"

@@ -55,7 +55,13 @@ struct PathConfig {
   double turn_ramp_seconds = 0.5;
 };
 
-/// Poses every 1/rate_hz seconds along the path (first pose = identity), calib = KITTI 00.
+/// Poses every 1/rate_hz seconds along the path (first pose at the origin; level except on
+/// hills, whose first pose is pitched with the slope), calib = KITTI 00.
 SimTrajectory builtin_path(const PathConfig& config);
+
+/// The poses seen from the first one (T_0^-1 T_k), so a ground truth starts at the identity as
+/// KITTI's does; the simulator keeps the world's poses. A trajectory that starts at the identity
+/// within 1e-9 (a KITTI-driven one, after Tr's round trip) is returned as it is.
+geometry::Trajectory from_first_pose(const geometry::Trajectory& poses);
 
 }  // namespace debias::sim
