@@ -17,6 +17,8 @@
 #include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
+#include "debias/io/scan_folder.hpp"
+#include "debias/io/tum.hpp"
 #include "debias/pipeline/job.hpp"
 #include "test_tmpdir.hpp"
 
@@ -207,6 +209,43 @@ TEST(Fuzz, Ply) {
       "property float intensity\nend_header\n";
   for (int i = 0; i < 4; ++i) ply += std::to_string(i) + " 1.5 -2 0.25\n";
   fuzz(ply, tmp.path() / "cloud.ply", 1500, [](const fs::path& p) { (void)io::read_point_cloud_file(p); });
+}
+
+TEST(Fuzz, PlyWithPointTimes) {
+  TempDir tmp;
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty double time\nproperty float z\nproperty float x\n"
+      "property float y\nproperty uchar reflectance\nend_header\n";
+  for (int i = 0; i < 4; ++i) ply += std::to_string(0.02 * i) + " 1.5 -2 " + std::to_string(i) + " 7\n";
+  fuzz(ply, tmp.path() / "cloud.ply", 1500, [](const fs::path& p) {
+    io::DecodedCloud c = io::read_point_cloud_fields(p, {});
+    if (c.raw_times.empty()) return;
+    const io::PointTimeOptions r = io::resolve_point_times({}, c, 0.1, p.string());
+    io::convert_point_times(c, r, p.string());
+  });
+}
+
+TEST(Fuzz, Tum) {
+  TempDir tmp;
+  const std::string seed =
+      "# time tx ty tz qx qy qz qw\n0.0 0 0 0 0 0 0 1\n0.1036 0.05 -0.02 1.0007 0.00127 0.02178 0.00085 "
+      "0.99976\n0.2076 0.146 -0.0505 1.9956 0.0035 0.0443 0.0032 0.9990\n";
+  fuzz(seed, tmp.path() / "gt.tum", 1500, [](const fs::path& p) {
+    (void)io::detect_pose_format(p);
+    (void)io::read_tum(p);
+  });
+}
+
+TEST(Fuzz, ScanFolderTimes) {
+  TempDir tmp;
+  io::Scan scan;
+  scan.points = {{1, 2, 3, 0.5F}};
+  for (const char* n : {"a.bin", "b.bin", "c.bin"}) io::write_velodyne_bin(tmp.path() / "scans" / n, scan);
+  io::ScanFolderOptions options;
+  options.scans = tmp.path() / "scans";
+  options.times = tmp.path() / "times.txt";
+  fuzz("a.bin 0.0\nb.bin 0.1\nc.bin 0.2\n", *options.times, 1000,
+       [&](const fs::path&) { (void)io::ScanFolder("s", options); });
 }
 
 TEST(Fuzz, JobYaml) {
