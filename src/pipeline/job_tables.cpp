@@ -414,6 +414,13 @@ void check_dataset(YamlReader& r, DatasetSpec& d) {
     if (folder ? d.folder_sequences.empty() : d.bag_sequences.empty()) {
       r.fail(r.node(), "a " + std::string(folder ? "folder" : "rosbag") + " dataset needs " + list);
     }
+    // Two sequences of one name would share their store files.
+    std::vector<std::string> names;
+    for (const auto& q : d.folder_sequences) names.push_back(q.name);
+    for (const auto& q : d.bag_sequences) names.push_back(q.name);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (names[i] == names[j]) r.fail(r.node(), list + ": the name '" + names[i] + "' is given twice");
     return;
   }
   if (d.root.empty()) r.fail(r.node(), "a kitti dataset needs 'root' (e.g. --set dataset.root=/data/kitti)");

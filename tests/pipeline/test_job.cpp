@@ -174,3 +174,49 @@ TEST(Job, CvInputShapingKeysAreReadAndChangeOnlyTheCvHash) {
   EXPECT_NE(error_of(p, {"stages.cv.slow_inputs=-3"}).find("stages.cv.slow_inputs"), std::string::npos)
       << error_of(p, {"stages.cv.slow_inputs=-3"});
 }
+
+TEST(Job, FolderAndRosbagDatasetsListTheirSequences) {
+  TempDir tmp;
+  const std::string folder = R"(dataset:
+  kind: folder
+  root: /data/drives
+  point_time: {unit: ns, reference: sweep_start}
+  folder:
+    sequences:
+      - {name: a, scans: a/pcd, times: a/times.txt, poses: a/gt.tum}
+      - {name: b, scans: /abs/b, rate_hz: 20}
+)";
+  const Job job = load_job(write_job(tmp, folder));
+  ASSERT_EQ(job.dataset.folder_sequences.size(), 2U);
+  EXPECT_EQ(job.dataset.resolve(job.dataset.folder_sequences[0].scans), fs::path("/data/drives/a/pcd"));
+  EXPECT_EQ(job.dataset.resolve(job.dataset.folder_sequences[1].scans), fs::path("/abs/b"));
+  EXPECT_EQ(job.dataset.point_time.unit, io::TimeUnit::kNanoseconds);
+  EXPECT_EQ(training_sequences(job), std::vector<std::string>{"a"});
+  EXPECT_EQ(test_sequences(job), std::vector<std::string>{"b"});
+  // A sequence's settings enter only its own hashes.
+  const Job faster = load_job(write_job(tmp, folder), {"dataset.folder.sequences[1].rate_hz=10"});
+  EXPECT_EQ(job.hash("extract", "a"), faster.hash("extract", "a"));
+  EXPECT_NE(job.hash("extract", "b"), faster.hash("extract", "b"));
+  const auto p = write_job(tmp, folder);
+  EXPECT_NE(error_of(p, {"dataset.folder.sequences[1].name=a"}).find("the name 'a' is given twice"), std::string::npos);
+  EXPECT_NE(error_of(p, {"dataset.sequences=[\"00\"]"}).find("lists its sequences under folder.sequences"),
+            std::string::npos);
+  EXPECT_NE(error_of(p, {"dataset.folder.sequences[0].scan=x"}).find("scan"), std::string::npos);
+  EXPECT_NE(error_of(p, {"dataset.point_time.unit=min"}).find("expected one of auto, s, ms, us, ns"),
+            std::string::npos);
+  EXPECT_NE(error_of(p, {"dataset.kind=sim"}).find("only allowed with kind: folder"), std::string::npos)
+      << error_of(p, {"dataset.kind=sim"});
+  const Job bag = load_job(write_job(tmp, R"(dataset:
+  kind: rosbag
+  rosbag:
+    sequences:
+      - {name: c, bag: c.bag, topic: /points, pose_topic: /odom}
+      - {name: d, bag: d.bag, topic: /points}
+)"));
+  EXPECT_EQ(training_sequences(bag), std::vector<std::string>{"c"});
+  EXPECT_EQ(test_sequences(bag), std::vector<std::string>{"d"});
+  EXPECT_NE(
+      error_of(write_job(tmp, "dataset:\n  kind: rosbag\n  rosbag:\n    sequences:\n      - {name: c, bag: c.bag}\n"))
+          .find("'topic' is required"),
+      std::string::npos);
+}
