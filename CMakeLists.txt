@@ -50,8 +50,9 @@ endfunction()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp @ONLY)
 
+debias_module(base       PUBLIC_DEPS TBB::tbb)
 debias_module(geometry   PUBLIC_DEPS Eigen3::Eigen)
-debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} spdlog::spdlog fmt::fmt)
+debias_module(io         PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} spdlog::spdlog fmt::fmt)
 debias_module(cloud      PUBLIC_DEPS debias::io PRIVATE_DEPS TBB::tbb spdlog::spdlog)
 debias_module(features   PUBLIC_DEPS debias::cloud)
 debias_module(odometry   PUBLIC_DEPS debias::cloud PRIVATE_DEPS Ceres::ceres TBB::tbb spdlog::spdlog fmt::fmt)
@@ -62,10 +63,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   set_source_files_properties(src/gp/dense_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mavx2;-mfma")
 endif()
-debias_module(correction PUBLIC_DEPS debias::io)
-debias_module(eval       PUBLIC_DEPS debias::io PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
+debias_module(correction PUBLIC_DEPS debias::base debias::geometry)
+debias_module(eval       PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
 debias_module(sim        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_EMBREE} TBB::tbb spdlog::spdlog fmt::fmt)
-debias_module(map        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
+debias_module(map        PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
 debias_module(pipeline   PUBLIC_DEPS debias::features debias::odometry debias::gp debias::correction
                                      debias::eval debias::sim debias::map
                          PRIVATE_DEPS yaml-cpp TBB::tbb spdlog::spdlog nlohmann_json::nlohmann_json fmt::fmt Boost::headers)

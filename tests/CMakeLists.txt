@@ -17,22 +17,27 @@ function(debias_test module)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endfunction()
 
+debias_test(base debias::base)
 debias_test(geometry debias::geometry)
 debias_test(io debias::io)
 debias_test(cloud debias::cloud debias::features TBB::tbb)
 debias_test(features debias::features)
 debias_test(odometry debias::odometry debias::sim TBB::tbb Ceres::ceres)
 debias_test(gp debias::gp TBB::tbb)
-debias_test(correction debias::correction debias::eval)
-debias_test(eval debias::eval debias::correction)
+debias_test(correction debias::correction debias::eval debias::io)
+debias_test(eval debias::eval debias::correction debias::io)
 debias_test(sim debias::sim debias::eval)
 debias_test(map debias::map debias::sim ${DEBIAS_OCTOMAP} TBB::tbb)
 debias_test(pipeline debias::pipeline debias::gp)
 # Bounded random-mutation fuzzing of every parser (scan, poses, calib, times, PCD/PLY, job YAML).
 debias_test(fuzz debias::io debias::pipeline)
-# Model selection is a private piece of the pipeline; its test reaches into src/pipeline.
+# Model selection is a private piece of the pipeline, the Ceres terms one of the odometry (Ceres
+# stays out of the public headers); their tests reach into src/.
 if(TARGET test_pipeline)
   target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/src/pipeline)
+endif()
+if(TARGET test_odometry)
+  target_include_directories(test_odometry PRIVATE ${CMAKE_SOURCE_DIR}/src/odometry)
 endif()
 
 # Tests that drive the `debias` command end to end: each script in tests/<folder> becomes
@@ -61,6 +66,10 @@ foreach(script ${python_tests})
   add_test(NAME python.${name} COMMAND ${DEBIAS_PYTHON} ${script} ${CMAKE_SOURCE_DIR} $<TARGET_FILE:debias>)
   set_tests_properties(python.${name} PROPERTIES LABELS python)
 endforeach()
+# Modules include only downwards, and link what architecture.md says they depend on.
+add_test(NAME style.include_direction
+  COMMAND ${DEBIAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/include_direction.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(style.include_direction PROPERTIES LABELS style)
 # The committed .clang-format holds for every C++ source.
 find_program(DEBIAS_CLANG_FORMAT clang-format)
 if(DEBIAS_CLANG_FORMAT)

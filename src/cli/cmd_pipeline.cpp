@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/pipeline/job.hpp"
 #include "debias/pipeline/stages.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
 

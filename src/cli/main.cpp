@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/hdf5_exit.hpp"
 #include "debias/pipeline/stop.hpp"
 #include "debias/version.hpp"

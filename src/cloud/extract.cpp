@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "ground_samples.hpp"
 #include "neighbours.hpp"
 

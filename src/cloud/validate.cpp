@@ -1,7 +1,7 @@
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
+#include "debias/base/error.hpp"
 #include "debias/cloud/extract.hpp"
 
 namespace debias::cloud {

@@ -1,7 +1,7 @@
 #include <string>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
-#include "debias/io/error.hpp"
 
 namespace debias::correction {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::eval {
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "debias/base/text_file.hpp"
 #include "debias/eval/report.hpp"
-#include "debias/io/text_file.hpp"
 #include "debias/version.hpp"
 
 namespace debias::eval {
@@ -58,7 +58,7 @@ ordered_json header_json(const ReportMeta& meta) {
   return j;
 }
 
-void write_file(const fs::path& path, const ordered_json& j) { io::write_file_atomically(path, j.dump(2) + "\n"); }
+void write_file(const fs::path& path, const ordered_json& j) { base::write_file_atomically(path, j.dump(2) + "\n"); }
 
 }  // namespace
 

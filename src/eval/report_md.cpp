@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "debias/base/text_file.hpp"
 #include "debias/eval/report.hpp"
-#include "debias/io/text_file.hpp"
 #include "debias/version.hpp"
 
 namespace debias::eval {
@@ -72,7 +72,7 @@ std::string md_per_length(const std::vector<std::pair<std::string, const std::ve
   return s;
 }
 
-void write_text(const fs::path& path, const std::string& text) { io::write_file_atomically(path, text); }
+void write_text(const fs::path& path, const std::string& text) { base::write_file_atomically(path, text); }
 
 }  // namespace
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "debias/io/text_file.hpp"
+#include "debias/base/text_file.hpp"
 
 namespace debias::eval::svg {
 
@@ -146,9 +146,9 @@ std::string Canvas::str() const {
          body_ + "</svg>\n";
 }
 
-void Canvas::save(const std::string& path) const { io::write_file_atomically(path, str()); }
+void Canvas::save(const std::string& path) const { base::write_file_atomically(path, str()); }
 
-void Panel::equal_aspect() {
+void PlotArea::equal_aspect() {
   const double sx = w / xr.span(), sy = h / yr.span();
   const double s = std::min(sx, sy);  // pixels per data unit
   const double cx = 0.5 * (xr.lo + xr.hi), cy = 0.5 * (yr.lo + yr.hi);

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "debias/base/for_blocks.hpp"
 #include "debias/gp/kernel.hpp"
-#include "parallel_blocks.hpp"
 #include "spd.hpp"
 
 namespace debias::gp {
@@ -56,7 +56,7 @@ std::optional<double> exact_lml(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   Eigen::MatrixXd& W = ws.W;
   detail::spd_inverse_from_cholesky(L, ws.Z, W);
   const double noise_trace = a.squaredNorm() - W.trace();
-  detail::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+  base::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     for (std::ptrdiff_t j = j0; j < j1; ++j) {
       W.col(j) = ((a * a(j)) - W.col(j)).cwiseProduct(Kf.col(j));
     }

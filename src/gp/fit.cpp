@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "debias/base/error.hpp"
 #include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/vfe.hpp"

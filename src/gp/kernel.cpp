@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "debias/base/for_blocks.hpp"
 #include "dense_kernels.hpp"
-#include "parallel_blocks.hpp"
 
 namespace debias::gp {
 
@@ -55,7 +55,7 @@ void se_ard(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Hyperparam
   const detail::DenseKernels& k = detail::dense();
   const Eigen::Index na = A.rows(), nb = B.rows();
   const double a2max = na > 0 ? a2.maxCoeff() : 0.0;
-  detail::for_blocks(nb, kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+  base::for_blocks(nb, kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     double* Kb = K.data() + j0 * na;
     k.gemm(false, true, na, j1 - j0, As.cols(), -2.0, As.data(), na, Bs.data() + j0, nb, 0.0, Kb, na);
     k.se_exp(na, j1 - j0, Kb, na, a2.data(), b2.data() + j0, sf2);
@@ -77,7 +77,7 @@ Eigen::VectorXd se_ard_length_gradient(const Eigen::MatrixXd& WK, const Eigen::M
   // WK * Bs in row blocks: the only O(n m D) step.
   Eigen::MatrixXd WB(A.rows(), B.cols());
   const detail::DenseKernels& k = detail::dense();
-  detail::for_blocks(A.rows(), kColumnBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
+  base::for_blocks(A.rows(), kColumnBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
     k.gemm(false, false, i1 - i0, Bs.cols(), Bs.rows(), 1.0, WK.data() + i0, WK.rows(), Bs.data(), Bs.rows(), 0.0,
            WB.data() + i0, WB.rows());
   });
@@ -90,7 +90,7 @@ Eigen::VectorXd se_ard_length_gradient(const Eigen::MatrixXd& WK, const Eigen::M
                        (B.rows() > 0 ? Bs.col(d).cwiseAbs2().maxCoeff() : 0.0);
     if (big <= kExpansionLimit) continue;
     std::vector<double> col(static_cast<std::size_t>(B.rows()));
-    detail::for_blocks(B.rows(), kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+    base::for_blocks(B.rows(), kColumnBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
       for (std::ptrdiff_t j = j0; j < j1; ++j) {
         const Eigen::ArrayXd diff = As.col(d).array() - Bs(j, d);
         col[static_cast<std::size_t>(j)] = (WK.col(j).array() * diff.square()).sum();

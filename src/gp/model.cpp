@@ -1,9 +1,9 @@
 #include <cmath>
 
+#include "debias/base/error.hpp"
+#include "debias/base/for_blocks.hpp"
 #include "debias/gp/kernel.hpp"
 #include "debias/gp/model.hpp"
-#include "debias/io/error.hpp"
-#include "parallel_blocks.hpp"
 
 namespace debias::gp {
 
@@ -27,7 +27,7 @@ Eigen::VectorXd GpModel::predict_mean(const Eigen::MatrixXd& Xstar) const {
     throw InputError("gp predict: inputs have " + std::to_string(Xstar.cols()) + " columns, model expects " +
                      std::to_string(basis.cols()));
   mean.resize(Xstar.rows());
-  detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
+  base::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
     const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     mean.segment(i0, i1 - i0) = (se_ard(basis, Xs, hyper_std).transpose() * weights).array() * y_scale + y_mean;
   });
@@ -41,7 +41,7 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
   mean.resize(Xstar.rows());
   var.resize(Xstar.rows());
   const double sf2 = std::exp(2.0 * hyper_std.log_sf);
-  detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
+  base::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
     const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     const Eigen::MatrixXd Ks = se_ard(basis, Xs, hyper_std);
     mean.segment(i0, i1 - i0) = (Ks.transpose() * weights).array() * y_scale + y_mean;

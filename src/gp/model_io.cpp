@@ -1,6 +1,6 @@
 #include "debias/gp/model_io.hpp"
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::gp {
 

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <vector>
 
+#include "debias/base/for_blocks.hpp"
 #include "dense_kernels.hpp"
-#include "parallel_blocks.hpp"
 
 namespace debias::gp::detail {
 
@@ -31,7 +31,7 @@ bool cholesky_in_place(Eigen::MatrixXd& A) {
     const Eigen::Index below = n - lo(p) - len(p);
     if (below == 0) break;
     // Panel: A_ip <- A_ip L_pp^-T, in fixed row blocks.
-    for_blocks(below, kTile, [&](std::ptrdiff_t r0, std::ptrdiff_t r1) {
+    base::for_blocks(below, kTile, [&](std::ptrdiff_t r0, std::ptrdiff_t r1) {
       k.trsm_lower(false, true, r1 - r0, len(p), at(lo(p), lo(p)), n, at(lo(p) + len(p) + r0, lo(p)), n);
     });
     // Trailing update of the lower tiles: A_ij -= A_ip A_jp^T (diagonal tiles: lower half only).

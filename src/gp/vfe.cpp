@@ -7,9 +7,9 @@
 #include <numbers>
 #include <vector>
 
+#include "debias/base/for_blocks.hpp"
 #include "debias/gp/kernel.hpp"
 #include "dense_kernels.hpp"
-#include "parallel_blocks.hpp"
 #include "spd.hpp"
 
 namespace debias::gp {
@@ -47,7 +47,7 @@ bool compute_terms(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   const std::ptrdiff_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Eigen::MatrixXd> partial(static_cast<std::size_t>(nblocks));
   const detail::DenseKernels& k = detail::dense();
-  detail::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+  base::for_blocks(n, kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     t.A.middleCols(j0, j1 - j0) = t.Kuf.middleCols(j0, j1 - j0) / t.sn;
     double* Ab = t.A.data() + j0 * m;
     k.trsm_lower(true, false, m, j1 - j0, t.Lu.data(), m, Ab, m);
@@ -136,7 +136,7 @@ std::optional<double> vfe_bound(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   const detail::DenseKernels& k = detail::dense();
   // W_uf = G_uf o K_uf, overwriting A block by block (A is not needed afterwards).
   Eigen::MatrixXd& Wuf = t.A;
-  detail::for_blocks(X.rows(), kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
+  base::for_blocks(X.rows(), kBlock, [&](std::ptrdiff_t j0, std::ptrdiff_t j1) {
     const std::ptrdiff_t w = j1 - j0;
     Eigen::MatrixXd G(m, w);
     k.gemm(false, false, m, w, m, 1.0, M.data(), m, Wuf.data() + j0 * m, m, 0.0, G.data(), m);

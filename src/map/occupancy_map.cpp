@@ -12,18 +12,18 @@
 #include <tuple>
 #include <unordered_map>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
+#include "debias/base/for_blocks.hpp"
+#include "debias/base/text_file.hpp"
 
 namespace debias::map {
 namespace {
 
-// Fixed blocks, not TBB's automatic partitioning: each block fills its own slot and the slots
+// Points (and rays) per block of base::for_blocks: each block fills its own slot and the slots
 // are merged in block order, so nothing depends on how many threads ran.
 constexpr std::size_t kBlock = 2048;
 // Scans between inner-node updates and pruning: memory of unpruned free space vs. traversals.
 constexpr std::size_t kTidyEvery = 8;
-
-std::size_t blocks_of(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 
 std::size_t occupied_volume(const octomap::OcTree& tree) {
   std::size_t n = 0;
@@ -140,11 +140,10 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
   const double min2 = c.min_range * c.min_range;
 
   // 1. End voxels (OctoMap's discretize = true): one ray per voxel a return fell into.
-  const std::size_t nb = blocks_of(points.size());
+  const std::size_t nb = base::block_count(points.size(), kBlock);
   std::vector<std::vector<octomap::OcTreeKey>> block_ends(nb);
-  tbb::parallel_for(std::size_t{0}, nb, [&](std::size_t b) {
-    const std::size_t end = std::min(points.size(), (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
+  base::for_blocks(points.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d p = points[i].cast<double>();
       if (!p.allFinite() || p.squaredNorm() < min2) continue;
       const Eigen::Vector3d w = R * p + t;
@@ -170,14 +169,13 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
   //    mark nothing occupied. A voxel that is an end of this scan is never also free (occupied
   //    wins, as in OctoMap's computeUpdate).
   std::vector<octomap::OcTreeKey> free_cells;
-  const std::size_t ne = blocks_of(ends.size());
+  const std::size_t ne = base::block_count(ends.size(), kBlock);
   if (im.bits) {
     for (const auto& k : occupied) im.claim(im.cell(k, origin_key));
     std::vector<std::vector<octomap::OcTreeKey>> block_free(ne);
-    tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t b) {
+    base::for_blocks(ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
       octomap::KeyRay ray;
-      const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) {
+      for (std::size_t i = begin; i < end; ++i) {
         octomap::point3d target = tree.keyToCoord(ends[i]);
         if (within[i] == 0)
           target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
@@ -194,10 +192,9 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
     for (const auto& k : occupied) im.release(im.cell(k, origin_key));
   } else {
     std::vector<octomap::KeySet> block_free(ne);
-    tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t b) {
+    base::for_blocks(ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
       octomap::KeyRay ray;
-      const std::size_t end = std::min(ends.size(), (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) {
+      for (std::size_t i = begin; i < end; ++i) {
         octomap::point3d target = tree.keyToCoord(ends[i]);
         if (within[i] == 0)
           target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());

@@ -1,4 +1,4 @@
-#include "debias/odometry/ceres_terms.hpp"
+#include "ceres_terms.hpp"
 
 namespace debias::odometry {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::odometry {
 namespace {

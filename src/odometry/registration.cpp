@@ -1,34 +1,15 @@
 #include "debias/odometry/registration.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "debias/odometry/ceres_terms.hpp"
+#include "ceres_terms.hpp"
+#include "debias/base/for_blocks.hpp"
 
 namespace debias::odometry {
 
 using namespace geometry;
 namespace {
-
-std::size_t block_count(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
-
-// Runs f(begin, end, block_index) over fixed blocks of `block` items. The blocks, not TBB's
-// partitioning, define the reduction order, so sums are identical for any thread count.
-template <typename F>
-void for_blocks(std::size_t n, std::size_t block, const F& f) {
-  const std::size_t nb = block_count(n, block);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nb, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t b = r.begin(); b != r.end(); ++b) {
-          f(b * block, std::min(n, (b + 1) * block), b);
-        }
-      },
-      tbb::simple_partitioner());
-}
 
 // Adds the motion prior and the marginal prior of x_{k-1} to the 24-dim system over
 // [eps_{k-1}, delta_{k-1}, eps_k, delta_k].
@@ -72,9 +53,9 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
                                   bool continuous, const OdometryConfig& config) {
   const std::size_t n = samples.size();
   const std::size_t block = std::max<std::size_t>(1, config.block_size);
-  std::vector<std::vector<Correspondence>> parts(block_count(n, block));
+  std::vector<std::vector<Correspondence>> parts(base::block_count(n, block));
   const Mat4 Tinv = se3_inverse(x.T);
-  for_blocks(n, block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+  base::for_blocks(n, block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     auto& out = parts[b];
     out.reserve(end - begin);
     for (std::size_t i = begin; i < end; ++i) {
@@ -112,11 +93,11 @@ NormalEquations accumulate(const std::vector<Correspondence>& matches, const Sta
                            bool continuous, const OdometryConfig& config) {
   const std::size_t n = matches.size();
   const std::size_t block = std::max<std::size_t>(1, config.block_size);
-  std::vector<NormalEquations> parts(block_count(n, block));
+  std::vector<NormalEquations> parts(base::block_count(n, block));
   const double inv_plane = 1.0 / config.plane_sigma;
   const double inv_point = 1.0 / config.point_sigma;
   const bool scan_informs_velocity = continuous && config.velocity_from_scan;
-  for_blocks(n, block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+  base::for_blocks(n, block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     NormalEquations& ne = parts[b];
     Mat3x6 Je, Jw;
     for (std::size_t i = begin; i < end; ++i) {

@@ -1,5 +1,5 @@
 #include "debias/pipeline/bench.hpp"
-#include "debias/io/text_file.hpp"
+#include "debias/base/text_file.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -11,9 +11,9 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "debias/base/error.hpp"
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
-#include "debias/io/error.hpp"
 #include "debias/odometry/lidar_odometry.hpp"
 #include "debias/pipeline/dataset.hpp"
 
@@ -123,8 +123,8 @@ std::string run_bench(const Job& job, const BenchOptions& options) {
       ex + od, combined);
   const auto out = options.out.empty() ? std::filesystem::path("results") / "bench" / job.name : options.out;
   std::filesystem::create_directories(out);
-  io::write_file_atomically(out / ("bench_" + seq->name() + ".json"), j.dump(2) + "\n");
-  io::write_file_atomically(out / ("bench_" + seq->name() + ".md"), md);
+  base::write_file_atomically(out / ("bench_" + seq->name() + ".json"), j.dump(2) + "\n");
+  base::write_file_atomically(out / ("bench_" + seq->name() + ".md"), md);
   return md;
 }
 

@@ -4,8 +4,8 @@
 #include <sstream>
 #include <utility>
 
+#include "debias/base/error.hpp"
 #include "debias/features/registry.hpp"
-#include "debias/io/error.hpp"
 #include "store_layout.hpp"
 
 namespace debias::pipeline {

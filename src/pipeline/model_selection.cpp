@@ -9,6 +9,7 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <cstdlib>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/gp/vfe.hpp"

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::pipeline {
 namespace {

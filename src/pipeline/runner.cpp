@@ -12,7 +12,7 @@
 #include <functional>
 #include <map>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "debias/pipeline/stop.hpp"
 #include "output_lock.hpp"

@@ -14,8 +14,8 @@
 #include <ostream>
 #include <sstream>
 
-#include "debias/io/error.hpp"
-#include "debias/io/text_file.hpp"
+#include "debias/base/error.hpp"
+#include "debias/base/text_file.hpp"
 #include "debias/pipeline/cluster.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "stage_common.hpp"
@@ -284,7 +284,7 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
       waits.push_back("<" + b->name + " job id>");
       continue;
     }
-    io::write_file_atomically(path, script);
+    base::write_file_atomically(path, script);
     const CommandResult r = run_command(argv);
     const std::string id = trimmed(r.output).substr(0, trimmed(r.output).find(';'));
     if (r.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
@@ -303,7 +303,7 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
     }
     waits.push_back(id);
     // Recorded after each sbatch: if a later one fails, the jobs already queued are still known.
-    io::write_file_atomically(submitted_path(job), all.dump(2) + "\n");
+    base::write_file_atomically(submitted_path(job), all.dump(2) + "\n");
   }
 }
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"
 

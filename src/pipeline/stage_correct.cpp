@@ -5,9 +5,9 @@
 
 #include <chrono>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/gp/model_io.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/stages.hpp"

@@ -10,9 +10,9 @@
 #include <chrono>
 #include <optional>
 
+#include "debias/base/error.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/model_io.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"

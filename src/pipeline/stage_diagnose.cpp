@@ -16,6 +16,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "debias/base/error.hpp"
+#include "debias/base/text_file.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/features/registry.hpp"
@@ -314,21 +316,52 @@ void run_diagnose(const StageContext& ctx) {
     }
     md << " |\n";
   }
-  if (!seqs[0].gp_mean.empty()) {
-    md << "| the cv stage's GP";
-    for (int d = 0; d < 6; ++d) {
-      if (!seqs[0].gp_mean.count(d)) {
-        md << " | ";
-        continue;
-      }
-      const double r2 = loso_r2(seqs, d, [&](std::size_t h) { return seqs[h].gp_mean.at(d); });
-      md << fmt::format(" | {:+.3f}", r2);
-      js["r2_gp"][kDofNames[d]] = r2;
+  if (seqs[0].gp_mean.empty()) return;
+  md << "| the cv stage's GP";
+  for (int d = 0; d < 6; ++d) {
+    if (!seqs[0].gp_mean.count(d)) {
+      md << " | ";
+      continue;
     }
-    md << " |\n";
+    const double r2 = loso_r2(seqs, d, [&](std::size_t h) { return seqs[h].gp_mean.at(d); });
+    md << fmt::format(" | {:+.3f}", r2);
+    js["r2_gp"][dof_name(d)] = r2;
   }
-  io::write_file_atomically(job.output / "diagnosis.md", md.str());
-  io::write_file_atomically(job.output / "diagnosis.json", js.dump(2) + "\n");
+  md << " |\n";
+}
+
+}  // namespace
+
+bool diagnose_is_current(const StageContext& ctx) {
+  return record_is_current(ctx.job, "diagnose", ctx.job.hash("cv"), diagnose_inputs(ctx),
+                           ctx.job.output / "diagnosis.md");
+}
+
+void run_diagnose(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  const Inputs inputs = diagnose_inputs(ctx);
+  if (!ctx.options.force && record_is_current(job, "diagnose", job.hash("cv"), inputs, job.output / "diagnosis.md")) {
+    spdlog::info("diagnose: complete for this job, skipped");
+    return;
+  }
+  const std::vector<std::string> feature_names = diagnosed_features(job);
+  const auto seqs = load(ctx, feature_names);
+  if (seqs.size() < 2) throw InputError("diagnose needs at least two sequences with ground truth");
+  nlohmann::json js;
+  js["job"] = job.name;
+  js["kappa"] = job.kappa;
+  const ErrorSpread spread = error_spread(seqs);
+
+  std::ostringstream md;
+  md << "# debias diagnosis: " << job.name << "\n\n";
+  md << fmt::format(
+      "Written by `debias diagnose` from the store: {} sequences with ground truth, {} error windows, kappa = {}.\n\n",
+      seqs.size(), spread.windows, job.kappa);
+  write_error_spread(md, js, spread);
+  write_corrections(md, js, seqs, corrections_to_try(seqs, job.kappa), job.kappa);
+  write_feature_r2(md, js, job, seqs, feature_names);
+  base::write_file_atomically(job.output / "diagnosis.md", md.str());
+  base::write_file_atomically(job.output / "diagnosis.json", js.dump(2) + "\n");
   write_record(job, "diagnose", job.hash("cv"), inputs);
   spdlog::info("diagnose: {} and diagnosis.json written", (job.output / "diagnosis.md").string());
 }

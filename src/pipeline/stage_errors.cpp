@@ -1,8 +1,8 @@
 // errors: kappa-window odometry errors against ground truth (paper, "Odometry Error Evaluation").
 #include <spdlog/spdlog.h>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "stage_files.hpp"

@@ -9,9 +9,9 @@
 #include <future>
 #include <memory>
 
+#include "debias/base/error.hpp"
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/store.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "digest.hpp"
 
 namespace debias::pipeline {

@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
+#include "debias/base/text_file.hpp"
 #include "debias/io/store.hpp"
-#include "debias/io/text_file.hpp"
 #include "debias/map/build.hpp"
 #include "debias/map/topdown.hpp"
 #include "debias/pipeline/progress.hpp"
@@ -284,7 +284,7 @@ void write_report(const StageContext& ctx) {
   }
   const fs::path dir = job.output / "maps";
   fs::create_directories(dir);
-  io::write_file_atomically(dir / "map_quality.json", report.dump(2) + "\n");
+  base::write_file_atomically(dir / "map_quality.json", report.dump(2) + "\n");
 
   std::ostringstream md;
   md << "# Map quality: " << job.name << "\n\n";
@@ -321,7 +321,7 @@ void write_report(const StageContext& ctx) {
   for (auto& [name, s] : report["sequences"].items())
     if (s.contains("picture")) md << " `" << s["picture"].get<std::string>() << "`";
   md << "\n";
-  io::write_file_atomically(dir / "map_quality.md", md.str());
+  base::write_file_atomically(dir / "map_quality.md", md.str());
   spdlog::info("map: {}", (dir / "map_quality.md").string());
 }
 

@@ -2,7 +2,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
 #include "debias/odometry/lidar_odometry.hpp"

@@ -4,7 +4,10 @@
 #include <sstream>
 
 #include <cmath>
+#include <optional>
 
+#include "debias/base/error.hpp"
+#include "debias/base/text_file.hpp"
 #include "debias/eval/ground_truth_check.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
@@ -200,45 +203,21 @@ void run_report(const StageContext& ctx) {
        << ". That is a constant-velocity fill, not a measurement (measured ground truth changes its motion by "
           "~0.1 deg a frame); errors in those frames are errors against the fill.\n\n";
   }
-
-  // Per-DOF hyperparameters of the cross-validation folds.
+  std::optional<double> cv_seconds;
   if (fs::exists(cv_store_path(job))) {
-    io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
+    const io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
     if (cv.is_complete("cv", job.hash("cv"))) {
-      md << "## GP hyperparameters per fold\n\n"
-            "`applied`: what the correction used after model selection on the training sequences (gp, constant = "
-            "their mean error, none), with the paired t of the GP's inner-CV drift improvement.\n\n"
-            "| Fold | DOF | feature | applied | t (gp) | sigma_f | sigma_n | length scales | n | fit (s) |\n"
-            "|---|---|---|---|---|---|---|---|---|---|\n";
-      for (const auto& s : odo.sequences) {
-        for (Dof d : job.cv.dofs) {
-          const std::string g = "cv/" + s.name + "/" + to_string(d);
-          if (!cv.exists(g)) continue;
-          std::string ls;
-          for (double v : cv.read_vector(g + "/length_scales")) ls += fmt::format("{:.3g} ", v);
-          const bool selected = cv.has_attribute(g, "correction");
-          md << fmt::format("| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {}| {} | {:.1f} |\n", s.name, to_string(d),
-                            cv.string_attribute(g, "feature"), selected ? cv.string_attribute(g, "correction") : "gp",
-                            selected ? fmt::format("{:.2f}", cv.double_attribute(g, "inner_t_gp")) : "",
-                            cv.double_attribute(g, "sigma_f"), cv.double_attribute(g, "sigma_n"), ls,
-                            cv.int_attribute(g, "n_train"), cv.double_attribute(g, "seconds"));
-        }
-      }
-      md << "\n";
-      md << fmt::format(
-          "## Time\n\n| Stage | seconds | frames/s |\n|---|---|---|\n| extract (CPU, summed over frames) | {:.1f} | "
-          "{:.1f} |\n"
-          "| odometry (wall, per sequence summed) | {:.1f} | {:.1f} |\n| cv (wall) | {:.1f} | |\n\n",
-          extract_s, extract_s > 0 ? total_frames / extract_s : 0.0, odometry_s,
-          odometry_s > 0 ? total_frames / odometry_s : 0.0, cv.double_attribute("cv", "seconds"));
+      write_hyperparameters(md, job, d, cv);
+      cv_seconds = cv.double_attribute("cv", "seconds");
     }
   }
+  write_time(md, d, cv_seconds);
   md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "
         "`poses/odometry/`, `poses/corrected/`.\n";
-  io::write_file_atomically(job.output / "report.md", md.str());
+  base::write_file_atomically(job.output / "report.md", md.str());
   write_record(job, "report", job.hash("cv"), inputs);
-  spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(), pct(ta.t_err_pct),
-               corrected ? pct(cor.totals.pooled.t_err_pct) : "n/a");
+  spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(),
+               fixed4(d.odo.totals.pooled.t_err_pct), d.corrected ? fixed4(d.cor.totals.pooled.t_err_pct) : "n/a");
 }
 
 }  // namespace debias::pipeline

@@ -1,6 +1,6 @@
 #include "training_data.hpp"
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/store.hpp"
 #include "inputs.hpp"
 #include "stage_common.hpp"

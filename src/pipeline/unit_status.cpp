@@ -1,6 +1,6 @@
 #include "unit_status.hpp"
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "stage_common.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"

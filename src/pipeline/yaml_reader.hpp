@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::pipeline {
 

@@ -1,5 +1,5 @@
 // Scene kinds and per-sequence world seeds.
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/sim/config.hpp"
 #include "rng.hpp"
 

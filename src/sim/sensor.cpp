@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "rng.hpp"
 
 namespace debias::sim {

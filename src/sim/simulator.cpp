@@ -9,9 +9,10 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/sim/world_gen.hpp"
 #include "rng.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::sim {
 namespace fs = std::filesystem;

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "cloud/synthetic_scan.hpp"
+#include "debias/base/error.hpp"
 #include "debias/cloud/extract.hpp"
-#include "debias/io/error.hpp"
 
 namespace {
 

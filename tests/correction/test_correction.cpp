@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 namespace {
 

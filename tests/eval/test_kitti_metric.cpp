@@ -9,9 +9,10 @@
 #include <tuple>
 #include <vector>
 
+#include "debias/base/error.hpp"
 #include "debias/eval/kitti_metric.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <tuple>
 #include <typeinfo>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
 #include "debias/pipeline/job.hpp"

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <random>
 
+#include "debias/base/error.hpp"
 #include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/model_io.hpp"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/map/occupancy_map.hpp"
 #include "debias/map/topdown.hpp"
 #include "test_tmpdir.hpp"

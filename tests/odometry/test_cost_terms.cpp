@@ -2,7 +2,7 @@
 // Geman-McClure loss against its formula; the Ceres wrappers against the Eigen terms.
 #include <gtest/gtest.h>
 
-#include "debias/odometry/ceres_terms.hpp"
+#include "ceres_terms.hpp"
 #include "debias/odometry/cost_terms.hpp"
 
 namespace debias::odometry {

@@ -7,8 +7,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/odometry/lidar_odometry.hpp"
+#include "shared_data.hpp"
 #include "test_support.hpp"
 
 namespace debias::odometry {

@@ -1,7 +1,7 @@
 // The GP's inputs beyond one feature set: joined specs, window means, clipped targets.
 #include <gtest/gtest.h>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "inputs.hpp"
 
 using namespace debias;

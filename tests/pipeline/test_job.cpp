@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/pipeline/job.hpp"
 #include "test_tmpdir.hpp"
 

@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/pipeline/job.hpp"
 #include "test_tmpdir.hpp"
 

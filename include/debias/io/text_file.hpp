@@ -1,14 +1,7 @@
 #pragma once
-// Result files (reports, plots, summaries) are written next to their target and renamed into
-// place, so a reader, a hard-linked copy of the results or a killed run never sees half a file.
-#include <filesystem>
-#include <string_view>
+// write_file_atomically lives in base; this name stays so that io's callers keep compiling.
+#include "debias/base/text_file.hpp"
 
 namespace debias::io {
-
-/// Writes `content` to `path` (parent folders created) via "<path>.tmp" and an atomic rename.
-/// Throws InputError naming the file and the reason (a full disk, a read-only folder) when it
-/// cannot be written; the old file is then unchanged.
-void write_file_atomically(const std::filesystem::path& path, std::string_view content);
-
+using base::write_file_atomically;
 }  // namespace debias::io

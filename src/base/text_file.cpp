@@ -1,17 +1,20 @@
-#include "debias/io/text_file.hpp"
+#include "debias/base/text_file.hpp"
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <string>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
-namespace debias::io {
+namespace debias::base {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   namespace fs = std::filesystem;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::error_code ec;
+  if (path.has_parent_path() && !fs::create_directories(path.parent_path(), ec) && ec) {
+    throw InputError("cannot create the folder of " + path.string() + ": " + ec.message());
+  }
   const fs::path tmp = path.string() + ".tmp";
   {
     errno = 0;
@@ -21,13 +24,16 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     out.close();
     if (!out) {
       const int err = errno;
-      std::error_code ec;
       fs::remove(tmp, ec);
       throw InputError("cannot write " + tmp.string() + ": " + std::strerror(err) + "; " + path.string() +
                        " is unchanged");
     }
   }
-  fs::rename(tmp, path);  // a new inode: hard links to the old file keep the old content
+  fs::rename(tmp, path, ec);  // a new inode: hard links to the old file keep the old content
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError("cannot replace " + path.string() + ": " + ec.message() + "; it is unchanged");
+  }
 }
 
-}  // namespace debias::io
+}  // namespace debias::base

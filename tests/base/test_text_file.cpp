@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "debias/io/text_file.hpp"
+#include "debias/base/text_file.hpp"
 #include "test_tmpdir.hpp"
 
 namespace fs = std::filesystem;
@@ -20,11 +20,11 @@ std::string slurp(const fs::path& p) {
 TEST(TextFile, ReplacesByRenameSoHardLinksKeepTheOldContent) {
   TempDir tmp;
   const fs::path report = tmp.path() / "results" / "report.md";  // parent folders created
-  debias::io::write_file_atomically(report, "first\n");
+  debias::base::write_file_atomically(report, "first\n");
   EXPECT_EQ(slurp(report), "first\n");
   const fs::path copy = tmp.path() / "copy.md";
   fs::create_hard_link(report, copy);  // what `cp -al results/ backup/` makes
-  debias::io::write_file_atomically(report, std::string("second\0binary", 13));
+  debias::base::write_file_atomically(report, std::string("second\0binary", 13));
   EXPECT_EQ(slurp(report), std::string("second\0binary", 13));
   EXPECT_EQ(slurp(copy), "first\n");
   EXPECT_FALSE(fs::exists(report.string() + ".tmp"));
@@ -33,9 +33,9 @@ TEST(TextFile, ReplacesByRenameSoHardLinksKeepTheOldContent) {
 TEST(TextFile, UnwritablePlaceGivesAnErrorNamingTheFile) {
   TempDir tmp;
   const fs::path blocker = tmp.path() / "not_a_dir";
-  debias::io::write_file_atomically(blocker, "x");
+  debias::base::write_file_atomically(blocker, "x");
   try {
-    debias::io::write_file_atomically(blocker / "report.md", "y");
+    debias::base::write_file_atomically(blocker / "report.md", "y");
     FAIL() << "expected an error";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("not_a_dir"), std::string::npos) << e.what();
