@@ -20,7 +20,7 @@ namespace {
 
 struct SimulateArgs {
   std::string trajectory, calib, times, out, sequence = "00", path, sensor = "hdl64", biases = "none";
-  std::string combine = "leading-edge";
+  std::string combine = "leading_edge";
   double length = 200.0, speed = 10.0;
   std::size_t frames = 0, first = 0;
   std::uint64_t seed = 1;
@@ -128,7 +128,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "world and noise seed")->capture_default_str();
   cmd->add_option("--biases", args->biases, "all, none, or a list: calibration,footprint,walk,motion")
       ->capture_default_str();
-  cmd->add_option("--footprint-combine", args->combine, "leading-edge, mean, first, strongest")->capture_default_str();
+  cmd->add_option("--footprint-combine", args->combine,
+                  sim::footprint_combine_names().written() + " (leading-edge is read too)")
+      ->capture_default_str();
   cmd->add_flag("--deskew", args->deskew, "write motion-compensated scans (like the KITTI release) instead of raw");
   cmd->add_flag("--no-noise", args->no_noise, "no range noise and no random dropouts");
   cmd->add_option("--threads", args->threads, "worker threads (0 = all cores)");

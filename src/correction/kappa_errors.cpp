@@ -28,11 +28,24 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
   return xi;
 }
 
+const base::EnumNames<Dof>& dof_names() {
+  static const base::EnumNames<Dof> n{{{Dof::kX, {"x"}},
+                                       {Dof::kY, {"y"}},
+                                       {Dof::kZ, {"z"}},
+                                       {Dof::kRoll, {"roll"}},
+                                       {Dof::kPitch, {"pitch"}},
+                                       {Dof::kYaw, {"yaw"}}}};
+  return n;
+}
+Dof dof_from_string(const std::string& s) { return dof_names().parse(s, "degree of freedom"); }
+std::string to_string(Dof d) { return dof_names().to(d); }
+
 std::vector<Vec6> select_dofs(const std::vector<Vec6>& xi, const std::vector<Dof>& keep) {
   Vec6 mask = Vec6::Zero();
   for (Dof d : keep) {
-    if (d < kX || d > kYaw) throw InputError("select_dofs: degree of freedom " + std::to_string(d) + " is not in 0..5");
-    mask(d) = 1.0;
+    const int i = static_cast<int>(d);
+    if (i < 0 || i > 5) throw InputError("select_dofs: degree of freedom " + std::to_string(i) + " is not in 0..5");
+    mask(i) = 1.0;
   }
   std::vector<Vec6> out(xi.size());
   for (std::size_t i = 0; i < xi.size(); ++i) out[i] = xi[i].cwiseProduct(mask);

@@ -51,23 +51,17 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
   });
 }
 
-std::string to_string(Method m) {
-  switch (m) {
-    case Method::Exact:
-      return "exact";
-    case Method::SubsetOfData:
-      return "subset";
-    case Method::Vfe:
-      return "vfe";
-  }
-  return "?";
+const base::EnumNames<Method>& method_names() {
+  static const base::EnumNames<Method> n{
+      {{Method::Exact, {"exact"}}, {Method::SubsetOfData, {"subset"}}, {Method::Vfe, {"vfe"}}}};
+  return n;
 }
-
-Method method_from_string(const std::string& s) {
-  if (s == "exact") return Method::Exact;
-  if (s == "subset") return Method::SubsetOfData;
-  if (s == "vfe") return Method::Vfe;
-  throw InputError("gp: unknown method '" + s + "' (expected exact, subset or vfe)");
+const base::EnumNames<SubsetPredict>& subset_predict_names() {
+  static const base::EnumNames<SubsetPredict> n{
+      {{SubsetPredict::Subset, {"subset"}}, {SubsetPredict::FullVfe, {"full_vfe"}}}};
+  return n;
 }
+std::string to_string(Method m) { return method_names().to(m); }
+Method method_from_string(const std::string& s) { return method_names().parse(s, "gp method"); }
 
 }  // namespace debias::gp

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "debias/base/enum_names.hpp"
 #include "yaml_reader.hpp"
 
 namespace debias::pipeline::fields {
@@ -46,27 +47,9 @@ struct Where {
   [[nodiscard]] std::string child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
 };
 
-/// The spellings of an enum: the first is written, every one is read (older jobs keep loading).
+/// The spellings of an enum (one table per enum, kept beside the enum).
 template <class E>
-struct Names {
-  std::vector<std::pair<E, std::vector<std::string>>> spellings;
-  [[nodiscard]] std::string to(E e) const {
-    for (const auto& [v, s] : spellings)
-      if (v == e) return s.front();
-    return "?";
-  }
-  [[nodiscard]] std::optional<E> from(const std::string& text) const {
-    for (const auto& [v, s] : spellings)
-      for (const auto& t : s)
-        if (t == text) return v;
-    return std::nullopt;
-  }
-  [[nodiscard]] std::vector<std::string> all() const {
-    std::vector<std::string> out;
-    for (const auto& [v, s] : spellings) out.insert(out.end(), s.begin(), s.end());
-    return out;
-  }
-};
+using Names = base::EnumNames<E>;
 
 template <class S>
 struct Field {

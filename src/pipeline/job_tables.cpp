@@ -20,32 +20,18 @@ const std::string kNoHash;
 const std::string kSequences = "sequences";
 
 const Names<DatasetSpec::Kind> kKinds{{{DatasetSpec::Kind::kKitti, {"kitti"}}, {DatasetSpec::Kind::kSim, {"sim"}}}};
-const Names<sim::SensorModel> kSensors{{{sim::SensorModel::kHdl64, {"hdl64"}},
-                                        {sim::SensorModel::kHdl32, {"hdl32"}},
-                                        {sim::SensorModel::kVlp16, {"vlp16"}}}};
-// "leading-edge" is the spelling of `debias simulate --combine`.
-const Names<FootprintCombine> kCombines{{{FootprintCombine::kLeadingEdge, {"leading_edge", "leading-edge"}},
-                                         {FootprintCombine::kMean, {"mean"}},
-                                         {FootprintCombine::kFirst, {"first"}},
-                                         {FootprintCombine::kStrongest, {"strongest"}}}};
-const Names<sim::Scene> kScenes{{{sim::Scene::kStreet, {"street"}},
-                                 {sim::Scene::kTunnel, {"tunnel"}},
-                                 {sim::Scene::kOpenField, {"open_field"}},
-                                 {sim::Scene::kHighway, {"highway"}}}};
-const Names<sim::PathKind> kPaths{{{sim::PathKind::kStraight, {"straight"}},
-                                   {sim::PathKind::kLoop, {"loop"}},
-                                   {sim::PathKind::kHills, {"hills"}},
-                                   {sim::PathKind::kStopAndGo, {"stop_and_go"}}}};
+const Names<sim::SensorModel>& kSensors = sim::sensor_model_names();
+const Names<FootprintCombine>& kCombines = sim::footprint_combine_names();
+const Names<sim::Scene>& kScenes = sim::scene_names();
+const Names<sim::PathKind>& kPaths = sim::path_kind_names();
 const Names<cloud::NeighbourSearch> kSearches{
     {{cloud::NeighbourSearch::kRangeImage, {"range_image"}}, {cloud::NeighbourSearch::kKdTree, {"kdtree"}}}};
 const Names<odometry::SolverKind> kSolvers{
     {{odometry::SolverKind::kGaussNewton, {"gauss_newton"}}, {odometry::SolverKind::kCeres, {"ceres"}}}};
 const Names<odometry::NormalSource> kNormals{
     {{odometry::NormalSource::kKeypoint, {"keypoint"}}, {odometry::NormalSource::kMap, {"map"}}}};
-const Names<gp::Method> kMethods{
-    {{gp::Method::Exact, {"exact"}}, {gp::Method::SubsetOfData, {"subset"}}, {gp::Method::Vfe, {"vfe"}}}};
-const Names<gp::SubsetPredict> kSubsetPredicts{
-    {{gp::SubsetPredict::Subset, {"subset"}}, {gp::SubsetPredict::FullVfe, {"full_vfe"}}}};
+const Names<gp::Method>& kMethods = gp::method_names();
+const Names<gp::SubsetPredict>& kSubsetPredicts = gp::subset_predict_names();
 const Names<bool> kSelections{{{true, {"inner_cv"}}, {false, {"always_gp"}}}};
 
 // --- leaves that no generic entry fits ---
@@ -635,31 +621,12 @@ const FieldTable<Job>& stages_table() {
 
 }  // namespace
 
-const Names<Dof>& dof_names() {
-  static const Names<Dof> n{{{Dof::kX, {"x"}},
-                             {Dof::kY, {"y"}},
-                             {Dof::kZ, {"z"}},
-                             {Dof::kRoll, {"roll"}},
-                             {Dof::kPitch, {"pitch"}},
-                             {Dof::kYaw, {"yaw"}}}};
-  return n;
-}
-
 const Names<InputWindow>& input_window_names() {
   static const Names<InputWindow> n{{{InputWindow::kFrame, {"frame"}}, {InputWindow::kKappa, {"window"}}}};
   return n;
 }
 
-Dof dof_from_string(const std::string& s) {
-  if (const auto d = dof_names().from(s)) return *d;
-  throw InputError("unknown degree of freedom '" + s + "' (x, y, z, roll, pitch, yaw)");
-}
-std::string to_string(Dof d) { return dof_names().to(d); }
-
-InputWindow input_window_from_string(const std::string& s) {
-  if (const auto w = input_window_names().from(s)) return *w;
-  throw InputError("unknown cv inputs '" + s + "' (frame, window)");
-}
+InputWindow input_window_from_string(const std::string& s) { return input_window_names().parse(s, "cv inputs"); }
 std::string to_string(InputWindow w) { return input_window_names().to(w); }
 
 const FieldTable<Job>& job_table() {

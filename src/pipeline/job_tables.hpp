@@ -9,7 +9,7 @@ namespace debias::pipeline {
 /// The whole job file, top level first.
 const fields::FieldTable<Job>& job_table();
 
-const fields::Names<Dof>& dof_names();
+using correction::dof_names;
 const fields::Names<InputWindow>& input_window_names();
 
 }  // namespace debias::pipeline

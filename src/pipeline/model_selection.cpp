@@ -13,30 +13,18 @@
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/gp/vfe.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "inputs.hpp"
 
 namespace debias::pipeline {
 
-std::string to_string(Correction c) {
-  switch (c) {
-    case Correction::kGp:
-      return "gp";
-    case Correction::kConstant:
-      return "constant";
-    case Correction::kNone:
-      return "none";
-  }
-  return "gp";
+const base::EnumNames<Correction>& correction_names() {
+  static const base::EnumNames<Correction> n{
+      {{Correction::kGp, {"gp"}}, {Correction::kConstant, {"constant"}}, {Correction::kNone, {"none"}}}};
+  return n;
 }
-
-Correction correction_from_string(const std::string& s) {
-  if (s == "gp") return Correction::kGp;
-  if (s == "constant") return Correction::kConstant;
-  if (s == "none") return Correction::kNone;
-  throw InputError("unknown correction choice '" + s + "' (gp, constant, none)");
-}
+std::string to_string(Correction c) { return correction_names().to(c); }
+Correction correction_from_string(const std::string& s) { return correction_names().parse(s, "correction choice"); }
 
 Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
   return centred_moving_average(v, static_cast<int>(window)).col(0);

@@ -26,12 +26,14 @@
 #include <string>
 #include <vector>
 
+#include "debias/base/enum_names.hpp"
 #include "debias/gp/model.hpp"
 #include "training_data.hpp"
 
 namespace debias::pipeline {
 
 enum class Correction { kGp, kConstant, kNone };
+const base::EnumNames<Correction>& correction_names();
 std::string to_string(Correction c);
 Correction correction_from_string(const std::string& s);
 

@@ -5,27 +5,15 @@
 
 namespace debias::sim {
 
-Scene parse_scene(const std::string& name) {
-  if (name == "street") return Scene::kStreet;
-  if (name == "tunnel") return Scene::kTunnel;
-  if (name == "open_field") return Scene::kOpenField;
-  if (name == "highway") return Scene::kHighway;
-  throw InputError("unknown scene '" + name + "' (expected street, tunnel, open_field or highway)");
+const base::EnumNames<Scene>& scene_names() {
+  static const base::EnumNames<Scene> n{{{Scene::kStreet, {"street"}},
+                                         {Scene::kTunnel, {"tunnel"}},
+                                         {Scene::kOpenField, {"open_field"}},
+                                         {Scene::kHighway, {"highway"}}}};
+  return n;
 }
-
-const char* to_string(Scene scene) {
-  switch (scene) {
-    case Scene::kStreet:
-      return "street";
-    case Scene::kTunnel:
-      return "tunnel";
-    case Scene::kOpenField:
-      return "open_field";
-    case Scene::kHighway:
-      return "highway";
-  }
-  return "?";
-}
+Scene parse_scene(const std::string& name) { return scene_names().parse(name, "scene"); }
+std::string to_string(Scene scene) { return scene_names().to(scene); }
 
 std::uint64_t sequence_world_seed(std::uint64_t seed, std::string_view name) {
   // FNV-1a of the name: stable across platforms and library versions, unlike std::hash.

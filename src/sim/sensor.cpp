@@ -18,31 +18,23 @@ std::vector<double> linspace_deg(double from, double to, int n) {
 
 }  // namespace
 
-SensorModel parse_sensor_model(const std::string& name) {
-  if (name == "hdl64") return SensorModel::kHdl64;
-  if (name == "hdl32") return SensorModel::kHdl32;
-  if (name == "vlp16") return SensorModel::kVlp16;
-  throw InputError("unknown sensor model '" + name + "' (expected hdl64, hdl32 or vlp16)");
+const base::EnumNames<SensorModel>& sensor_model_names() {
+  static const base::EnumNames<SensorModel> n{
+      {{SensorModel::kHdl64, {"hdl64"}}, {SensorModel::kHdl32, {"hdl32"}}, {SensorModel::kVlp16, {"vlp16"}}}};
+  return n;
 }
+SensorModel parse_sensor_model(const std::string& name) { return sensor_model_names().parse(name, "sensor model"); }
+std::string to_string(SensorModel model) { return sensor_model_names().to(model); }
 
-const char* to_string(SensorModel model) {
-  switch (model) {
-    case SensorModel::kHdl64:
-      return "hdl64";
-    case SensorModel::kHdl32:
-      return "hdl32";
-    case SensorModel::kVlp16:
-      return "vlp16";
-  }
-  return "?";
+const base::EnumNames<FootprintCombine>& footprint_combine_names() {
+  static const base::EnumNames<FootprintCombine> n{{{FootprintCombine::kLeadingEdge, {"leading_edge", "leading-edge"}},
+                                                    {FootprintCombine::kMean, {"mean"}},
+                                                    {FootprintCombine::kFirst, {"first"}},
+                                                    {FootprintCombine::kStrongest, {"strongest"}}}};
+  return n;
 }
-
 FootprintCombine parse_footprint_combine(const std::string& name) {
-  if (name == "leading-edge") return FootprintCombine::kLeadingEdge;
-  if (name == "mean") return FootprintCombine::kMean;
-  if (name == "first") return FootprintCombine::kFirst;
-  if (name == "strongest") return FootprintCombine::kStrongest;
-  throw InputError("unknown footprint combine '" + name + "' (expected leading-edge, mean, first or strongest)");
+  return footprint_combine_names().parse(name, "footprint combine");
 }
 
 BiasConfig BiasConfig::all() {

@@ -71,13 +71,14 @@ SimTrajectory load_kitti_trajectory(const fs::path& poses, const std::optional<f
   return out;
 }
 
-PathKind parse_path_kind(const std::string& name) {
-  if (name == "straight") return PathKind::kStraight;
-  if (name == "loop") return PathKind::kLoop;
-  if (name == "hills") return PathKind::kHills;
-  if (name == "stop_and_go") return PathKind::kStopAndGo;
-  throw InputError("unknown path '" + name + "' (expected straight, loop, hills or stop_and_go)");
+const base::EnumNames<PathKind>& path_kind_names() {
+  static const base::EnumNames<PathKind> n{{{PathKind::kStraight, {"straight"}},
+                                            {PathKind::kLoop, {"loop"}},
+                                            {PathKind::kHills, {"hills"}},
+                                            {PathKind::kStopAndGo, {"stop_and_go"}}}};
+  return n;
 }
+PathKind parse_path_kind(const std::string& name) { return path_kind_names().parse(name, "path"); }
 
 namespace {
 

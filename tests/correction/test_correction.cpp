@@ -156,7 +156,8 @@ INSTANTIATE_TEST_SUITE_P(Kappas, OracleCorrection, ::testing::Values(2, 5, 10, 2
 TEST(Algorithm1, SelectDofsKeepsOnlyTheChosenOnes) {
   Vec6 a;
   a << 1, 2, 3, 4, 5, 6;
-  const auto out = debias::correction::select_dofs({a, 2 * a}, {debias::correction::kZ, debias::correction::kPitch});
+  const auto out =
+      debias::correction::select_dofs({a, 2 * a}, {debias::correction::Dof::kZ, debias::correction::Dof::kPitch});
   Vec6 e;
   e << 0, 0, 3, 0, 5, 0;
   EXPECT_EQ(out[0], e);

@@ -2,14 +2,16 @@
 // Odometry errors over a window of kappa frames and the correction of Algorithm 1 of
 // Tang, Yoon, Pomerleau, Barfoot, "Learning a Bias Correction for Lidar-only Motion Estimation".
 //
-// Conventions (DESIGN.md): a Trajectory holds T_w_s(k), which maps points of frame k into the
+// Conventions (docs/architecture.md): a Trajectory holds T_w_s(k), which maps points of frame k into the
 // world; the paper's T_{k,0} is its inverse. Relative motion over kappa frames is
 //   T_{tau,tau-kappa} = T_{tau,0} T_{tau-kappa,0}^-1 = T_w_s(tau)^-1 T_w_s(tau-kappa),
 // the window error (paper Sec. III, the regression target) is
 //   T_err(tau) = T_gt(tau,tau-kappa) T_odom(tau,tau-kappa)^-1,   xi_err(tau) = ln(T_err(tau))^vee,
 // with xi = [rho; phi] (translation first): z = rho_3, roll = phi_1, pitch = phi_2.
+#include <string>
 #include <vector>
 
+#include "debias/base/enum_names.hpp"
 #include "debias/geometry/se3.hpp"
 
 namespace debias::correction {
@@ -32,7 +34,10 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
 Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6>& xi_star, int kappa);
 
 /// Degrees of freedom of xi = [rho; phi] by index: x, y, z, roll, pitch, yaw.
-enum Dof : int { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
+enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
+const base::EnumNames<Dof>& dof_names();
+Dof dof_from_string(const std::string& s);  ///< InputError for anything but x, y, z, roll, pitch, yaw
+std::string to_string(Dof d);
 
 /// Keeps the chosen DOF of every row and zeroes the others, e.g. {kZ, kRoll, kPitch} for the
 /// paper's setting (Sec. IV: only z, roll and pitch are corrected).

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "debias/base/enum_names.hpp"
 #include "debias/gp/hyperparameters.hpp"
 
 namespace debias::gp {
@@ -77,7 +78,9 @@ struct GpModel {
 /// Fits a GP to rows of X and y. Throws debias::InputError on bad sizes or non-finite values.
 GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfig& config);
 
+const base::EnumNames<Method>& method_names();
+const base::EnumNames<SubsetPredict>& subset_predict_names();
 std::string to_string(Method m);
-Method method_from_string(const std::string& s);  ///< "exact" | "subset" | "vfe"; InputError otherwise
+Method method_from_string(const std::string& s);  ///< a spelling of method_names(); InputError otherwise
 
 }  // namespace debias::gp

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "debias/cloud/extract.hpp"
+#include "debias/correction/correction.hpp"
 #include "debias/geometry/se3.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/odometry/config.hpp"
@@ -78,10 +79,10 @@ struct ExtractStage {
   std::size_t batch_frames = 32;  ///< frames processed in parallel between store writes
 };
 
-/// The six DOF of xi_err = [rho; phi] (DESIGN.md): x, y, z, roll, pitch, yaw.
-enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
-Dof dof_from_string(const std::string& s);
-std::string to_string(Dof d);
+/// The six DOF of xi_err = [rho; phi] (docs/architecture.md): x, y, z, roll, pitch, yaw.
+using correction::Dof;
+using correction::dof_from_string;
+using correction::to_string;
 
 /// What a window error xi(tau) is regressed on: the features of frame tau alone (the paper) or
 /// their mean over the kappa frames tau-kappa+1..tau the window's error accumulated over.

@@ -9,14 +9,17 @@
 #include <string>
 #include <string_view>
 
+#include "debias/base/enum_names.hpp"
+
 namespace debias::sim {
 
 /// Which Velodyne model to imitate (laser elevation table, default azimuth count).
 enum class SensorModel { kHdl64, kHdl32, kVlp16 };
 
-/// Parses "hdl64" | "hdl32" | "vlp16" (throws debias::InputError otherwise).
+const base::EnumNames<SensorModel>& sensor_model_names();
+/// Parses a spelling of sensor_model_names() (throws debias::InputError otherwise).
 SensorModel parse_sensor_model(const std::string& name);
-const char* to_string(SensorModel model);
+std::string to_string(SensorModel model);
 
 /// The sensor without bias: geometry, noise, dropouts, reflectance model.
 struct SensorConfig {
@@ -63,6 +66,8 @@ enum class FootprintCombine {
   kFirst,     ///< nearest sub-ray above threshold (leading edge detection)
   kStrongest  ///< range of the sub-ray with the most returned energy (Velodyne "strongest")
 };
+/// "leading-edge" is the older spelling (of `debias simulate --footprint-combine`), still read.
+const base::EnumNames<FootprintCombine>& footprint_combine_names();
 FootprintCombine parse_footprint_combine(const std::string& name);
 
 /// Beam divergence: the beam is a cone of full angle `divergence_mrad`; it is sampled by a
@@ -114,9 +119,10 @@ enum class Scene {
                ///< leaves bare undulating ground)
   kHighway     ///< highway everywhere: wide road, guard rails, noise walls, few poles
 };
-/// Parses "street" | "tunnel" | "open_field" | "highway" (throws debias::InputError otherwise).
+const base::EnumNames<Scene>& scene_names();
+/// Parses a spelling of scene_names() (throws debias::InputError otherwise).
 Scene parse_scene(const std::string& name);
-const char* to_string(Scene scene);
+std::string to_string(Scene scene);
 
 /// The procedural world built around the trajectory.
 struct WorldConfig {

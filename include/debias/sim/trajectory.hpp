@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "debias/base/enum_names.hpp"
 #include "debias/geometry/se3.hpp"
 #include "debias/io/kitti.hpp"
 
@@ -40,6 +41,7 @@ enum class PathKind {
   /// spot, each stop with 2 m/s^2 braking and acceleration (see builtin_path for the schedule).
   kStopAndGo
 };
+const base::EnumNames<PathKind>& path_kind_names();
 PathKind parse_path_kind(const std::string& name);
 
 struct PathConfig {
