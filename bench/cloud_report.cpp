@@ -12,79 +12,7 @@
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
 #include "debias/io/kitti.hpp"
-
-// Minimal indexed-colour PNG writer for the bird's-eye views (no image library is a project
-// dependency; stored deflate blocks keep it to a few lines).
-namespace png {
-
-inline std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1U) != 0U ? 0xEDB88320U ^ (c >> 1U) : c >> 1U;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFFU] ^ (crc >> 8U);
-  return ~crc;
-}
-
-/// Writes a width x height image of palette indices (row-major) with the given RGB palette.
-inline void write_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& pixels,
-                      const std::vector<std::array<std::uint8_t, 3>>& palette) {
-  std::vector<std::uint8_t> out{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  auto be32 = [](std::vector<std::uint8_t>& v, std::uint32_t x) {
-    for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<std::uint8_t>(x >> static_cast<unsigned>(s)));
-  };
-  auto chunk = [&](const char* type, const std::vector<std::uint8_t>& data) {
-    be32(out, static_cast<std::uint32_t>(data.size()));
-    std::vector<std::uint8_t> body(type, type + 4);
-    body.insert(body.end(), data.begin(), data.end());
-    out.insert(out.end(), body.begin(), body.end());
-    be32(out, crc32(body.data(), body.size()));
-  };
-  std::vector<std::uint8_t> ihdr;
-  be32(ihdr, static_cast<std::uint32_t>(width));
-  be32(ihdr, static_cast<std::uint32_t>(height));
-  ihdr.insert(ihdr.end(), {8, 3, 0, 0, 0});  // 8-bit indices, palette, deflate, no filter/interlace
-  chunk("IHDR", ihdr);
-  std::vector<std::uint8_t> plte;
-  for (const auto& c : palette) plte.insert(plte.end(), c.begin(), c.end());
-  chunk("PLTE", plte);
-  std::vector<std::uint8_t> raw;  // each row: filter byte 0, then the indices
-  for (int y = 0; y < height; ++y) {
-    raw.push_back(0);
-    raw.insert(raw.end(), pixels.begin() + static_cast<std::ptrdiff_t>(y) * width,
-               pixels.begin() + static_cast<std::ptrdiff_t>(y + 1) * width);
-  }
-  std::vector<std::uint8_t> z{0x78, 0x01};
-  for (std::size_t off = 0; off < raw.size() || off == 0;) {
-    const std::size_t n = std::min<std::size_t>(65535, raw.size() - off);
-    const bool last = off + n == raw.size();
-    z.push_back(last ? 1 : 0);
-    z.insert(z.end(), {static_cast<std::uint8_t>(n & 0xFFU), static_cast<std::uint8_t>(n >> 8U),
-                       static_cast<std::uint8_t>(~n & 0xFFU), static_cast<std::uint8_t>((~n >> 8U) & 0xFFU)});
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(off),
-             raw.begin() + static_cast<std::ptrdiff_t>(off + n));
-    off += n;
-    if (last) break;
-  }
-  std::uint32_t a = 1, b = 0;
-  for (const auto v : raw) {
-    a = (a + v) % 65521U;
-    b = (b + a) % 65521U;
-  }
-  be32(z, (b << 16U) | a);
-  chunk("IDAT", z);
-  chunk("IEND", {});
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
-}
-
-}  // namespace png
+#include "debias/map/topdown.hpp"
 
 namespace {
 
@@ -105,28 +33,25 @@ void write_bev(const std::string& path, const io::Scan& scan, const cloud::Frame
                const cloud::KeypointCloud& kp) {
   constexpr int kSize = 500;
   constexpr float kHalf = 40.0F;
-  std::vector<std::uint8_t> px(static_cast<std::size_t>(kSize) * kSize, 0);
-  auto put = [&](const Eigen::Vector3f& p, std::uint8_t c, int radius) {
+  constexpr std::array<std::array<std::uint8_t, 3>, 6> kPalette{
+      {{0, 0, 0}, {110, 110, 110}, {0, 90, 0}, {255, 40, 40}, {255, 230, 0}, {0, 220, 255}}};
+  map::RgbImage image(kSize, kSize, 0);
+  auto put = [&](const Eigen::Vector3f& p, std::size_t c, int radius) {
     const int u = static_cast<int>((kHalf - p.y()) / (2.0F * kHalf) * kSize);
     const int v = static_cast<int>((kHalf - p.x()) / (2.0F * kHalf) * kSize);
-    for (int dv = -radius; dv <= radius; ++dv) {
-      for (int du = -radius; du <= radius; ++du) {
-        if (u + du >= 0 && u + du < kSize && v + dv >= 0 && v + dv < kSize) {
-          px[static_cast<std::size_t>(v + dv) * kSize + static_cast<std::size_t>(u + du)] = c;
-        }
-      }
-    }
+    for (int dv = -radius; dv <= radius; ++dv)
+      for (int du = -radius; du <= radius; ++du)
+        image.set(u + du, v + dv, kPalette[c][0], kPalette[c][1], kPalette[c][2]);
   };
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const auto& p = scan.points[i];
-    put({p.x, p.y, p.z}, g.ground[i] != 0U ? 2 : 1, 0);
+    put({p.x, p.y, p.z}, g.ground[i] != 0U ? 2U : 1U, 0);
   }
   for (const auto& k : kp.points) {
-    const std::uint8_t c = k.planar() ? (std::fabs(k.normal.z()) > 0.9F ? 5 : 3) : 4;
+    const std::size_t c = k.planar() ? (std::fabs(k.normal.z()) > 0.9F ? 5 : 3) : 4;
     put(k.position, c, 1);
   }
-  png::write_png(path, kSize, kSize, px,
-                 {{0, 0, 0}, {110, 110, 110}, {0, 90, 0}, {255, 40, 40}, {255, 230, 0}, {0, 220, 255}});
+  map::write_png(path, image);
 }
 
 }  // namespace

@@ -63,8 +63,8 @@ void write_trajectory_svg(const fs::path& path, const std::vector<LabelledTrajec
   const double top_h = std::clamp(pw * fr.span() / hr.span(), 260.0, 720.0);
   svg::Canvas c(W, 50 + top_h + 70 + prof_h + 60);
   c.text(W / 2, 26, title, 17, "middle", 0, "bold");
-  svg::Panel top{left, 60, pw, top_h, hr, fr};
-  svg::Panel prof{left, 60 + top_h + 70, pw, prof_h, {}, ur};
+  svg::PlotArea top{left, 60, pw, top_h, hr, fr};
+  svg::PlotArea prof{left, 60 + top_h + 70, pw, prof_h, {}, ur};
   auto along = [&](std::size_t i, std::size_t k) {
     // Trajectories with another frame count fall back to their own path length.
     if (trajectories[i].poses.size() == ref.size()) return dist[k];
@@ -127,8 +127,8 @@ void write_segment_error_svg(const fs::path& path, const std::vector<LabelledLen
   const double W = 960, H = 420, pw = 360, ph = 280;
   svg::Canvas c(W, H);
   c.text(W / 2, 26, title, 17, "middle", 0, "bold");
-  svg::Panel pt{90, 70, pw, ph, {}, {}};
-  svg::Panel pr{90 + pw + 100, 70, pw, ph, {}, {}};
+  svg::PlotArea pt{90, 70, pw, ph, {}, {}};
+  svg::PlotArea pr{90 + pw + 100, 70, pw, ph, {}, {}};
   std::vector<double> xt;
   for (const auto& run : runs)
     for (const LengthMetrics& l : run.per_length) {
@@ -140,7 +140,7 @@ void write_segment_error_svg(const fs::path& path, const std::vector<LabelledLen
       if (std::find(xt.begin(), xt.end(), l.length_m) == xt.end()) xt.push_back(l.length_m);
     }
   std::sort(xt.begin(), xt.end());
-  for (svg::Panel* p : {&pt, &pr}) {
+  for (svg::PlotArea* p : {&pt, &pr}) {
     p->yr.include(0);  // errors start from zero so that runs compare by height
     p->xr.pad(0.06);
     p->yr.pad(0.0);

@@ -158,10 +158,10 @@ void PlotArea::equal_aspect() {
   yr.hi = cy + 0.5 * h / s;
 }
 
-std::string Panel::clip_id() const { return fmt::format("clip_{:.0f}_{:.0f}", x, y); }
+std::string PlotArea::clip_id() const { return fmt::format("clip_{:.0f}_{:.0f}", x, y); }
 
-void Panel::draw_axes(Canvas& c, const std::string& xlabel, const std::string& ylabel, const std::string& title,
-                      const std::vector<double>& xticks_given) const {
+void PlotArea::draw_axes(Canvas& c, const std::string& xlabel, const std::string& ylabel, const std::string& title,
+                         const std::vector<double>& xticks_given) const {
   c.raw(fmt::format(
       "<clipPath id=\"{}\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/></clipPath>\n",
       clip_id(), x, y, w, h));

@@ -47,7 +47,7 @@ class Canvas {
 };
 
 /// A plot area at (x, y) of size w x h pixels showing data ranges xr, yr.
-struct Panel {
+struct PlotArea {
   double x = 0, y = 0, w = 0, h = 0;
   Range xr, yr;
   [[nodiscard]] double px(double v) const { return x + (v - xr.lo) / xr.span() * w; }
