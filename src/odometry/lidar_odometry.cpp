@@ -57,14 +57,26 @@ void add_warning(FrameResult& out, const std::string& text) {
 }  // namespace
 
 LidarOdometry::LidarOdometry(const OdometryConfig& config)
-    : config_(config), map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance) {
+    : config_(config),
+      map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance),
+      threshold_(config.initial_threshold, config.min_motion, config.max_range) {
   config_.validate();
 }
 
-double LidarOdometry::sigma() const {
-  if (model_samples_ == 0) return config_.initial_threshold;
-  return std::sqrt(model_sse_ / static_cast<double>(model_samples_));
+double AdaptiveThreshold::sigma() const {
+  if (samples_ == 0) return initial_;
+  return std::sqrt(sse_ / static_cast<double>(samples_));
 }
+
+void AdaptiveThreshold::update(const Mat4& predicted, const Mat4& registered) {
+  const double deviation = model_error(se3_inverse(predicted) * registered, max_range_);
+  if (deviation > min_motion_) {
+    sse_ += deviation * deviation;
+    ++samples_;
+  }
+}
+
+double LidarOdometry::sigma() const { return threshold_.sigma(); }
 
 std::vector<Sample> LidarOdometry::prepare(const cloud::KeypointCloud& keypoints) const {
   std::vector<Sample> out;
@@ -103,14 +115,6 @@ void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& 
   }
   map_.add(points);
   map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
-}
-
-void LidarOdometry::update_threshold(const Mat4& predicted, const Mat4& registered) {
-  const double err = model_error(se3_inverse(predicted) * registered, config_.max_range);
-  if (err > config_.min_motion) {
-    model_sse_ += err * err;
-    ++model_samples_;
-  }
 }
 
 RegistrationResult LidarOdometry::register_from_speeds(const std::vector<Sample>& samples, Window& window,
@@ -238,53 +242,49 @@ void LidarOdometry::retry_from_wide_basin(const std::vector<Sample>& samples, co
                        (out.suspect ? " (suspect: the motion of this frame is not to be trusted)" : ""));
 }
 
-FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints, double timestamp) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t k = poses_.size();
-  FrameResult out;
-  const std::vector<Sample> samples = prepare(keypoints);
-  out.keypoints = samples.size();
-  const bool continuous = config_.continuous_time && keypoints.has_times;
+void LidarOdometry::bootstrap_first_frame(const std::vector<Sample>& samples, double timestamp, bool continuous,
+                                          FrameResult& out) {
+  // The first frame defines the world: T_w_s(0) = I; its velocity is unknown.
+  last_ = State{};
+  Vec12 sig;
+  sig << Vec6::Constant(1e-6), Vec6::Constant(config_.initial_velocity_sigma);
+  last_W_ = Mat12(sig.cwiseInverse().asDiagonal());
+  last_time_ = timestamp;
+  update_map(samples, last_, continuous);
+  if (continuous) first_samples_ = samples;
+  poses_.push_back(Mat4::Identity());
+  if (samples.size() < config_.min_matches) add_warning(out, fmt::format("frame 0: only {} keypoints", samples.size()));
+}
 
-  if (k == 0) {
-    // The first frame defines the world: T_w_s(0) = I; its velocity is unknown.
-    last_ = State{};
-    Vec12 sig;
-    sig << Vec6::Constant(1e-6), Vec6::Constant(config_.initial_velocity_sigma);
-    last_W_ = Mat12(sig.cwiseInverse().asDiagonal());
-    last_time_ = timestamp;
-    update_map(samples, last_, continuous);
-    if (continuous) first_samples_ = samples;
-    poses_.push_back(Mat4::Identity());
-    if (samples.size() < config_.min_matches) {
-      out.warning = fmt::format("frame 0: only {} keypoints", samples.size());
-      spdlog::debug("odometry: {}", out.warning);
-    }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
-  }
+double LidarOdometry::frame_interval(double timestamp, std::size_t k, FrameResult& out) const {
+  const double dt = timestamp - last_time_;
+  if (std::isfinite(dt) && dt > 1e-6) return dt;
+  add_warning(out, fmt::format("frame {}: time stamp not increasing (dt = {}), using 0.1 s", k, dt));
+  return 0.1;
+}
 
-  double dt = timestamp - last_time_;
-  if (!std::isfinite(dt) || dt <= 1e-6) {
-    out.warning = fmt::format("frame {}: time stamp not increasing (dt = {}), using 0.1 s", k, dt);
-    spdlog::debug("odometry: {}", out.warning);
-    dt = 0.1;
-  }
+Window LidarOdometry::predict(double dt) const {
   Window window;
   window.previous = last_;
   window.previous_W = last_W_;
   window.dt = dt;
   window.current.T = se3_exp(dt * last_.w) * last_.T;
   window.current.w = last_.w;
+  return window;
+}
 
+RegistrationOptions LidarOdometry::frame_options(std::size_t k, bool continuous) const {
   const double sig = sigma();
   RegistrationOptions opt;
   opt.gate = config_.fixed_gate > 0.0 ? config_.fixed_gate : config_.gate_sigmas * sig;
   opt.gm_scale = config_.gm_scale > 0.0 ? config_.gm_scale : sig / (3.0 * config_.plane_sigma);
   opt.continuous = continuous;
   opt.max_iterations = k <= 2 ? config_.first_frame_iterations : config_.max_iterations;
-  out.gate = opt.gate;
+  return opt;
+}
 
+OdometryConfig LidarOdometry::config_for_frame(const std::vector<Sample>& samples, std::size_t k,
+                                               FrameResult& out) const {
   // A scene without planes (vegetation, an open field): the point-to-point terms are all there is.
   OdometryConfig frame_config = config_;
   if (!config_.use_nonplanar) {
@@ -295,74 +295,77 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
       add_warning(out, fmt::format("frame {}: only {} planar keypoints, point-to-point terms used too", k, planar));
     }
   }
+  return frame_config;
+}
 
-  const Mat4 predicted = window.current.T;
-  const Window predicted_window = window;
-  RegistrationResult reg;
-  if (k == 1 && !config_.initial_speeds.empty()) {
-    reg = register_from_speeds(samples, window, opt, frame_config);
-  } else {
-    reg = register_frame_window(samples, map_, window, opt, frame_config);
-  }
-  for (int pass = 0; pass < 3 && k == 1 && continuous && reg.ok; ++pass) {
+RegistrationResult LidarOdometry::register_second_frame(const std::vector<Sample>& samples, Window& window,
+                                                        const RegistrationOptions& opt, const OdometryConfig& config,
+                                                        bool continuous) {
+  RegistrationResult reg = config_.initial_speeds.empty() ? register_frame_window(samples, map_, window, opt, config)
+                                                          : register_from_speeds(samples, window, opt, config);
+  for (int pass = 0; pass < 3 && continuous && reg.ok; ++pass) {
     // Frame 0 entered the map with an unknown (zero) velocity, so its points were not
     // de-skewed. Frame 1's window has now estimated varpi_0: rebuild the map from frame 0 with it
     // and register frame 1 again against the corrected map, until varpi_0 settles.
     map_.clear();
     update_map(first_samples_, reg.previous, continuous);
     window.current = reg.current;
-    RegistrationResult again = register_frame_window(samples, map_, window, opt, frame_config);
+    RegistrationResult again = register_frame_window(samples, map_, window, opt, config);
     if (!again.ok) break;
     const double change = (again.previous.w - reg.previous.w).norm();
     again.iterations += reg.iterations;
     reg = again;
     if (change < 1e-3) break;
   }
-  if (k == 1 && reg.ok && config_.first_frame_refine > 0.0) {
+  if (reg.ok && config_.first_frame_refine > 0.0) {
     // Frame 1 had to start from standing still with the wide initial gate and Geman-McClure
     // scale, which let far matches bias it; once it is close, tighten both and solve again.
     RegistrationOptions fine = opt;
     fine.gate *= config_.first_frame_refine;
     fine.gm_scale *= config_.first_frame_refine;
     window.current = reg.current;
-    RegistrationResult again = register_frame_window(samples, map_, window, fine, frame_config);
+    RegistrationResult again = register_frame_window(samples, map_, window, fine, config);
     if (again.ok) {
       again.iterations += reg.iterations;
       reg = again;
     }
   }
-  if (k > 2) retry_from_wide_basin(samples, predicted_window, opt, frame_config, k, reg, out);
-  if (k > 2 && continuous) resolve_velocity_step(samples, window, opt, frame_config, reg, out);
-  out.iterations = reg.iterations;
-  out.matches = reg.matches;
+  return reg;
+}
+
+void LidarOdometry::score_fit(const RegistrationResult& reg, std::size_t samples, std::size_t k, FrameResult& out) {
+  out.inlier_fraction = samples == 0 ? 0.0 : static_cast<double>(reg.inliers) / static_cast<double>(samples);
+  if (samples > 0) {
+    recent_inlier_fractions_.push_back(out.inlier_fraction);
+    while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
+  }
+  if (reg.matches > 0) {
+    recent_costs_per_match_.push_back(reg.cost / static_cast<double>(reg.matches));
+    while (recent_costs_per_match_.size() > config_.basin_retry_window) recent_costs_per_match_.pop_front();
+  }
+  out.final_cost = reg.cost;
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);
+  out.min_eigenvalue = eig.eigenvalues()(0);
+  out.degeneracy = relative_degeneracy(reg.pose_information);
+  out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue || out.degeneracy < config_.degeneracy_ratio;
+  if (out.degenerate) {
+    add_warning(out, fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g}, "
+                                 "relative {:.3g})",
+                                 k, out.min_eigenvalue, out.degeneracy));
+  }
+  spdlog::debug("odometry: frame {} degeneracy {:.4g}", k, out.degeneracy);
+}
+
+State LidarOdometry::accept(const RegistrationResult& reg, const Window& window, const Mat4& predicted,
+                            std::size_t samples, std::size_t k, FrameResult& out) {
   State cur;
   if (reg.ok) {
     cur = reg.current;
-    if (!config_.use_motion_prior) cur.w = se3_log(cur.T * se3_inverse(reg.previous.T)) / dt;
+    if (!config_.use_motion_prior) cur.w = se3_log(cur.T * se3_inverse(reg.previous.T)) / window.dt;
     last_W_ = whitening(marginal_of_current(reg.information));
     if (!last_W_.allFinite()) last_W_ = window.previous_W;
-    out.inlier_fraction =
-        samples.empty() ? 0.0 : static_cast<double>(reg.inliers) / static_cast<double>(samples.size());
-    if (!samples.empty()) {
-      recent_inlier_fractions_.push_back(out.inlier_fraction);
-      while (recent_inlier_fractions_.size() > config_.basin_retry_window) recent_inlier_fractions_.pop_front();
-    }
-    if (reg.matches > 0) {
-      recent_costs_per_match_.push_back(reg.cost / static_cast<double>(reg.matches));
-      while (recent_costs_per_match_.size() > config_.basin_retry_window) recent_costs_per_match_.pop_front();
-    }
-    out.final_cost = reg.cost;
-    const Eigen::SelfAdjointEigenSolver<Mat6> eig(reg.pose_information, Eigen::EigenvaluesOnly);
-    out.min_eigenvalue = eig.eigenvalues()(0);
-    out.degeneracy = relative_degeneracy(reg.pose_information);
-    out.degenerate = out.min_eigenvalue < config_.degeneracy_eigenvalue || out.degeneracy < config_.degeneracy_ratio;
-    if (out.degenerate) {
-      add_warning(out, fmt::format("frame {}: degenerate geometry (smallest information eigenvalue {:.3g}, "
-                                   "relative {:.3g})",
-                                   k, out.min_eigenvalue, out.degeneracy));
-    }
-    spdlog::debug("odometry: frame {} degeneracy {:.4g}", k, out.degeneracy);
-    update_threshold(predicted, cur.T);
+    score_fit(reg, samples, k, out);
+    threshold_.update(predicted, cur.T);
   } else {
     // Matching failed: trust the motion prior alone; keep the previous marginal's confidence.
     cur = window.current;
@@ -370,7 +373,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
     ++fallbacks_;
     add_warning(out, fmt::format("frame {}: registration failed ({} matches of {} keypoints), using the motion "
                                  "prior ({} fallbacks so far)",
-                                 k, reg.matches, samples.size(), fallbacks_));
+                                 k, reg.matches, samples, fallbacks_));
   }
   if (!cur.T.allFinite() || !cur.w.allFinite()) {  // cannot happen by construction; never emit NaN
     cur = State{last_.T, Vec6::Zero()};
@@ -380,6 +383,33 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
         out, fmt::format("frame {}: non-finite state, holding the previous pose ({} fallbacks so far)", k, fallbacks_));
   }
   cur.T = orthonormalize(cur.T);
+  return cur;
+}
+
+FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints, double timestamp) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t k = poses_.size();
+  FrameResult out;
+  const std::vector<Sample> samples = prepare(keypoints);
+  out.keypoints = samples.size();
+  const bool continuous = config_.continuous_time && keypoints.has_times;
+  if (k == 0) {
+    bootstrap_first_frame(samples, timestamp, continuous, out);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+  Window window = predict(frame_interval(timestamp, k, out));
+  const RegistrationOptions opt = frame_options(k, continuous);
+  out.gate = opt.gate;
+  const OdometryConfig frame_config = config_for_frame(samples, k, out);
+  const Window predicted = window;
+  RegistrationResult reg = k == 1 ? register_second_frame(samples, window, opt, frame_config, continuous)
+                                  : register_frame_window(samples, map_, window, opt, frame_config);
+  if (k > 2) retry_from_wide_basin(samples, predicted, opt, frame_config, k, reg, out);
+  if (k > 2 && continuous) resolve_velocity_step(samples, window, opt, frame_config, reg, out);
+  out.iterations = reg.iterations;
+  out.matches = reg.matches;
+  const State cur = accept(reg, window, predicted.current.T, samples.size(), k, out);
   last_ = cur;
   last_time_ = timestamp;
   update_map(samples, cur, continuous);

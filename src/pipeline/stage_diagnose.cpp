@@ -21,10 +21,8 @@
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/features/registry.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
-#include "debias/io/text_file.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "inputs.hpp"
 #include "model_selection.hpp"
@@ -33,8 +31,6 @@
 
 namespace debias::pipeline {
 namespace {
-
-constexpr const char* kDofNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
 struct SequenceInputs {
   std::string name;
@@ -184,47 +180,47 @@ Inputs diagnose_inputs(const StageContext& ctx) {
   return inputs;
 }
 
-}  // namespace
+std::string dof_name(int d) { return to_string(static_cast<Dof>(d)); }
 
-bool diagnose_is_current(const StageContext& ctx) {
-  return record_is_current(ctx.job, "diagnose", ctx.job.hash("cv"), diagnose_inputs(ctx),
-                           ctx.job.output / "diagnosis.md");
+/// Every registered set, the odometry's own inputs, and the job's joined specs ("a+b").
+std::vector<std::string> diagnosed_features(const Job& job) {
+  std::vector<std::string> names = features::feature_registry().names();
+  for (const auto& f : odometry_feature_names()) names.push_back(f);
+  for (const auto& [dof, spec] : job.cv.features)
+    if (std::ranges::find(names, spec) == names.end()) names.push_back(spec);
+  return names;
 }
 
-void run_diagnose(const StageContext& ctx) {
-  const Job& job = ctx.job;
-  const Inputs inputs = diagnose_inputs(ctx);
-  if (!ctx.options.force && record_is_current(job, "diagnose", job.hash("cv"), inputs, job.output / "diagnosis.md")) {
-    spdlog::info("diagnose: complete for this job, skipped");
-    return;
-  }
-  // Every registered set, the odometry's own inputs, and the job's joined specs ("a+b").
-  std::vector<std::string> feature_names = features::feature_registry().names();
-  for (const auto& f : odometry_feature_names()) feature_names.push_back(f);
-  for (const auto& [dof, spec] : job.cv.features)
-    if (std::ranges::find(feature_names, spec) == feature_names.end()) feature_names.push_back(spec);
-  const auto seqs = load(ctx, feature_names);
-  if (seqs.size() < 2) throw InputError("diagnose needs at least two sequences with ground truth");
-  const int kappa = job.kappa;
-  nlohmann::json js;
-  js["job"] = job.name;
-  js["kappa"] = kappa;
+/// The errors themselves: bias against spread, per DOF.
+struct ErrorSpread {
+  Eigen::Index windows = 0;
+  Eigen::RowVectorXd mean, sd;
+  Eigen::RowVectorXd sd_of_sequence_means;
+};
 
-  // 1. The errors themselves: bias against spread, per DOF.
-  Eigen::Index n_all = 0;
-  for (const auto& q : seqs) n_all += q.xi.rows();
-  Eigen::MatrixXd all(n_all, 6);
-  {
-    Eigen::Index at = 0;
-    for (const auto& q : seqs) all.middleRows(at, q.xi.rows()) = q.xi, at += q.xi.rows();
-  }
-  const Eigen::RowVectorXd mean = all.colwise().mean();
-  const Eigen::RowVectorXd sd = ((all.rowwise() - mean).array().square().colwise().mean()).sqrt();
-  Eigen::RowVectorXd seq_mean_sd = Eigen::RowVectorXd::Zero(6);  // spread of the per-sequence means
-  for (const auto& q : seqs) seq_mean_sd += (q.xi.colwise().mean() - mean).array().square().matrix();
-  seq_mean_sd = (seq_mean_sd / static_cast<double>(seqs.size())).array().sqrt();
+ErrorSpread error_spread(const std::vector<SequenceInputs>& seqs) {
+  ErrorSpread e;
+  for (const auto& q : seqs) e.windows += q.xi.rows();
+  Eigen::MatrixXd all(e.windows, 6);
+  Eigen::Index at = 0;
+  for (const auto& q : seqs) all.middleRows(at, q.xi.rows()) = q.xi, at += q.xi.rows();
+  e.mean = all.colwise().mean();
+  e.sd = ((all.rowwise() - e.mean).array().square().colwise().mean()).sqrt();
+  e.sd_of_sequence_means = Eigen::RowVectorXd::Zero(6);
+  for (const auto& q : seqs) e.sd_of_sequence_means += (q.xi.colwise().mean() - e.mean).array().square().matrix();
+  e.sd_of_sequence_means = (e.sd_of_sequence_means / static_cast<double>(seqs.size())).array().sqrt();
+  return e;
+}
 
-  // 2. Oracle and baseline corrections.
+/// A correction Algorithm 1 is fed: its label and its xi* rows per sequence (empty: none).
+struct Variant {
+  std::string label;
+  std::vector<XiRows> xi;
+};
+
+/// The oracles (true errors of some DOF, their slow and constant parts), the constant baseline
+/// and, when the cv stage ran, its GP and its correction.
+std::vector<Variant> corrections_to_try(const std::vector<SequenceInputs>& seqs, int kappa) {
   std::vector<Eigen::MatrixXd> truth, own_mean, others_mean, slow;
   for (std::size_t s = 0; s < seqs.size(); ++s) {
     truth.push_back(seqs[s].xi);
@@ -237,10 +233,6 @@ void run_diagnose(const StageContext& ctx) {
     slow.push_back(low_pass(seqs[s].xi, 10 * kappa + 1));
   }
   const auto zrp = mask_of({2, 3, 4});
-  struct Variant {
-    std::string label;
-    std::vector<XiRows> xi;
-  };
   std::vector<Variant> variants = {
       {"odometry, uncorrected", {}},
       {"oracle z", rows_from(truth, mask_of({2}))},
@@ -268,34 +260,39 @@ void run_diagnose(const StageContext& ctx) {
     variants.push_back(
         {"the cv stage's correction after model selection (no variance gate)", stacked(&SequenceInputs::applied)});
   }
-  const double base = total_after(seqs, {}, kappa).t_err_pct;
+  return variants;
+}
 
-  std::ostringstream md;
-  md << "# debias diagnosis: " << job.name << "\n\n";
-  md << fmt::format(
-      "Written by `debias diagnose` from the store: {} sequences with ground truth, {} error windows, kappa = {}.\n\n",
-      seqs.size(), n_all, kappa);
+void write_error_spread(std::ostream& md, nlohmann::json& js, const ErrorSpread& e) {
   md << "## The window errors xi (per DOF, all sequences)\n\n";
   md << "| DOF | mean | std | std of the sequence means | mean / std |\n|---|---|---|---|---|\n";
   for (int d = 0; d < 6; ++d) {
-    md << fmt::format("| {} | {:.3e} | {:.3e} | {:.3e} | {:+.3f} |\n", kDofNames[d], mean(d), sd(d), seq_mean_sd(d),
-                      mean(d) / sd(d));
-    js["xi"][kDofNames[d]] = {{"mean", mean(d)}, {"std", sd(d)}, {"std_of_sequence_means", seq_mean_sd(d)}};
+    md << fmt::format("| {} | {:.3e} | {:.3e} | {:.3e} | {:+.3f} |\n", dof_name(d), e.mean(d), e.sd(d),
+                      e.sd_of_sequence_means(d), e.mean(d) / e.sd(d));
+    js["xi"][dof_name(d)] = {
+        {"mean", e.mean(d)}, {"std", e.sd(d)}, {"std_of_sequence_means", e.sd_of_sequence_means(d)}};
   }
   md << "\nTranslation in m, rotation in rad, over one window of kappa frames.\n\n";
+}
+
+void write_corrections(std::ostream& md, nlohmann::json& js, const std::vector<SequenceInputs>& seqs,
+                       const std::vector<Variant>& variants, int kappa) {
+  const double uncorrected = total_after(seqs, {}, kappa).t_err_pct;
   md << "## What removing each part of the error would give (Algorithm 1, devkit total)\n\n";
   md << "| correction fed with | t (%) | r (deg/100 m) | change of t |\n|---|---|---|---|\n";
   for (const auto& v : variants) {
     const auto m = total_after(seqs, v.xi, kappa);
     md << fmt::format("| {} | {:.4f} | {:.4f} | {:+.1f} % |\n", v.label, m.t_err_pct, m.r_err_deg_per_100m,
-                      100.0 * (m.t_err_pct - base) / base);
+                      100.0 * (m.t_err_pct - uncorrected) / uncorrected);
     js["corrections"].push_back(
         {{"label", v.label}, {"t_err_pct", m.t_err_pct}, {"r_err_deg_per_100m", m.r_err_deg_per_100m}});
   }
   md << "\nOracles use the true errors and bound what any predictor of those DOF could reach; the\n"
         "constant baseline is what a GP whose inputs carry no information converges to.\n\n";
+}
 
-  // 3. What the inputs explain.
+void write_feature_r2(std::ostream& md, nlohmann::json& js, const Job& job, const std::vector<SequenceInputs>& seqs,
+                      const std::vector<std::string>& feature_names) {
   md << "## What the features explain: out-of-sample R^2 per DOF\n\n";
   md << "Leave-one-sequence-out, pooled over folds, against predicting the training mean (0 = no better than\n"
         "a constant, < 0 = worse). Linear: ridge regression on the standardised feature set. Inputs as the cv\n"
@@ -312,7 +309,7 @@ void run_diagnose(const StageContext& ctx) {
     for (int d = 0; d < 6; ++d) {
       const double r2 = loso_r2(seqs, d, [&](std::size_t h) { return linear_prediction(seqs, f, d, h); });
       md << fmt::format(" | {:+.3f}", r2);
-      js["r2_linear"][f][kDofNames[d]] = r2;
+      js["r2_linear"][f][dof_name(d)] = r2;
     }
     md << " |\n";
   }

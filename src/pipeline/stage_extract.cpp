@@ -100,21 +100,11 @@ void write_atomically(const fs::path& path, const std::function<void(io::H5Store
   s.commit_file();
 }
 
-void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
-  const Job& job = ctx.job;
-  const auto& stage = job.extract;
-  const fs::path file = stage_file(job, seq.name(), kExtract);
-  const std::string hash = job.hash("extract", seq.name());
-  Inputs inputs;
-  inputs.add("data", seq.input_identity());
-  const std::string key = stage_key(hash, inputs);
-  if (!ctx.options.force && is_current(file, kExtract, key)) {
-    spdlog::info("extract {}: complete for this job, skipped", seq.name());
-    return;
-  }
-  PartialExtraction partial(file.parent_path() / "extract.partial");
+// Whether an interrupted extraction under the same key can be continued; otherwise its leftovers
+// are removed. Either way the partial folder exists afterwards.
+bool resume_partial(const PartialExtraction& partial, const std::string& key, bool force) {
   bool resumed = false;
-  if (!ctx.options.force && fs::exists(partial.meta())) {
+  if (!force && fs::exists(partial.meta())) {
     try {
       resumed = io::H5Store(partial.meta(), io::H5Store::Mode::kRead).string_attribute("/", "key") == key;
     } catch (const InputError&) {
@@ -123,49 +113,69 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   }
   if (!resumed) fs::remove_all(partial.dir);
   fs::create_directories(partial.dir);
+  return resumed;
+}
 
+// The sequence's thresholds: those an interrupted run chose, or chosen now from a sample of
+// frames and kept beside the batches.
+cloud::ExtractionConfig sequence_config(const ExtractStage& stage, const SequenceSource& seq,
+                                        const PartialExtraction& partial, const std::string& key, bool resumed) {
   cloud::ExtractionConfig config = stage.config;
   if (resumed) {
     io::H5Store meta(partial.meta(), io::H5Store::Mode::kRead);
     config.eps_intensity = meta.double_attribute("/", "eps_intensity");
     config.eps_planarity = meta.double_attribute("/", "eps_planarity");
-  } else {
-    if (stage.auto_intensity || stage.auto_planarity) {
-      std::vector<io::Scan> sample;
-      for (std::size_t f : sample_frames(seq.size(), stage.sample_frames)) sample.push_back(seq.scan(f));
-      cloud::ThresholdOptions topt;
-      topt.intensity_share = stage.intensity_share;
-      const cloud::Thresholds t = cloud::choose_thresholds(sample, stage.target_fraction, config, topt);
-      if (stage.auto_intensity) config.eps_intensity = t.eps_intensity;
-      if (stage.auto_planarity) config.eps_planarity = t.eps_planarity;
-    }
-    write_atomically(partial.meta(), [&](io::H5Store& m) {
-      m.set_attribute("/", "key", key);
-      m.set_attribute("/", "eps_intensity", config.eps_intensity);
-      m.set_attribute("/", "eps_planarity", config.eps_planarity);
-    });
+    return config;
   }
-  spdlog::info("extract {}: {} frames, eps_I = {:.4g}, eps_p = {:.4g}{}", seq.name(), seq.size(), config.eps_intensity,
-               config.eps_planarity, resumed ? " (resuming)" : "");
+  if (stage.auto_intensity || stage.auto_planarity) {
+    std::vector<io::Scan> sample;
+    for (std::size_t f : sample_frames(seq.size(), stage.sample_frames)) sample.push_back(seq.scan(f));
+    cloud::ThresholdOptions topt;
+    topt.intensity_share = stage.intensity_share;
+    const cloud::Thresholds t = cloud::choose_thresholds(sample, stage.target_fraction, config, topt);
+    if (stage.auto_intensity) config.eps_intensity = t.eps_intensity;
+    if (stage.auto_planarity) config.eps_planarity = t.eps_planarity;
+  }
+  write_atomically(partial.meta(), [&](io::H5Store& m) {
+    m.set_attribute("/", "key", key);
+    m.set_attribute("/", "eps_intensity", config.eps_intensity);
+    m.set_attribute("/", "eps_planarity", config.eps_planarity);
+  });
+  return config;
+}
 
-  const auto& registry = features::feature_registry();
-  const std::vector<std::string> names = registry.names();
-
-  // Frames already stored by an interrupted run are not recomputed.
-  std::vector<bool> done(seq.size(), false);
+// Frames already stored by an interrupted run are not recomputed.
+std::vector<std::size_t> frames_to_do(const PartialExtraction& partial, std::size_t frames) {
+  std::vector<bool> done(frames, false);
   for (const auto& b : partial.batches()) {
     io::H5Store s(b, io::H5Store::Mode::kRead);
     for (const auto& f : s.list("frame_features")) done[std::stoul(f)] = true;
   }
   std::vector<std::size_t> todo;
-  for (std::size_t f = 0; f < seq.size(); ++f)
+  for (std::size_t f = 0; f < frames; ++f)
     if (!done[f]) todo.push_back(f);
-  Progress progress("extract " + seq.name(), seq.size());
-  progress.advance(seq.size() - todo.size());
-  // Batches bound memory: only batch_frames scans and their keypoints are alive at once.
-  // A batch is written (HDF5 compresses it, serially: HDF5 takes one call at a time) while the
-  // next batch's frames are computed, so the cores do not wait for the file.
-  const std::size_t batch = stage.batch_frames;
+  return todo;
+}
+
+void write_batch(const fs::path& path, const std::vector<std::size_t>& frames, const std::vector<FrameOutput>& outs) {
+  write_atomically(path, [&](io::H5Store& s) {
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const std::size_t f = frames[i];
+      const auto& o = outs[i];
+      s.write(frame_path("keypoints", f), o.keypoints, keypoint_meta());
+      s.set_attribute(frame_path("keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
+      s.write(frame_path("frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
+      s.write(frame_path("frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
+    }
+  });
+}
+
+// Batches bound memory: only batch_frames scans and their keypoints are alive at once.
+// A batch is written (HDF5 compresses it, serially: HDF5 takes one call at a time) while the
+// next batch's frames are computed, so the cores do not wait for the file.
+void extract_batches(const SequenceSource& seq, const std::vector<std::size_t>& todo, std::size_t batch,
+                     const cloud::ExtractionConfig& config, const std::vector<std::string>& names,
+                     const PartialExtraction& partial, Progress& progress) {
   std::future<void> writing;
   for (std::size_t b = 0; b < todo.size(); b += batch) {
     // Before a batch: the batches written so far stay, and a rerun continues after them.
@@ -185,22 +195,18 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
     std::vector<std::size_t> frames(todo.begin() + static_cast<std::ptrdiff_t>(b),
                                     todo.begin() + static_cast<std::ptrdiff_t>(e));
     writing = std::async(std::launch::async, [path = partial.batch(todo[b]), frames = std::move(frames), outs] {
-      write_atomically(path, [&](io::H5Store& s) {
-        for (std::size_t i = 0; i < frames.size(); ++i) {
-          const std::size_t f = frames[i];
-          const auto& o = (*outs)[i];
-          s.write(frame_path("keypoints", f), o.keypoints, keypoint_meta());
-          s.set_attribute(frame_path("keypoints", f), "has_times", std::int64_t{o.has_times ? 1 : 0});
-          s.write(frame_path("frame_stats", f), io::RowMatrixXd(o.stats), {"1|1|1|1|1|s", "none", ""});
-          s.write(frame_path("frame_features", f), io::RowMatrixXd(o.features), {"1", "sensor", ""});
-        }
-      });
+      write_batch(path, frames, *outs);
     });
   }
   if (writing.valid()) writing.get();
-  progress.finish();
+}
 
-  // Publish: keypoints, [N x D] per feature set and [N x 6] stats, in one group of the store.
+// Publishes the stage file from the batches: keypoints (copied compressed, with their attributes),
+// [N x D] per feature set and [N x 6] stats, in one group of the store. Returns the stats.
+io::RowMatrixXd publish_extraction(const Job& job, const SequenceSource& seq, const fs::path& file,
+                                   const std::string& hash, const Inputs& inputs, const cloud::ExtractionConfig& config,
+                                   const std::vector<std::string>& names, const PartialExtraction& partial) {
+  const auto& registry = features::feature_registry();
   io::RowMatrixXd stats(static_cast<Eigen::Index>(seq.size()), 6);
   std::vector<io::RowMatrixXd> feats;
   for (const auto& n : names) feats.emplace_back(static_cast<Eigen::Index>(seq.size()), registry.at(n).dimension);
@@ -230,10 +236,36 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
                "columns: input points, keypoints, planar keypoints, ground points, non-finite dropped, seconds"});
   store.set_attribute(kExtract, "eps_intensity", config.eps_intensity);
   store.set_attribute(kExtract, "eps_planarity", config.eps_planarity);
-  store.set_attribute(kExtract, "target_fraction", stage.target_fraction);
+  store.set_attribute(kExtract, "target_fraction", job.extract.target_fraction);
   store.set_attribute(kExtract, "vertical_angle_correction_deg", job.dataset.vertical_angle_correction_deg);
   store.set_attribute(kExtract, "frames", static_cast<std::int64_t>(seq.size()));
   publish_stage_file(store, kExtract, job, seq.name());
+  return stats;
+}
+
+void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
+  const Job& job = ctx.job;
+  const fs::path file = stage_file(job, seq.name(), kExtract);
+  const std::string hash = job.hash("extract", seq.name());
+  Inputs inputs;
+  inputs.add("data", seq.input_identity());
+  const std::string key = stage_key(hash, inputs);
+  if (!ctx.options.force && is_current(file, kExtract, key)) {
+    spdlog::info("extract {}: complete for this job, skipped", seq.name());
+    return;
+  }
+  const PartialExtraction partial(file.parent_path() / "extract.partial");
+  const bool resumed = resume_partial(partial, key, ctx.options.force);
+  const cloud::ExtractionConfig config = sequence_config(job.extract, seq, partial, key, resumed);
+  spdlog::info("extract {}: {} frames, eps_I = {:.4g}, eps_p = {:.4g}{}", seq.name(), seq.size(), config.eps_intensity,
+               config.eps_planarity, resumed ? " (resuming)" : "");
+  const std::vector<std::string> names = features::feature_registry().names();
+  const std::vector<std::size_t> todo = frames_to_do(partial, seq.size());
+  Progress progress("extract " + seq.name(), seq.size());
+  progress.advance(seq.size() - todo.size());
+  extract_batches(seq, todo, job.extract.batch_frames, config, names, partial, progress);
+  progress.finish();
+  const io::RowMatrixXd stats = publish_extraction(job, seq, file, hash, inputs, config, names, partial);
   fs::remove_all(partial.dir);
   const double kept = stats.col(1).sum() / std::max(1.0, stats.col(0).sum());
   const std::size_t dropped = static_cast<std::size_t>(stats.col(4).sum());

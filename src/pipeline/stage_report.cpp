@@ -12,10 +12,8 @@
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
 #include "debias/eval/report.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
-#include "debias/io/text_file.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
@@ -23,7 +21,8 @@
 namespace debias::pipeline {
 namespace {
 
-std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : "n/a"; }
+// Four decimals, or "n/a" where the devkit has no segment: percent, deg/100 m and cm alike.
+std::string fixed4(double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : "n/a"; }
 
 double relative_change(double before, double after) {
   return before > 0 && std::isfinite(before) && std::isfinite(after) ? 100.0 * (after - before) / before : NAN;
@@ -42,79 +41,63 @@ Inputs report_inputs(const StageContext& ctx) {
   return inputs;
 }
 
-}  // namespace
-
-bool report_is_current(const StageContext& ctx) {
-  return record_is_current(ctx.job, "report", ctx.job.hash("cv"), report_inputs(ctx), ctx.job.output / "report.md");
-}
-
-void run_report(const StageContext& ctx) {
-  const Job& job = ctx.job;
-  const Inputs inputs = report_inputs(ctx);
-  if (!ctx.options.force && record_is_current(job, "report", job.hash("cv"), inputs, job.output / "report.md")) {
-    spdlog::info("report: complete for this job, skipped");
-    return;
-  }
+/// The scores of the odometry and, where every sequence has one, of its correction.
+struct ReportData {
   eval::Run odo{"odometry", {}, {}}, cor{"corrected", {}, {}};
+  bool corrected = false;
   std::vector<std::size_t> frames;
   double extract_s = 0, odometry_s = 0, total_frames = 0;
   std::string fills;  // measured ground truth only: a simulator's is exact wherever its path came from
-  const fs::path plots = job.output / "plots";
+};
+
+// Names the stretches where a measured ground truth repeats one motion, and warns about them.
+void note_fills(const std::string& name, const geometry::Trajectory& gt_cam, std::string& fills) {
+  for (const auto& r : eval::find_repeated_motion(gt_cam)) {
+    spdlog::warn(
+        "report: the ground truth of sequence {} repeats one motion over frames {}..{} (a "
+        "constant-velocity fill, not a measurement); errors there are errors against the fill",
+        name, r.first_frame, r.last_frame);
+    fills += fmt::format("{}{}: frames {}..{}", fills.empty() ? "" : "; ", name, r.first_frame, r.last_frame);
+  }
+}
+
+// Scores every sequence with ground truth; writes its ground truth poses and trajectory plot.
+ReportData gather(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  ReportData d;
   for (const auto& seq : ctx.with_ground_truth()) {
     io::H5Store store(job.store_path(seq->name()), io::H5Store::Mode::kRead);
     if (!store.is_complete(kOdometry, job.hash("odometry", seq->name()))) {
       throw InputError("report: sequence " + seq->name() + " has no complete odometry in " + store.path().string());
     }
     const auto gt_cam = io::velodyne_to_camera(seq->ground_truth_velodyne(), seq->Tr());
-    if (job.dataset.kind == DatasetSpec::Kind::kKitti) {
-      for (const auto& r : eval::find_repeated_motion(gt_cam)) {
-        spdlog::warn(
-            "report: the ground truth of sequence {} repeats one motion over frames {}..{} (a "
-            "constant-velocity fill, not a measurement); errors there are errors against the fill",
-            seq->name(), r.first_frame, r.last_frame);
-        fills +=
-            fmt::format("{}{}: frames {}..{}", fills.empty() ? "" : "; ", seq->name(), r.first_frame, r.last_frame);
-      }
-    }
+    if (job.dataset.kind == DatasetSpec::Kind::kKitti) note_fills(seq->name(), gt_cam, d.fills);
     // The ground truth beside the results, so `debias evaluate` can rescore them alone.
     io::write_poses(job.output / "poses" / "ground_truth" / (seq->name() + ".txt"), gt_cam);
     const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
-    odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
+    d.odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
     std::vector<eval::LabelledTrajectory> traj = {{"ground truth", gt_cam}, {"odometry", odom_cam}};
     if (store.is_complete(kCorrected, job.hash("cv"))) {
       const auto cor_cam = io::velodyne_to_camera(store.read_poses(kCorrected + "/poses"), seq->Tr());
-      cor.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, cor_cam));
+      d.cor.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, cor_cam));
       traj.push_back({"corrected", cor_cam});
     }
-    eval::write_trajectory_svg(plots / ("trajectory_" + seq->name() + ".svg"), traj, "sequence " + seq->name());
-    extract_s += store.read_matrix(kExtract + "/stats").col(5).sum();
-    odometry_s += store.double_attribute(kOdometry, "seconds");
-    total_frames += static_cast<double>(seq->size());
-    frames.push_back(seq->size());
+    eval::write_trajectory_svg(job.output / "plots" / ("trajectory_" + seq->name() + ".svg"), traj,
+                               "sequence " + seq->name());
+    d.extract_s += store.read_matrix(kExtract + "/stats").col(5).sum();
+    d.odometry_s += store.double_attribute(kOdometry, "seconds");
+    d.total_frames += static_cast<double>(seq->size());
+    d.frames.push_back(seq->size());
   }
-  if (odo.sequences.empty()) throw InputError("report: the job has no sequence with ground truth");
-  const bool corrected = cor.sequences.size() == odo.sequences.size();
-  odo.totals = eval::pool(odo.sequences);
-  std::vector<eval::Run> runs = {odo};
-  std::vector<eval::LabelledLengthErrors> lengths = {{"odometry", odo.totals.per_length}};
-  if (corrected) {
-    cor.totals = eval::pool(cor.sequences);
-    runs.push_back(cor);
-    lengths.push_back({"corrected", cor.totals.per_length});
-  }
-  eval::write_segment_error_svg(plots / "segment_errors.svg", lengths, job.name + ": error against segment length");
+  if (d.odo.sequences.empty()) throw InputError("report: the job has no sequence with ground truth");
+  d.corrected = d.cor.sequences.size() == d.odo.sequences.size();
+  d.odo.totals = eval::pool(d.odo.sequences);
+  if (d.corrected) d.cor.totals = eval::pool(d.cor.sequences);
+  return d;
+}
 
-  eval::ReportMeta meta;
-  meta.title = "debias report: " + job.name;
-  meta.notes.push_back({"kappa", std::to_string(job.kappa)});
-  meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
-  meta.notes.push_back({"dataset", job.dataset.kind == DatasetSpec::Kind::kSim ? "sim" : "kitti"});
-  if (!fills.empty()) meta.notes.push_back({"ground_truth_fills", fills});
-  eval::write_runs_json(job.output / "report.json", runs, meta);
-
-  // report.md: the paper's Table I, then what a reader needs to trust it.
-  std::ostringstream md;
-  md << "# " << meta.title << "\n\n";
+// The settings a reader needs to know what was corrected and how.
+void write_settings(std::ostream& md, const Job& job) {
   md << "Dataset: "
      << (job.dataset.kind == DatasetSpec::Kind::kSim ? "simulated" : "KITTI " + job.dataset.root.string())
      << "; kappa = " << job.kappa << "; KITTI vertical-angle correction: "
@@ -149,57 +132,136 @@ void run_report(const StageContext& ctx) {
      << (job.cv.target_clip > 0 ? fmt::format("clipped at median +- {} MAD (beyond the paper)", job.cv.target_clip)
                                 : std::string("not clipped (the paper's setting)"))
      << ".\n\n";
-  md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
-        "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
+}
+
+// The paper's Table I: per sequence, then the totals and their relative change.
+void write_table(std::ostream& md, const ReportData& d) {
   md << "| Sequence | Frames | Uncorrected t (%) | Corrected t (%) | Uncorrected r (deg/100m) | Corrected r (deg/100m) "
         "| "
         "RPE t (cm) | RPE t corr. (cm) |\n|---|---|---|---|---|---|---|---|\n";
   int improved = 0;
-  for (std::size_t i = 0; i < odo.sequences.size(); ++i) {
-    const auto& a = odo.sequences[i].metrics;
-    md << "| " << odo.sequences[i].name << " | " << frames[i] << " | " << pct(a.t_err_pct) << " | ";
-    if (corrected) {
-      const auto& b = cor.sequences[i].metrics;
-      md << pct(b.t_err_pct) << " | " << pct(a.r_err_deg_per_100m) << " | " << pct(b.r_err_deg_per_100m) << " | "
-         << pct(a.rpe_t_cm) << " | " << pct(b.rpe_t_cm) << " |\n";
+  for (std::size_t i = 0; i < d.odo.sequences.size(); ++i) {
+    const auto& a = d.odo.sequences[i].metrics;
+    md << "| " << d.odo.sequences[i].name << " | " << d.frames[i] << " | " << fixed4(a.t_err_pct) << " | ";
+    if (d.corrected) {
+      const auto& b = d.cor.sequences[i].metrics;
+      md << fixed4(b.t_err_pct) << " | " << fixed4(a.r_err_deg_per_100m) << " | " << fixed4(b.r_err_deg_per_100m)
+         << " | " << fixed4(a.rpe_t_cm) << " | " << fixed4(b.rpe_t_cm) << " |\n";
       // A sequence left uncorrected differs only by rounding: that is not an improvement.
       improved += (b.t_err_pct < a.t_err_pct * (1.0 - 1e-6)) ? 1 : 0;
     } else {
-      md << "- | " << pct(a.r_err_deg_per_100m) << " | - | " << pct(a.rpe_t_cm) << " | - |\n";
+      md << "- | " << fixed4(a.r_err_deg_per_100m) << " | - | " << fixed4(a.rpe_t_cm) << " | - |\n";
     }
   }
-  const auto& ta = odo.totals.pooled;
-  md << "| **Total (all segments)** | " << static_cast<std::size_t>(total_frames) << " | " << pct(ta.t_err_pct)
+  const auto& ta = d.odo.totals.pooled;
+  md << "| **Total (all segments)** | " << static_cast<std::size_t>(d.total_frames) << " | " << fixed4(ta.t_err_pct)
      << " | ";
-  if (corrected) {
-    const auto& tb = cor.totals.pooled;
-    md << pct(tb.t_err_pct) << " | " << pct(ta.r_err_deg_per_100m) << " | " << pct(tb.r_err_deg_per_100m) << " | "
-       << pct(ta.rpe_t_cm) << " | " << pct(tb.rpe_t_cm) << " |\n";
-    md << "| Mean of sequences | | " << pct(odo.totals.mean_of_sequences.t_err_pct) << " | "
-       << pct(cor.totals.mean_of_sequences.t_err_pct) << " | " << pct(odo.totals.mean_of_sequences.r_err_deg_per_100m)
-       << " | " << pct(cor.totals.mean_of_sequences.r_err_deg_per_100m) << " | | |\n\n";
-    if (std::isfinite(ta.t_err_pct)) {
-      md << fmt::format(
-          "Relative change of the total translational error: {:+.2f} % ({} of {} sequences improved). "
-          "Rotational: {:+.2f} %.\n\n",
-          relative_change(ta.t_err_pct, tb.t_err_pct), improved, odo.sequences.size(),
-          relative_change(ta.r_err_deg_per_100m, tb.r_err_deg_per_100m));
-    } else {
-      // Too short for the devkit: say so, and what the one-frame error did instead.
-      md << fmt::format(
-          "No sequence is long enough for a 100 m segment, so there is no KITTI drift to compare; the one-frame "
-          "RPE changes by {:+.2f} %.\n\n",
-          relative_change(ta.rpe_t_cm, tb.rpe_t_cm));
-    }
-  } else {
-    md << "- | " << pct(ta.r_err_deg_per_100m) << " | - | " << pct(ta.rpe_t_cm) << " | - |\n\n";
+  if (!d.corrected) {
+    md << "- | " << fixed4(ta.r_err_deg_per_100m) << " | - | " << fixed4(ta.rpe_t_cm) << " | - |\n\n";
+    return;
   }
+  const auto& tb = d.cor.totals.pooled;
+  const auto& ma = d.odo.totals.mean_of_sequences;
+  const auto& mb = d.cor.totals.mean_of_sequences;
+  md << fixed4(tb.t_err_pct) << " | " << fixed4(ta.r_err_deg_per_100m) << " | " << fixed4(tb.r_err_deg_per_100m)
+     << " | " << fixed4(ta.rpe_t_cm) << " | " << fixed4(tb.rpe_t_cm) << " |\n";
+  md << "| Mean of sequences | | " << fixed4(ma.t_err_pct) << " | " << fixed4(mb.t_err_pct) << " | "
+     << fixed4(ma.r_err_deg_per_100m) << " | " << fixed4(mb.r_err_deg_per_100m) << " | | |\n\n";
+  if (std::isfinite(ta.t_err_pct)) {
+    md << fmt::format(
+        "Relative change of the total translational error: {:+.2f} % ({} of {} sequences improved). "
+        "Rotational: {:+.2f} %.\n\n",
+        relative_change(ta.t_err_pct, tb.t_err_pct), improved, d.odo.sequences.size(),
+        relative_change(ta.r_err_deg_per_100m, tb.r_err_deg_per_100m));
+  } else {
+    // Too short for the devkit: say so, and what the one-frame error did instead.
+    md << fmt::format(
+        "No sequence is long enough for a 100 m segment, so there is no KITTI drift to compare; the one-frame "
+        "RPE changes by {:+.2f} %.\n\n",
+        relative_change(ta.rpe_t_cm, tb.rpe_t_cm));
+  }
+}
+
+// Per-DOF hyperparameters of the cross-validation folds.
+void write_hyperparameters(std::ostream& md, const Job& job, const ReportData& d, const io::H5Store& cv) {
+  md << "## GP hyperparameters per fold\n\n"
+        "`applied`: what the correction used after model selection on the training sequences (gp, constant = "
+        "their mean error, none), with the paired t of the GP's inner-CV drift improvement.\n\n"
+        "| Fold | DOF | feature | applied | t (gp) | sigma_f | sigma_n | length scales | n | fit (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : d.odo.sequences) {
+    for (Dof dof : job.cv.dofs) {
+      const std::string g = "cv/" + s.name + "/" + to_string(dof);
+      if (!cv.exists(g)) continue;
+      std::string ls;
+      for (double v : cv.read_vector(g + "/length_scales")) ls += fmt::format("{:.3g} ", v);
+      const bool selected = cv.has_attribute(g, "correction");
+      md << fmt::format("| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {}| {} | {:.1f} |\n", s.name, to_string(dof),
+                        cv.string_attribute(g, "feature"), selected ? cv.string_attribute(g, "correction") : "gp",
+                        selected ? fmt::format("{:.2f}", cv.double_attribute(g, "inner_t_gp")) : "",
+                        cv.double_attribute(g, "sigma_f"), cv.double_attribute(g, "sigma_n"), ls,
+                        cv.int_attribute(g, "n_train"), cv.double_attribute(g, "seconds"));
+    }
+  }
+  md << "\n";
+}
+
+// Where the time went; the cv row only when a complete cv ran.
+void write_time(std::ostream& md, const ReportData& d, std::optional<double> cv_seconds) {
+  md << fmt::format(
+      "## Time\n\n| Stage | seconds | frames/s |\n|---|---|---|\n| extract (CPU, summed over frames) | {:.1f} | "
+      "{:.1f} |\n"
+      "| odometry (wall, per sequence summed) | {:.1f} | {:.1f} |\n",
+      d.extract_s, d.extract_s > 0 ? d.total_frames / d.extract_s : 0.0, d.odometry_s,
+      d.odometry_s > 0 ? d.total_frames / d.odometry_s : 0.0);
+  if (cv_seconds) md << fmt::format("| cv (wall) | {:.1f} | |\n", *cv_seconds);
+  md << "\n";
+}
+
+}  // namespace
+
+bool report_is_current(const StageContext& ctx) {
+  return record_is_current(ctx.job, "report", ctx.job.hash("cv"), report_inputs(ctx), ctx.job.output / "report.md");
+}
+
+void run_report(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  const Inputs inputs = report_inputs(ctx);
+  if (!ctx.options.force && record_is_current(job, "report", job.hash("cv"), inputs, job.output / "report.md")) {
+    spdlog::info("report: complete for this job, skipped");
+    return;
+  }
+  const ReportData d = gather(ctx);
+  std::vector<eval::Run> runs = {d.odo};
+  std::vector<eval::LabelledLengthErrors> lengths = {{"odometry", d.odo.totals.per_length}};
+  if (d.corrected) {
+    runs.push_back(d.cor);
+    lengths.push_back({"corrected", d.cor.totals.per_length});
+  }
+  eval::write_segment_error_svg(job.output / "plots" / "segment_errors.svg", lengths,
+                                job.name + ": error against segment length");
+
+  eval::ReportMeta meta;
+  meta.title = "debias report: " + job.name;
+  meta.notes.push_back({"kappa", std::to_string(job.kappa)});
+  meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
+  meta.notes.push_back({"dataset", job.dataset.kind == DatasetSpec::Kind::kSim ? "sim" : "kitti"});
+  if (!d.fills.empty()) meta.notes.push_back({"ground_truth_fills", d.fills});
+  eval::write_runs_json(job.output / "report.json", runs, meta);
+
+  // report.md: the paper's Table I, then what a reader needs to trust it.
+  std::ostringstream md;
+  md << "# " << meta.title << "\n\n";
+  write_settings(md, job);
+  md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
+        "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
+  write_table(md, d);
   md << "Totals are the devkit's: the mean over all segments of all sequences (segment-weighted). "
         "Sequences shorter than 100 m have no segments (n/a); the one-frame RPE still scores them.\n\n";
-  if (!fills.empty()) {
+  if (!d.fills.empty()) {
     md << "Ground truth check: the ground truth repeats one frame-to-frame motion (to 0.02 deg and 5 mm, while "
           "moving) over "
-       << fills
+       << d.fills
        << ". That is a constant-velocity fill, not a measurement (measured ground truth changes its motion by "
           "~0.1 deg a frame); errors in those frames are errors against the fill.\n\n";
   }

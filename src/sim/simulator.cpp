@@ -147,134 +147,180 @@ Mat4 Simulator::pose_at(double t) const {
 
 io::Scan Simulator::frame(std::size_t k) const { return frame_detailed(k).scan; }
 
-SimFrame Simulator::frame_detailed(std::size_t k) const {
-  if (k >= size()) throw std::out_of_range("simulator: frame " + std::to_string(k) + " of " + std::to_string(size()));
+namespace {
+
+/// One beam's return: the range the detector reports from its footprint, and the intensity.
+struct BeamReturn {
+  double range = 0.0, intensity = 0.0;
+};
+
+// The energy-weighted combination of the footprint's sub-rays hits[base, base + nsub): nullopt
+// when too little comes back. `energy` is scratch space of nsub values.
+std::optional<BeamReturn> combine_footprint(const std::vector<Hit>& hits, std::size_t base,
+                                            const std::vector<SubRay>& subs, double weight_sum, const SensorConfig& S,
+                                            const FootprintBias& F, std::vector<double>& energy) {
+  const std::size_t nsub = subs.size();
+  double e_sum = 0.0, er_sum = 0.0, best_e = -1.0, best_r = 0.0, first_r = 1e30;
+  for (std::size_t j = 0; j < nsub; ++j) {
+    const Hit& h = hits[base + j];
+    energy[j] = 0.0;
+    if (!h.valid) continue;
+    const double I = intensity(h, S);
+    const double e = subs[j].weight * I;
+    energy[j] = e;
+    e_sum += e;
+    er_sum += e * h.t;
+    if (e > best_e) best_e = e, best_r = h.t;
+    if (e / weight_sum >= S.min_intensity) first_r = std::min(first_r, static_cast<double>(h.t));
+  }
+  const double I = e_sum / weight_sum;
+  if (e_sum <= 0.0 || I < S.min_intensity) return std::nullopt;
+  double range = er_sum / e_sum;
+  if (F.enabled && F.combine == FootprintCombine::kLeadingEdge)
+    range = leading_edge(hits, energy.data(), base, nsub, F.leading_edge_fraction * e_sum);
+  if (F.enabled && F.combine == FootprintCombine::kStrongest) range = best_r;
+  if (F.enabled && F.combine == FootprintCombine::kFirst) {
+    if (first_r > 1e29) return std::nullopt;
+    range = first_r;
+  }
+  return BeamReturn{range, I};
+}
+
+}  // namespace
+
+// Motion over the sweep: T(tau) = exp((tau / dt) xi) T_k with xi the twist of the frame
+// interval tau falls in (the end intervals extend the sweep beyond the trajectory).
+struct Simulator::SweepMotion {
+  Mat4 Tk;
+  bool enabled = false;
+  Vec6 xi_prev = Vec6::Zero(), xi_next = Vec6::Zero();
+  double dt_prev = 0.0, dt_next = 0.0;
+
+  SweepMotion(const geometry::Trajectory& T, const std::vector<double>& times, std::size_t k, double period,
+              bool motion)
+      : Tk(T[k]), enabled(motion), dt_prev(period), dt_next(period) {
+    if (!motion || T.size() < 2) return;
+    if (k > 0) {
+      xi_prev = geometry::se3_log(Tk * geometry::se3_inverse(T[k - 1]));
+      dt_prev = times[k] - times[k - 1];
+    }
+    if (k + 1 < T.size()) {
+      xi_next = geometry::se3_log(T[k + 1] * geometry::se3_inverse(Tk));
+      dt_next = times[k + 1] - times[k];
+    }
+    if (k == 0) xi_prev = xi_next, dt_prev = dt_next;
+    if (k + 1 == T.size()) xi_next = xi_prev, dt_next = dt_prev;
+  }
+  /// The sensor pose tau seconds after the frame's stamp.
+  [[nodiscard]] Mat4 at(double tau) const {
+    if (!enabled) return Tk;
+    return tau < 0 ? geometry::se3_exp((tau / dt_prev) * xi_prev) * Tk
+                   : geometry::se3_exp((tau / dt_next) * xi_next) * Tk;
+  }
+};
+
+/// Per slot (laser-major, [laser][column]) of a frame: the point, its time and whether it exists.
+struct Simulator::Slots {
+  std::vector<io::PointXYZI> points;
+  std::vector<float> time;
+  std::vector<std::uint8_t> ok;
+  explicit Slots(std::size_t n) : points(n), time(n, 0.0f), ok(n, 0) {}
+};
+
+std::optional<double> Simulator::measured_range(std::size_t k, int laser, int column, double range,
+                                                double intensity) const {
   const auto& S = config_.sensor;
   const auto& B = config_.biases;
+  const int N = table_.azimuth_steps;
+  // One stream per frame and slot: the same draws whichever thread simulates the column.
+  rng::Stream rs(rng::hash(
+      config_.seed, 0x5CA7ULL, k,
+      static_cast<std::uint64_t>(laser) * static_cast<std::uint64_t>(N) + static_cast<std::uint64_t>(column)));
+  if (rs.chance(S.dropout_probability)) return std::nullopt;
+  const double noise = S.range_noise_sigma * rs.normal();
+  range += calib_.d_range[static_cast<std::size_t>(laser)] + noise;
+  if (B.range_walk.enabled)
+    range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, intensity), B.range_walk.exponent);
+  if (range < S.min_range || range > S.max_range) return std::nullopt;
+  return range;
+}
+
+void Simulator::simulate_columns(std::size_t k, int c0, int c1, const SweepMotion& sweep, Slots& slots) const {
+  const auto& S = config_.sensor;
   const int L = table_.lasers(), N = table_.azimuth_steps;
   const double period = 1.0 / S.rate_hz;
-  const bool motion = B.motion.enabled;
-  const bool deskew = config_.deskew && motion;
-  const std::vector<SubRay> subs = footprint(B.footprint);
+  const bool deskew = config_.deskew && sweep.enabled;
+  const std::vector<SubRay> subs = footprint(config_.biases.footprint);
   const std::size_t nsub = subs.size();
   double weight_sum = 0.0;
   for (const auto& s : subs) weight_sum += s.weight;
-
-  // Motion over the sweep: T(tau) = exp((tau / dt) xi) T_k with xi the twist of the frame
-  // interval tau falls in (the end intervals extend the sweep beyond the trajectory).
-  const Mat4& Tk = T_w_s_[k];
-  Vec6 xi_prev = Vec6::Zero(), xi_next = Vec6::Zero();
-  double dt_prev = period, dt_next = period;
-  if (motion && size() > 1) {
-    if (k > 0) {
-      xi_prev = geometry::se3_log(Tk * geometry::se3_inverse(T_w_s_[k - 1]));
-      dt_prev = times_[k] - times_[k - 1];
-    }
-    if (k + 1 < size()) {
-      xi_next = geometry::se3_log(T_w_s_[k + 1] * geometry::se3_inverse(Tk));
-      dt_next = times_[k + 1] - times_[k];
-    }
-    if (k == 0) xi_prev = xi_next, dt_prev = dt_next;
-    if (k + 1 == size()) xi_next = xi_prev, dt_next = dt_prev;
-  }
-
-  const std::size_t slots = static_cast<std::size_t>(L) * static_cast<std::size_t>(N);
-  std::vector<io::PointXYZI> pts(slots);
-  std::vector<float> ptime(slots, 0.0f);
-  std::vector<std::uint8_t> ok(slots, 0);
   const float tmax = static_cast<float>(S.max_range + 5.0);
+  const int nc = c1 - c0;
+  std::vector<Ray> rays(static_cast<std::size_t>(nc * L) * nsub);
+  std::vector<Hit> hits(rays.size());
+  std::vector<Mat4> Mc(static_cast<std::size_t>(nc));
+  std::vector<double> tau(static_cast<std::size_t>(nc));
+  std::vector<double> energy(nsub);
+  for (int ci = 0; ci < nc; ++ci) {
+    const int c = c0 + ci;
+    const double t = (static_cast<double>(c) / N - 0.5) * period;
+    tau[static_cast<std::size_t>(ci)] = sweep.enabled ? t : 0.0;
+    const Mat4 T = sweep.at(t);
+    if (deskew) Mc[static_cast<std::size_t>(ci)] = geometry::se3_inverse(sweep.Tk) * T;
+    const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
+    const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
+    const std::size_t first = static_cast<std::size_t>(c) * static_cast<std::size_t>(L) * nsub;
+    for (std::size_t q = 0; q < static_cast<std::size_t>(L) * nsub; ++q) {
+      Ray& ray = rays[static_cast<std::size_t>(ci * L) * nsub + q];
+      ray.origin = o;
+      ray.dir = R * true_dirs_[first + q];
+      ray.tmax = tmax;
+    }
+  }
+  world_->cast(rays, hits);
+  for (int ci = 0; ci < nc; ++ci) {
+    const int c = c0 + ci;
+    for (int l = 0; l < L; ++l) {
+      const std::size_t base = static_cast<std::size_t>(ci * L + l) * nsub;
+      const auto ret = combine_footprint(hits, base, subs, weight_sum, S, config_.biases.footprint, energy);
+      if (!ret) continue;
+      const auto range = measured_range(k, l, c, ret->range, ret->intensity);
+      if (!range) continue;
+      Eigen::Vector3d p = *range * nominal_dirs_[static_cast<std::size_t>(c * L + l)].cast<double>();
+      if (deskew)
+        p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p + Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
+      const std::size_t slot = static_cast<std::size_t>(l) * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
+      const float refl =
+          static_cast<float>(std::round(std::clamp(S.reflectance_gain * ret->intensity, 0.0, 1.0) * 100.0) / 100.0);
+      slots.points[slot] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), refl};
+      slots.time[slot] = static_cast<float>(tau[static_cast<std::size_t>(ci)]);
+      slots.ok[slot] = 1;
+    }
+  }
+}
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, N, kColumnsPerTask), [&](const tbb::blocked_range<int>& r) {
-    const int c0 = r.begin(), nc = r.end() - r.begin();
-    std::vector<Ray> rays(static_cast<std::size_t>(nc * L) * nsub);
-    std::vector<Hit> hits(rays.size());
-    std::vector<Mat4> Tc(static_cast<std::size_t>(nc)), Mc(static_cast<std::size_t>(nc));
-    std::vector<double> tau(static_cast<std::size_t>(nc));
-    std::vector<double> energy(nsub);
-    for (int ci = 0; ci < nc; ++ci) {
-      const int c = c0 + ci;
-      const double t = (static_cast<double>(c) / N - 0.5) * period;
-      tau[static_cast<std::size_t>(ci)] = motion ? t : 0.0;
-      Mat4 T = Tk;
-      if (motion)
-        T = t < 0 ? geometry::se3_exp((t / dt_prev) * xi_prev) * Tk : geometry::se3_exp((t / dt_next) * xi_next) * Tk;
-      Tc[static_cast<std::size_t>(ci)] = T;
-      if (deskew) Mc[static_cast<std::size_t>(ci)] = geometry::se3_inverse(Tk) * T;
-      const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
-      const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
-      const std::size_t first = static_cast<std::size_t>(c) * static_cast<std::size_t>(L) * nsub;
-      for (std::size_t q = 0; q < static_cast<std::size_t>(L) * nsub; ++q) {
-        Ray& ray = rays[static_cast<std::size_t>(ci * L) * nsub + q];
-        ray.origin = o;
-        ray.dir = R * true_dirs_[first + q];
-        ray.tmax = tmax;
-      }
-    }
-    world_->cast(rays, hits);
-    for (int ci = 0; ci < nc; ++ci) {
-      const int c = c0 + ci;
-      for (int l = 0; l < L; ++l) {
-        const auto ul = static_cast<std::size_t>(l);
-        const std::size_t base = static_cast<std::size_t>(ci * L + l) * nsub;
-        // Energy-weighted combination of the footprint's sub-rays.
-        double e_sum = 0.0, er_sum = 0.0, best_e = -1.0, best_r = 0.0, first_r = 1e30;
-        for (std::size_t j = 0; j < nsub; ++j) {
-          const Hit& h = hits[base + j];
-          energy[j] = 0.0;
-          if (!h.valid) continue;
-          const double I = intensity(h, S);
-          const double e = subs[j].weight * I;
-          energy[j] = e;
-          e_sum += e;
-          er_sum += e * h.t;
-          if (e > best_e) best_e = e, best_r = h.t;
-          if (e / weight_sum >= S.min_intensity) first_r = std::min(first_r, static_cast<double>(h.t));
-        }
-        const double I = e_sum / weight_sum;
-        if (e_sum <= 0.0 || I < S.min_intensity) continue;
-        double range = er_sum / e_sum;
-        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kLeadingEdge)
-          range = leading_edge(hits, energy.data(), base, nsub, B.footprint.leading_edge_fraction * e_sum);
-        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kStrongest) range = best_r;
-        if (B.footprint.enabled && B.footprint.combine == FootprintCombine::kFirst) {
-          if (first_r > 1e29) continue;
-          range = first_r;
-        }
-        rng::Stream rs(
-            rng::hash(config_.seed, 0x5CA7ULL, k,
-                      static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(N) + static_cast<std::uint64_t>(c)));
-        if (rs.chance(S.dropout_probability)) continue;
-        const double noise = S.range_noise_sigma * rs.normal();
-        range += calib_.d_range[ul] + noise;
-        if (B.range_walk.enabled)
-          range += B.range_walk.walk_m * std::pow(1.0 - std::min(1.0, I), B.range_walk.exponent);
-        if (range < S.min_range || range > S.max_range) continue;
-        Eigen::Vector3d p = range * nominal_dirs_[static_cast<std::size_t>(c * L + l)].cast<double>();
-        if (deskew)
-          p = Mc[static_cast<std::size_t>(ci)].block<3, 3>(0, 0) * p +
-              Mc[static_cast<std::size_t>(ci)].block<3, 1>(0, 3);
-        const std::size_t slot = ul * static_cast<std::size_t>(N) + static_cast<std::size_t>(c);
-        const float refl = static_cast<float>(std::round(std::clamp(S.reflectance_gain * I, 0.0, 1.0) * 100.0) / 100.0);
-        pts[slot] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), refl};
-        ptime[slot] = static_cast<float>(tau[static_cast<std::size_t>(ci)]);
-        ok[slot] = 1;
-      }
-    }
-  });
+SimFrame Simulator::frame_detailed(std::size_t k) const {
+  if (k >= size()) throw std::out_of_range("simulator: frame " + std::to_string(k) + " of " + std::to_string(size()));
+  const int L = table_.lasers(), N = table_.azimuth_steps;
+  const SweepMotion sweep(T_w_s_, times_, k, 1.0 / config_.sensor.rate_hz, config_.biases.motion.enabled);
+  const std::size_t n = static_cast<std::size_t>(L) * static_cast<std::size_t>(N);
+  Slots slots(n);
+  tbb::parallel_for(tbb::blocked_range<int>(0, N, kColumnsPerTask),
+                    [&](const tbb::blocked_range<int>& r) { simulate_columns(k, r.begin(), r.end(), sweep, slots); });
 
   SimFrame out;
-  const std::size_t n_ok = static_cast<std::size_t>(std::count(ok.begin(), ok.end(), std::uint8_t{1}));
+  const std::size_t n_ok = static_cast<std::size_t>(std::count(slots.ok.begin(), slots.ok.end(), std::uint8_t{1}));
   out.scan.points.reserve(n_ok);
   out.laser.reserve(n_ok);
   out.column.reserve(n_ok);
   const bool times = writes_point_times();
   if (times) out.scan.times.reserve(n_ok);
-  for (std::size_t s = 0; s < slots; ++s) {
-    if (!ok[s]) continue;
-    out.scan.points.push_back(pts[s]);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (!slots.ok[s]) continue;
+    out.scan.points.push_back(slots.points[s]);
     out.laser.push_back(static_cast<std::uint16_t>(s / static_cast<std::size_t>(N)));
     out.column.push_back(static_cast<std::uint32_t>(s % static_cast<std::size_t>(N)));
-    if (times) out.scan.times.push_back(ptime[s]);
+    if (times) out.scan.times.push_back(slots.time[s]);
   }
   return out;
 }

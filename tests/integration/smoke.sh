@@ -21,4 +21,10 @@ for stage in extract odometry; do
   grep -q "$stage s00: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed $stage"; cat "$out/rerun.log"; exit 1; }
 done
 grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed cv"; exit 1; }
+# The report's Time section does not wait for a cv: without store/cv.h5 it still shows extract and
+# odometry, only the cv row is left out.
+rm "$out/store/cv.h5"
+"$debias" report "$src/jobs/smoke.yaml" --set output="$out" --force 2> "$out/report.log" || { cat "$out/report.log"; exit 1; }
+grep -q "^## Time" "$out/report.md" || { echo "report without a cv has no Time section"; exit 1; }
+if grep -q "cv (wall)" "$out/report.md"; then echo "report without a cv shows a cv time"; exit 1; fi
 echo "smoke: ok"

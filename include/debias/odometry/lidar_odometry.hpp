@@ -26,6 +26,22 @@
 
 namespace debias::odometry {
 
+/// KISS-ICP's adaptive threshold: sigma is the RMS of past deviations of the registered pose from
+/// the prediction (as a displacement at max_range); the initial threshold until a frame deviated
+/// by more than min_motion.
+class AdaptiveThreshold {
+ public:
+  AdaptiveThreshold(double initial, double min_motion, double max_range)
+      : initial_(initial), min_motion_(min_motion), max_range_(max_range) {}
+  [[nodiscard]] double sigma() const;
+  void update(const Mat4& predicted, const Mat4& registered);
+
+ private:
+  double initial_, min_motion_, max_range_;
+  double sse_ = 0.0;
+  std::size_t samples_ = 0;
+};
+
 class LidarOdometry {
  public:
   /// Validates the configuration (throws InputError).
@@ -50,7 +66,6 @@ class LidarOdometry {
   /// window.current set to the guess it came from.
   RegistrationResult register_from_speeds(const std::vector<Sample>& samples, Window& window,
                                           const RegistrationOptions& opt, const OdometryConfig& config);
-  void update_threshold(const Mat4& predicted, const Mat4& registered);
   /// The basin retry of OdometryConfig::basin_retry_ratio, when `reg` fits far worse than the
   /// recent frames; sets out.retried / out.suspect.
   /// Without velocity_from_scan: a frame whose cost per match exceeds velocity_step_cost_ratio x
@@ -61,6 +76,25 @@ class LidarOdometry {
   void retry_from_wide_basin(const std::vector<Sample>& samples, const Window& predicted,
                              const RegistrationOptions& opt, const OdometryConfig& config, std::size_t k,
                              RegistrationResult& reg, FrameResult& out);
+  /// Frame 0 defines the world (T_w_s = I, velocity unknown) and fills the map.
+  void bootstrap_first_frame(const std::vector<Sample>& samples, double timestamp, bool continuous, FrameResult& out);
+  /// The time since the previous frame; 0.1 s (and a warning) when the stamps do not increase.
+  double frame_interval(double timestamp, std::size_t k, FrameResult& out) const;
+  /// The window over x_{k-1} and the constant-velocity prediction of x_k.
+  [[nodiscard]] Window predict(double dt) const;
+  /// Gate and Geman-McClure scale from the adaptive threshold; longer iterations for frames 1, 2.
+  [[nodiscard]] RegistrationOptions frame_options(std::size_t k, bool continuous) const;
+  /// The configuration for this frame: point-to-point terms too when it has too few planes.
+  OdometryConfig config_for_frame(const std::vector<Sample>& samples, std::size_t k, FrameResult& out) const;
+  /// Frame 1: from the initial speeds, then against frame 0 re-deskewed by varpi_0, then refined.
+  RegistrationResult register_second_frame(const std::vector<Sample>& samples, Window& window,
+                                           const RegistrationOptions& opt, const OdometryConfig& config,
+                                           bool continuous);
+  /// The state a frame ends with: the registration's, or the prediction when it failed; never NaN.
+  State accept(const RegistrationResult& reg, const Window& window, const Mat4& predicted, std::size_t samples,
+               std::size_t k, FrameResult& out);
+  /// The fit's statistics in `out`, the recent fits the retries compare with, the degeneracy.
+  void score_fit(const RegistrationResult& reg, std::size_t samples, std::size_t k, FrameResult& out);
 
   OdometryConfig config_;
   VoxelMap map_;
@@ -70,8 +104,7 @@ class LidarOdometry {
   double last_time_ = 0.0;
   std::vector<Sample> first_samples_;  // frame 0, re-deskewed once varpi_0 is known
   std::size_t fallbacks_ = 0;
-  double model_sse_ = 0.0;
-  std::size_t model_samples_ = 0;
+  AdaptiveThreshold threshold_;
   std::deque<double> recent_inlier_fractions_;  // of the last basin_retry_window registered frames
   std::deque<double> recent_costs_per_match_;   // likewise, their final cost over their matches
 };

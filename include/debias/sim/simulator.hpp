@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,14 @@ class Simulator {
   LaserCalibration calib_;
   std::shared_ptr<const World> world_;
   void init_beams();
+  struct SweepMotion;
+  struct Slots;
+  /// Rays of columns [c0, c1) of frame k cast and turned into points in `slots`.
+  void simulate_columns(std::size_t k, int c0, int c1, const SweepMotion& sweep, Slots& slots) const;
+  /// The range a beam's footprint gave, after dropout, noise, the laser's offset and the range
+  /// walk; nullopt when dropped or out of range.
+  [[nodiscard]] std::optional<double> measured_range(std::size_t k, int laser, int column, double range,
+                                                     double intensity) const;
   std::vector<Eigen::Vector3f> true_dirs_;     ///< [column][laser][sub-ray], as the beam leaves
   std::vector<Eigen::Vector3f> nominal_dirs_;  ///< [column][laser], as the point is reported
 };
