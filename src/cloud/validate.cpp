@@ -7,7 +7,7 @@
 namespace debias::cloud {
 
 void validate(const ExtractionConfig& c) {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("extraction config: " + what); };
+  auto fail = [](const std::string& what) { throw InputError("extraction config: " + what); };
   if (c.k < 3) fail("k must be >= 3 (a covariance needs 3 points), got " + std::to_string(c.k));
   if (c.ring_window < 0) fail("ring_window must be >= 0");
   if (c.column_window < 1) fail("column_window must be >= 1");

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "debias/base/text_file.hpp"
 #include "debias/io/error.hpp"
 
 namespace debias::io {
@@ -253,18 +254,16 @@ Trajectory read_poses(const fs::path& path) {
 }
 
 void write_poses(const fs::path& path, const Trajectory& poses) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  // Write next to the target and rename, so a reader never sees half a trajectory.
-  const fs::path tmp = path.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write pose file " + quoted(tmp));
-  errno = 0;
+  std::string text;
+  char number[40];
   for (const auto& T : poses) {
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) std::fprintf(f, (r == 2 && c == 3) ? "%.17e\n" : "%.17e ", T(r, c));
+      for (int c = 0; c < 4; ++c) {
+        std::snprintf(number, sizeof number, (r == 2 && c == 3) ? "%.17e\n" : "%.17e ", T(r, c));
+        text += number;
+      }
   }
-  close_written(f, tmp, "pose file");
-  fs::rename(tmp, path);
+  base::write_file_atomically(path, text);  // like every result: a reader never sees half a trajectory
 }
 
 Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback_Tr) {

@@ -1,12 +1,12 @@
 #include "debias/map/occupancy_map.hpp"
 
 #include <octomap/OcTree.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -49,7 +49,7 @@ std::vector<Voxel> occupied_leaves(const octomap::OcTree& tree) {
 
 void MapConfig::validate() const {
   auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("map: ") + what);
+    if (!ok) throw InputError(std::string("map: ") + what);
   };
   need(resolution > 0.0 && std::isfinite(resolution), "resolution must be > 0");
   need(max_range > 0.0, "max_range must be > 0");
@@ -251,9 +251,11 @@ std::vector<Voxel> OccupancyMap::occupied() const {
 }
 
 void OccupancyMap::write_bt(const std::filesystem::path& path) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   impl_->tidy();
-  if (!impl_->tree.writeBinary(path.string())) throw InputError("map: cannot write " + path.string());
+  std::ostringstream bytes;
+  // Serialising to memory fails only on a bug; the file's failures are write_file_atomically's.
+  if (!impl_->tree.writeBinary(bytes)) throw std::runtime_error("map: OctoMap could not serialise " + path.string());
+  base::write_file_atomically(path, bytes.view());
 }
 
 namespace {

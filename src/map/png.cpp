@@ -4,9 +4,9 @@
 
 #include <array>
 #include <cctype>
+#include <stdexcept>
 
-#include "debias/io/error.hpp"
-#include "debias/io/text_file.hpp"
+#include "debias/base/text_file.hpp"
 #include "debias/map/topdown.hpp"
 
 namespace debias::map {
@@ -97,7 +97,7 @@ void write_png(const std::filesystem::path& path, const RgbImage& image) {
   uLongf zsize = compressBound(static_cast<uLong>(raw.size()));
   std::vector<std::uint8_t> z(zsize);
   if (compress2(z.data(), &zsize, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_COMPRESSION) != Z_OK) {
-    throw InputError("png: zlib could not compress " + path.string());
+    throw std::runtime_error("png: zlib could not compress " + path.string());  // a bug, not the input
   }
   z.resize(zsize);
   std::vector<std::uint8_t> out{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
@@ -108,11 +108,7 @@ void write_png(const std::filesystem::path& path, const RgbImage& image) {
   chunk(out, "IHDR", ihdr);
   chunk(out, "IDAT", z);
   chunk(out, "IEND", {});
-  try {
-    io::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(out.data()), out.size()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(std::string("png: ") + e.what());
-  }
+  base::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(out.data()), out.size()));
 }
 
 }  // namespace debias::map

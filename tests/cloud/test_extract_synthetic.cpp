@@ -195,12 +195,12 @@ TEST(Config, ValidateNamesTheBadField) {
   try {
     cloud::validate(c);
     FAIL() << "k = 2 accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("k must be"), std::string::npos);
   }
   c = {};
   c.min_rings = 4;  // more rings than the window has
-  EXPECT_THROW(cloud::validate(c), std::invalid_argument);
+  EXPECT_THROW(cloud::validate(c), InputError);
 }
 
 TEST(Thresholds, SampleFramesAndBadArguments) {

@@ -105,6 +105,26 @@ TEST(OccupancyMap, BtFileLoadsBackWithTheSameOccupiedLeaves) {
   EXPECT_THROW(map::read_bt_occupied(tmp.path() / "missing.bt"), debias::InputError);
 }
 
+// A .bt is a result like the reports: replaced by a rename (a hard-linked copy keeps the old
+// map), and a path that cannot be written is bad input, not an internal failure.
+TEST(OccupancyMap, BtFileIsReplacedWholeAndAnUnwritablePathIsBadInput) {
+  map::MapConfig c;
+  c.resolution = 0.1;
+  map::OccupancyMap m(c);
+  m.insert(wall(8.0F), at(0.0, 0.0));
+  TempDir tmp;
+  const auto path = tmp.path() / "maps" / "walls.bt";
+  m.write_bt(path);
+  const std::string first = slurp(path);
+  std::filesystem::create_hard_link(path, tmp.path() / "copy.bt");
+  m.insert(wall(6.0F), at(0.5, 0.0));
+  m.write_bt(path);
+  EXPECT_NE(slurp(path), first);
+  EXPECT_EQ(slurp(tmp.path() / "copy.bt"), first);
+  std::ofstream(tmp.path() / "file") << "not a folder";
+  EXPECT_THROW(m.write_bt(tmp.path() / "file" / "walls.bt"), debias::InputError);
+}
+
 TEST(OccupancyMap, MisalignedScansAreHitFromFewerFrames) {
   map::MapConfig c;
   map::OccupancyMap good(c), bad(c);
@@ -149,10 +169,10 @@ TEST(OccupancyMap, BitmapAndHashSetDedupeGiveTheSameFile) {
 TEST(OccupancyMap, ConfigIsValidated) {
   map::MapConfig c;
   c.resolution = 0.0;
-  EXPECT_THROW(map::OccupancyMap{c}, std::invalid_argument);
+  EXPECT_THROW(map::OccupancyMap{c}, debias::InputError);
   c = {};
   c.min_range = 50.0;
-  EXPECT_THROW(c.validate(), std::invalid_argument);
+  EXPECT_THROW(c.validate(), debias::InputError);
 }
 
 TEST(OccupancyMap, TopDownPictureIsWritten) {

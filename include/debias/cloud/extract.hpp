@@ -124,7 +124,7 @@ struct ThresholdOptions {
 /// index j * frames / n (always includes frame 0).
 std::vector<std::size_t> threshold_sample_frames(std::size_t frames, std::size_t max_samples = 20);
 
-/// Throws std::invalid_argument naming the first bad field (k < 3, negative windows,
+/// Throws InputError naming the first bad field (k < 3, negative windows,
 /// non-positive distances, thresholds NaN, image columns < 16).
 void validate(const ExtractionConfig& config);
 

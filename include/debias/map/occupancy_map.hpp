@@ -37,7 +37,7 @@ struct MapConfig {
   /// the sensor) used to dedupe the ray voxels; beyond it (fine resolution and long range) a hash
   /// set is used, which gives the same map more slowly. 0 forces the hash set.
   double max_bitmap_bytes = 96e6;
-  /// Throws std::invalid_argument naming the field when a value is out of range.
+  /// Throws InputError naming the field when a value is out of range.
   void validate() const;
 };
 
