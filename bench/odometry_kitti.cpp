@@ -5,7 +5,7 @@
 // sequence for 5 % of the points, as the paper, plus up to 1000 ground samples as the pipeline
 // default stages.extract.ground_keypoints) and are computed once, outside the timing.
 // Timed: LidarOdometry::register_frame alone, on one thread (tbb::task_arena(1)).
-// Accuracy: per-frame relative pose error against the ground truth (DESIGN.md error with
+// Accuracy: per-frame relative pose error against the ground truth (the window error of docs/architecture.md with
 // kappa = 1): T_err = T_gt(k,k-1) T_odom(k,k-1)^-1, mean translation (cm) and rotation (deg)
 // over frames 1..9. Targets: <= 3 cm, <= 0.1 deg, >= 40 frames/s.
 //

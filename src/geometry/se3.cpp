@@ -119,15 +119,6 @@ Mat6 se3_adjoint(const Mat4& T) {
   return A;
 }
 
-Mat6 curly_hat(const Vec6& xi) {
-  Mat6 m = Mat6::Zero();
-  const Mat3 P = hat(Vec3(xi.tail<3>()));
-  m.topLeftCorner<3, 3>() = P;
-  m.topRightCorner<3, 3>() = hat(Vec3(xi.head<3>()));
-  m.bottomRightCorner<3, 3>() = P;
-  return m;
-}
-
 namespace {
 // The Q block of the SE(3) left Jacobian (Barfoot eq. 7.86).
 Mat3 se3_q(const Vec6& xi) {

@@ -25,8 +25,9 @@ inline std::string frame_path(const std::string& group, std::size_t frame) {
 inline constexpr int kKeypointColumns = 10;
 
 inline io::DatasetMeta keypoint_meta() {
-  return {"m|m|m|1|1|1|1|m^2|s|flags", "sensor",
-          "columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(1 planar, 2 intensity, 4 ground)"};
+  return {
+      "m|m|m|1|1|1|1|m^2|s|flags", "sensor",
+      std::string("columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(") + cloud::kKeypointFlagsDoc + ")"};
 }
 
 io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud);

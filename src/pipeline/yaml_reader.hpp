@@ -4,8 +4,11 @@
 //   jobs/x.yaml:12: stages.odometry.max_iterations: expected a positive integer, got -3
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>

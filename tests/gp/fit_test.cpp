@@ -8,7 +8,6 @@
 #include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/model_io.hpp"
-#include "debias/io/error.hpp"
 #include "fixture.hpp"
 
 namespace debias::gp {

@@ -21,6 +21,9 @@ for stage in extract odometry; do
   grep -q "$stage s00: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed $stage"; cat "$out/rerun.log"; exit 1; }
 done
 grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed cv"; exit 1; }
+# schemas/store.md promises software_version on every file's root, model.h5 included.
+/usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
+  "$out/model.h5" || { echo "model.h5 has no software_version"; exit 1; }
 # The report's Time section does not wait for a cv: without store/cv.h5 it still shows extract and
 # odometry, only the cv row is left out.
 rm "$out/store/cv.h5"

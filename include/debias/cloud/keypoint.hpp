@@ -26,6 +26,8 @@ enum KeypointFlags : std::uint8_t {
   kGround = 4,        ///< classified as ground
   kGroundSample = 8,  ///< added ground point, not selected by the paper's rule (also kGround, kPlanar)
 };
+/// The flags as the stores' `convention` attribute and schemas/store.md spell them.
+inline constexpr const char* kKeypointFlagsDoc = "1 planar, 2 intensity, 4 ground, 8 ground sample";
 
 /// A keypoint in the sensor frame of its scan.
 struct Keypoint {

@@ -46,8 +46,6 @@ Mat6 se3_adjoint(const Mat4& T);
 Mat6 se3_left_jacobian(const Vec6& xi);
 /// Inverse of the left Jacobian of SE(3).
 Mat6 se3_left_jacobian_inverse(const Vec6& xi);
-/// The 6x6 curly-hat (ad) operator of se(3): xi^curly = [phi^, rho^; 0, phi^].
-Mat6 curly_hat(const Vec6& xi);
 
 /// Geodesic interpolation: T(alpha) = exp(alpha ln(T1 T0^-1)^) T0, alpha in [0, 1].
 Mat4 interpolate(const Mat4& T0, const Mat4& T1, double alpha);

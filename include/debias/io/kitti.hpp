@@ -52,7 +52,7 @@ void write_calib(const fs::path& path, const Calibration& calib);
 std::vector<double> read_times(const fs::path& path);
 void write_times(const fs::path& path, const std::vector<double>& times);
 
-/// T_w_velo(k) = Tr^-1 T_w_cam(k) Tr  (DESIGN.md).
+/// T_w_velo(k) = Tr^-1 T_w_cam(k) Tr  (docs/architecture.md, Conventions).
 Trajectory camera_to_velodyne(const Trajectory& camera_poses, const Mat4& Tr);
 /// T_w_cam(k) = Tr T_w_velo(k) Tr^-1.
 Trajectory velodyne_to_camera(const Trajectory& velodyne_poses, const Mat4& Tr);
