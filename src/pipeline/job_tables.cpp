@@ -70,13 +70,15 @@ geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
   const auto n = r.node()[key];
   if (!n.IsSequence() || (n.size() != 12 && n.size() != 16)) r.fail(n, key, "expected 12 numbers (3x4 row-major)");
   geometry::Mat4 T = geometry::Mat4::Identity();
-  for (std::size_t i = 0; i < 12; ++i) {
+  for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0;
     if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
       r.fail(n, key, "expected 12 finite numbers (3x4 row-major)");
     }
     T(static_cast<int>(i / 4), static_cast<int>(i % 4)) = v;
   }
+  // 16 numbers are a whole 4x4 matrix: read only when its last row is the homogeneous one.
+  if (T.row(3) != geometry::Mat4::Identity().row(3)) r.fail(n, key, "a 4x4 Tr must end in the row 0 0 0 1");
   const double det = T.topLeftCorner<3, 3>().determinant();
   if (!(std::abs(det) > 1e-6)) r.fail(n, key, "Tr is singular (det of its 3x3 part = " + std::to_string(det) + ")");
   return T;

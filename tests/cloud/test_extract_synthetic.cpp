@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "cloud/synthetic_scan.hpp"
@@ -181,11 +184,35 @@ TEST(Thresholds, TiesAtThePlanarityCapAreResolvedTowardTheTarget) {
   // cannot be 5 % exactly, but it must be the nearer of "all ties" and "no ties".
   const auto s = test::make_scene();
   cloud::ExtractionConfig c;
+  c.ground_samples.count = 0;
   cloud::ThresholdOptions o;
   o.intensity_share = 0.0;
-  c.set_thresholds(cloud::choose_thresholds({s.scan}, 0.05, c, o));
-  const auto kp = cloud::extract_keypoints(s.scan, c);
-  EXPECT_GT(kp.size(), 0U);
+  const cloud::Thresholds t = cloud::choose_thresholds({s.scan}, 0.05, c, o);
+  c.set_thresholds(t);
+  // The candidates' planarities, as choose_thresholds sees them (no point is bright here).
+  cloud::ExtractionConfig candidates = c;
+  candidates.eps_intensity = std::numeric_limits<double>::infinity();
+  const cloud::FrameGeometry g = cloud::compute_geometry(s.scan, candidates);
+  std::vector<float> planarity;
+  for (std::size_t i = 0; i < g.computed.size(); ++i)
+    if (g.computed[i] != 0U && g.local[i].valid) planarity.push_back(g.local[i].planarity);
+  const auto budget = static_cast<std::size_t>(std::llround(0.05 * static_cast<double>(s.scan.size())));
+  ASSERT_LT(budget, planarity.size());
+  std::vector<float> sorted = planarity;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const float v = sorted[budget];  // the (budget+1)-th largest
+  const auto above =
+      static_cast<std::size_t>(std::count_if(sorted.begin(), sorted.end(), [&](float x) { return x > v; }));
+  const auto at_or_above =
+      static_cast<std::size_t>(std::count_if(sorted.begin(), sorted.end(), [&](float x) { return x >= v; }));
+  ASSERT_GT(at_or_above, above + 1) << "the scene must have ties at the threshold for this test to mean anything";
+  const std::size_t nearer = at_or_above - budget < budget - above ? at_or_above : above;
+  const auto kept = static_cast<std::size_t>(std::count_if(
+      planarity.begin(), planarity.end(), [&](float x) { return static_cast<double>(x) > t.eps_planarity; }));
+  EXPECT_EQ(kept, nearer) << "budget " << budget << ", ties span " << above << ".." << at_or_above;
+  std::size_t planar_keypoints = 0;
+  for (const auto& k : cloud::extract_keypoints(s.scan, c).points) planar_keypoints += k.planar() ? 1 : 0;
+  EXPECT_EQ(planar_keypoints, kept);
 }
 
 TEST(Config, ValidateNamesTheBadField) {

@@ -45,10 +45,17 @@ stages:
 }  // namespace
 
 TEST(Job, EveryCommittedJobLoads) {
-  for (const auto& e : fs::directory_iterator(fs::path(DEBIAS_SOURCE_DIR) / "jobs")) {
+  std::size_t jobs = 0;
+  bool smoke = false;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(DEBIAS_SOURCE_DIR) / "jobs")) {
     if (e.path().extension() != ".yaml") continue;
     EXPECT_NO_THROW(load_job(e.path())) << e.path();
+    ++jobs;
+    smoke = smoke || e.path().filename() == "smoke.yaml";
   }
+  // An empty or moved jobs/ folder must not pass: the smoke job and the suite are committed.
+  EXPECT_TRUE(smoke);
+  EXPECT_GE(jobs, 10U);
 }
 
 TEST(Job, GoodJobFillsTheStructs) {
@@ -156,6 +163,12 @@ TEST(Job, ATrThatIsNotFiniteOrInvertibleIsRejected) {
             std::string::npos);
   EXPECT_NE(error_of(write_job(tmp, job + "a,0,0,0, 0,1,0,0, 0,0,1,0]}\n")).find("12 finite numbers"),
             std::string::npos);
+  // A 4x4 matrix is read only with its homogeneous last row: nothing of a Tr is ignored.
+  EXPECT_NE(error_of(write_job(tmp, job + "1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,2]}\n")).find("end in the row 0 0 0 1"),
+            std::string::npos);
+  const Job four = load_job(write_job(tmp, job + "1,0,0,0, 0,1,0,0, 0,0,1,0.5, 0,0,0,1]}\n"));
+  ASSERT_TRUE(four.dataset.Tr.has_value());
+  EXPECT_EQ((*four.dataset.Tr)(2, 3), 0.5);
 }
 
 TEST(Job, CvInputShapingKeysAreReadAndChangeOnlyTheCvHash) {
