@@ -10,6 +10,7 @@
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 #include "synthetic_scan.hpp"
 
 namespace {
@@ -112,6 +113,7 @@ TEST(GroundSamples, ThresholdsIgnoreThem) {
 }
 
 TEST(GroundSamples, MostRealSamplesGetAPlanarNormal) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   // A real road (KITTI snippet 02): the samples reach 50 m, where the rings are metres apart;
   // their wider neighbour distance still gives most of them a normal that passes eps_p, most facing up.
   const io::KittiSequence seq(std::filesystem::path(DEBIAS_DATA_DIR) / "kitti-snippets", "02");

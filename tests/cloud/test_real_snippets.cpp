@@ -10,6 +10,7 @@
 #include "debias/cloud/extract.hpp"
 #include "debias/features/registry.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ void expect_same(const cloud::KeypointCloud& a, const cloud::KeypointCloud& b) {
 class Snippets : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Snippets, AutoThresholdsHitTheTargetFraction) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const auto scans = read_sequence(GetParam());
   ASSERT_EQ(scans.size(), 10U);
   std::vector<io::Scan> sample;
@@ -66,6 +68,7 @@ TEST_P(Snippets, AutoThresholdsHitTheTargetFraction) {
 INSTANTIATE_TEST_SUITE_P(Kitti, Snippets, ::testing::Values("00", "01", "02", "03", "04", "05"));
 
 TEST(SnippetsDeterminism, RepeatAndThreadCountGiveIdenticalKeypointsAndFeatures) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const auto scans = read_sequence("00");
   cloud::ExtractionConfig config;
   config.set_thresholds(cloud::choose_thresholds({scans[0], scans[5]}, 0.05, config));
@@ -85,6 +88,7 @@ TEST(SnippetsDeterminism, RepeatAndThreadCountGiveIdenticalKeypointsAndFeatures)
 }
 
 TEST(SnippetsDeterminism, NestedParallelFramesMatchSerial) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   // One task per frame, each internally parallel: the thread-local workspaces must not be
   // shared between a waiting frame and one it picks up.
   const auto scans = read_sequence("02");
@@ -103,6 +107,7 @@ TEST(SnippetsDeterminism, NestedParallelFramesMatchSerial) {
 }
 
 TEST(SnippetsStructure, EveryFrameIsSixtyFourRings) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   for (const std::string seq : {"00", "03"}) {
     const io::KittiSequence s(kSnippets, seq);
     const auto image = cloud::build_range_image(s.read_scan(0));

@@ -69,6 +69,7 @@ double kitti_t_err(const Fixture& f, const Trajectory& T_w_velo) {
 }
 
 TEST(KappaWindowErrors, OneFrameErrorOfAConstantBiasIsMinusTheBias) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const auto xi = kappa_window_errors(f.gt, f.odom, 1);
   ASSERT_EQ(xi.size(), f.gt.size() - 1);
@@ -76,6 +77,7 @@ TEST(KappaWindowErrors, OneFrameErrorOfAConstantBiasIsMinusTheBias) {
 }
 
 TEST(KappaWindowErrors, RowCountAndIdentityForPerfectOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   for (int kappa : {1, 5, 20}) {
     const auto xi = kappa_window_errors(f.gt, f.gt, kappa);
@@ -86,6 +88,7 @@ TEST(KappaWindowErrors, RowCountAndIdentityForPerfectOdometry) {
 
 // Row i must be the window (kappa + i, i): check one row against a direct computation.
 TEST(KappaWindowErrors, RowIndexing) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = 7;
   const auto xi = kappa_window_errors(f.gt, f.odom, kappa);
@@ -98,6 +101,7 @@ TEST(KappaWindowErrors, RowIndexing) {
 }
 
 TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const auto xi = kappa_window_errors(f.gt, f.odom, 1);
   const Trajectory corrected = apply_correction(f.odom, xi, 1);
@@ -107,6 +111,7 @@ TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
 }
 
 TEST(Algorithm1, ZeroCorrectionKeepsOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const std::vector<Vec6> zero(f.odom.size() - 5, Vec6::Zero());
   EXPECT_LT(max_pose_difference(apply_correction(f.odom, zero, 5), f.odom), 1e-9);
@@ -114,6 +119,7 @@ TEST(Algorithm1, ZeroCorrectionKeepsOdometry) {
 
 // Frames before kappa - 1 are untouched and frame kappa - 1 starts the recursion.
 TEST(Algorithm1, EarlyFramesKeepOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = 10;
   const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
@@ -124,6 +130,7 @@ TEST(Algorithm1, EarlyFramesKeepOdometry) {
 
 // With a translation-only bias the even split of Algorithm 1 is nearly exact for every kappa.
 TEST(Algorithm1, TranslationBiasIsRemovedForEveryKappa) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   Vec6 b = Vec6::Zero();
   b(2) = 0.01;
@@ -139,6 +146,7 @@ TEST(Algorithm1, TranslationBiasIsRemovedForEveryKappa) {
 class OracleCorrection : public ::testing::TestWithParam<int> {};
 
 TEST_P(OracleCorrection, ReducesKittiErrorByALargeMargin) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = GetParam();
   const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
@@ -168,6 +176,7 @@ TEST(Algorithm1, SelectDofsKeepsOnlyTheChosenOnes) {
 // The paper's setting on a z/pitch bias: correcting z, roll, pitch with oracle errors removes
 // most of the drift even though x, y and yaw are left alone.
 TEST(Algorithm1, PaperDofsOnAVerticalBias) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   Vec6 b = Vec6::Zero();
   b(2) = 0.01;
@@ -184,6 +193,7 @@ TEST(Algorithm1, PaperDofsOnAVerticalBias) {
 }
 
 TEST(Algorithm1, SizeMismatchIsInputError) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   EXPECT_THROW(apply_correction(f.odom, std::vector<Vec6>(3), 5), debias::InputError);
   EXPECT_THROW(apply_correction(f.odom, {}, 0), debias::InputError);

@@ -6,6 +6,7 @@
 
 #include "debias/eval/ground_truth_check.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 using namespace debias;
 using debias::geometry::Mat4;
@@ -51,6 +52,7 @@ TEST(GroundTruthCheck, AStandingCarIsNotAFill) {
 }
 
 TEST(GroundTruthCheck, KittiSequence00StartsWithAFillAndSequence01HasNone) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const std::filesystem::path poses = DEBIAS_DATA_DIR "/kitti-gt/poses";
   const auto s00 = eval::find_repeated_motion(io::read_poses(poses / "00.txt"));
   ASSERT_FALSE(s00.empty());

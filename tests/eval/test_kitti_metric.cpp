@@ -34,6 +34,8 @@ struct Published {
 class PublishedScores : public ::testing::TestWithParam<Published> {};
 
 TEST_P(PublishedScores, ReproducesFourSignificantDigits) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Published& p = GetParam();
   const auto m =
       evaluate_sequence(p.result, debias::io::read_poses(kData / p.gt), debias::io::read_poses(kRef / p.result))
@@ -54,6 +56,7 @@ INSTANTIATE_TEST_SUITE_P(ReferenceTrajectories, PublishedScores,
                          [](const auto& info) { return "seq" + info.param.result.substr(5, 2); });
 
 TEST(KittiMetric, SegmentCountsOfKittiGroundTruth) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const std::size_t expected[] = {3283, 676, 3453, 184, 43, 1806, 570, 317, 2813, 958, 464};
   for (int seq = 0; seq <= 10; ++seq) {
     char buf[8];
@@ -112,6 +115,7 @@ TEST(KittiMetric, HandComputedStraightLine) {
 }
 
 TEST(KittiMetric, PoolIsSegmentWeightedAndMeanIsLabelledSeparately) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
   const Trajectory gt06 = debias::io::read_poses(kRef / "ground_truth_pose_06.txt");
   const Trajectory gt01 = debias::io::read_poses(kRef / "ground_truth_pose_01.txt");
   const auto s06 = evaluate_sequence("06", gt06, debias::io::read_poses(kRef / "data_06_pred.txt"));
@@ -129,6 +133,7 @@ TEST(KittiMetric, PoolIsSegmentWeightedAndMeanIsLabelledSeparately) {
 }
 
 TEST(KittiMetric, ShortSnippetHasRpeButNoSegments) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const Trajectory gt = debias::io::read_poses(kData / "kitti-snippets" / "poses" / "00.txt");
   const auto m = evaluate_sequence("00", gt, gt).metrics;
   EXPECT_EQ(m.segments, 0u);
@@ -154,6 +159,7 @@ namespace {
 // data_06_eval_06_error.txt holds the reference tool's per-segment errors, in the devkit's
 // saveSequenceErrors layout: first_frame r_err(rad/m) t_err(m/m) length speed.
 TEST(KittiMetric, PerSegmentErrorsMatchTheReferenceErrorFile) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
   const auto s = evaluate_sequence("06", debias::io::read_poses(kRef / "ground_truth_pose_06.txt"),
                                    debias::io::read_poses(kRef / "data_06_pred.txt"));
   std::FILE* f = std::fopen((kRef / "data_06_eval_06_error.txt").c_str(), "r");
@@ -177,6 +183,7 @@ TEST(KittiMetric, PerSegmentErrorsMatchTheReferenceErrorFile) {
 // The devkit keeps path lengths in single precision. On kitti-gt 06 two segments end within
 // float rounding of dist(a) + L, and there float picks the next frame: the devkit's answer.
 TEST(KittiMetric, FloatDistancesReproduceTheDevkitAtSegmentBoundaries) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   MetricOptions dbl;
   dbl.float_distances = false;
   const Trajectory gt = debias::io::read_poses(kData / "kitti-gt" / "poses" / "06.txt");

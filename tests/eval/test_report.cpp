@@ -13,6 +13,7 @@
 #include "debias/eval/plots.hpp"
 #include "debias/eval/report.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -67,6 +68,8 @@ void check_against_schema_metrics(const json& m, const json& schema) {
 }
 
 TEST(Report, MetricsJsonHasTheSchemaShapeAndValues) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const fs::path dir = temp_dir("json");
   write_metrics_json(dir / "metrics.json", runs().seqs, runs().totals);
   const json j = json::parse(slurp(dir / "metrics.json"));
@@ -93,6 +96,8 @@ TEST(Report, MetricsJsonHasTheSchemaShapeAndValues) {
 }
 
 TEST(Report, LabelledRunsJson) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const fs::path dir = temp_dir("runs");
   const auto corrected = evaluate_sequence("06", runs().gt06, runs().gt06);
   const debias::eval::Run odom{"odometry", {runs().seqs[0]}, pool({runs().seqs[0]})};
@@ -119,6 +124,8 @@ TEST(Report, LabelledRunsJson) {
 }
 
 TEST(Report, MarkdownAndTextTable) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const fs::path dir = temp_dir("md");
   ReportMeta meta;
   meta.notes.emplace_back("ground truth", "ground_truth_pose_06.txt");
@@ -142,6 +149,8 @@ std::size_t count(const std::string& s, const std::string& what) {
 }
 
 TEST(Plots, TrajectoryAndSegmentSvg) {
+  DEBIAS_REQUIRE_SHARED_DATA("reference-trajectories");
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   const fs::path dir = temp_dir("svg");
   write_trajectory_svg(dir / "t.svg", {{"ground truth", runs().gt06}, {"odometry", runs().res06}, {"a<b", runs().gt06}},
                        "Sequence 06");

@@ -18,6 +18,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
 #include "debias/pipeline/job.hpp"
+#include "shared_data.hpp"
 #include "test_tmpdir.hpp"
 
 using namespace debias;
@@ -152,6 +153,7 @@ std::string small_scan_bytes() {
 }  // namespace
 
 TEST(Fuzz, ScanBin) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(small_scan_bytes(), tmp.path() / "000000.bin", 3000, [](const fs::path& p) { (void)io::read_velodyne_bin(p); });
 }
@@ -163,6 +165,7 @@ TEST(Fuzz, PointTimes) {
 }
 
 TEST(Fuzz, Poses) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   std::string seed;
   {
@@ -173,18 +176,21 @@ TEST(Fuzz, Poses) {
 }
 
 TEST(Fuzz, Calibration) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(read_bytes(kSnippet / "calib.txt"), tmp.path() / "calib.txt", 3000,
        [](const fs::path& p) { (void)io::read_calib(p); });
 }
 
 TEST(Fuzz, Times) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(read_bytes(kSnippet / "times.txt"), tmp.path() / "times.txt", 3000,
        [](const fs::path& p) { (void)io::read_times(p); });
 }
 
 TEST(Fuzz, Pcd) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   io::Scan scan;
   const std::string bytes = small_scan_bytes();

@@ -5,6 +5,10 @@
 # Usage: kitti_snippets.sh DEBIAS SOURCE_DIR DATA_DIR
 set -euo pipefail
 debias=$1 src=$2 data=$3
+if [ ! -d "$data/kitti-snippets" ]; then
+  echo "skipped: shared test data $data/kitti-snippets is absent (configure with -DDEBIAS_SHARED_DATA=<folder>)"
+  exit 77
+fi
 out=$(mktemp -d /tmp/debias-kitti.XXXXXX)
 trap 'rm -rf "$out"' EXIT
 "$debias" run "$src/jobs/kitti-snippets.yaml" --set output="$out" --set dataset.root="$data/kitti-snippets" \

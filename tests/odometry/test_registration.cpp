@@ -62,6 +62,7 @@ OdometryConfig pair_config() {
 }
 
 TEST(Registration, GicpPairRecoversRelativePose) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   const FrameResult r = register_pair(pair_config());
   const auto& pair = gicp_pair();
   ASSERT_FALSE(r.fallback) << r.warning;
@@ -74,6 +75,7 @@ TEST(Registration, GicpPairRecoversRelativePose) {
 }
 
 TEST(Registration, CeresAndGaussNewtonAgree) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   OdometryConfig c = pair_config();
   // Ceres re-matches every outer iteration; give Gauss-Newton the same schedule.
   c.rematch_translation = 0.0;
@@ -90,6 +92,7 @@ TEST(Registration, CeresAndGaussNewtonAgree) {
 }
 
 TEST(Registration, KeepingMatchesAfterSmallStepsKeepsThePose) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   OdometryConfig c = pair_config();
   const FrameResult skip = register_pair(c);
   c.rematch_translation = 0.0;
@@ -113,6 +116,7 @@ TEST(Registration, KeepingMatchesAfterSmallStepsKeepsThePose) {
 }
 
 TEST(Registration, ThreadCountDoesNotChangeTheResult) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   OdometryConfig c = pair_config();
   c.block_size = 256;
   FrameResult one, many;
@@ -197,6 +201,7 @@ TEST(Odometry, FewKeypointsFallBackToThePriorWithoutNaN) {
 }
 
 TEST(Registration, PairWithoutPlanesUsesPointTermsWithAWarning) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   // Every keypoint non-planar (as in vegetation or an open field): the default planar-only cost
   // would have nothing to match, so the frame takes the point-to-point terms and says so.
   const auto strip = [](cloud::KeypointCloud kc) {

@@ -9,6 +9,7 @@
 #include "debias/io/kitti.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
+#include "shared_data.hpp"
 #include "test_tmpdir.hpp"
 
 using namespace debias;
@@ -90,6 +91,7 @@ TEST(SimSequence, RevisitedPlaceLooksTheSame) {
 }
 
 TEST(SimSequence, Kitti04LoadsWithTheKittiReader) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const fs::path poses = fs::path(DEBIAS_DATA_DIR) / "kitti-gt/poses/04.txt";
   const auto traj = sim::load_kitti_trajectory(poses, std::nullopt, std::nullopt, 4);
   ASSERT_EQ(traj.T_w_s.size(), 4u);
@@ -135,6 +137,7 @@ TEST(SimSequence, RawMotionDistortedOutputHasPointTimes) {
 }
 
 TEST(SimSequence, WholeKitti04GroundTruthScoresZeroAgainstItself) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   // All 271 frames at a coarse azimuth resolution: the written poses, read back through the
   // KITTI reader, evaluate to zero error against the original ground truth.
   const fs::path poses = fs::path(DEBIAS_DATA_DIR) / "kitti-gt/poses/04.txt";
