@@ -12,7 +12,6 @@
 #include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/vfe.hpp"
-#include "debias/io/error.hpp"
 #include "optimize.hpp"
 
 namespace debias::gp {
@@ -75,8 +74,8 @@ Eigen::VectorXd rows(const Eigen::VectorXd& y, const std::vector<Eigen::Index>& 
 // in the input space (16-D: the kernel between a point and its nearest inducing input is ~0 at
 // l = 1, so the bound's gradient pulls sf down before the length scales can grow). The exact GP
 // on a small random subset has no such optimum and is cheap, so the restarts search it, and the
-// bound is maximized once, from its best answer: 16-D CV workload held-out rmse 0.55 -> 0.30 at
-// a quarter of the bound evaluations of searching the bound from every start.
+// bound is maximized once, from its best answer: better held-out fits for fewer bound evaluations
+// than searching the bound from every start (results/defaults.md).
 Hyperparameters exact_subset_start(const Eigen::MatrixXd& Xs, const Eigen::VectorXd& ys, const GpConfig& config,
                                    const detail::Objective& base, const std::vector<Hyperparameters>& starts) {
   const Eigen::Index n = Xs.rows();

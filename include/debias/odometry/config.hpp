@@ -45,9 +45,7 @@ struct OdometryConfig {
   double gm_scale = -1.0;
   /// Include point-to-point terms for the non-planar keypoints. Off by default: matched to the
   /// nearest map point, they pull a scan onto the ring pattern of the scans before it, so the
-  /// estimate follows only part of a real attitude change (simulated ideal sensor: drift 1.13 %
-  /// with them, 0.06 % without; KITTI snippets 3.52 -> 3.44 cm, 0.085 -> 0.074 deg, 1.8x faster;
-  /// results/odometry/summary.md).
+  /// estimate follows only part of a real attitude change (results/defaults.md).
   bool use_nonplanar = false;
   /// A frame with fewer planar keypoints than this uses the point-to-point terms as well (a
   /// scene without planes), with a warning, whatever use_nonplanar says.
@@ -64,9 +62,8 @@ struct OdometryConfig {
   /// search, so standing still converges 2.7 m off in the box-world test). Standing still is
   /// solved in full, the others for 10 iterations; a moving guess wins with a cost per match
   /// below 0.8 times standing still's (and at least half its matches), and is then solved in
-  /// full. Empty (default) = standing only. On the KITTI snippets {0, 5, 10, 20, 30} a moving
-  /// guess won on all six, for 3.428 -> 3.442 cm, 0.0695 -> 0.0694 deg and ~30 more iterations
-  /// on frame 1 (10-frame snippets: 129 -> 73 frames/s), so it is not the default.
+  /// full. Empty (default) = standing only: on real starts from rest the guesses cost frame-1
+  /// iterations and gain nothing (results/defaults.md).
   std::vector<double> initial_speeds;
   bool use_motion_prior = true;
 
@@ -91,17 +88,16 @@ struct OdometryConfig {
   int max_iterations = 30;          ///< outer iterations (each re-matches)
   int first_frame_iterations = 60;  ///< used while the velocity is still unknown (frames 1, 2)
   /// Frame 1 (no velocity known yet) is solved again from its first answer with the gate and the
-  /// Geman-McClure scale times this factor; 0 = off. Off by default: 0.25 gave KITTI snippets
-  /// 3.44 -> 3.39 cm but the gicp pair 0.198 -> 0.263 deg (limit 0.2).
+  /// Geman-McClure scale times this factor; 0 = off. Off by default: it trades rotation for
+  /// translation error on the KITTI snippets (results/defaults.md).
   double first_frame_refine = 0.0;
   double convergence_translation = 1e-3;  ///< metres; stop when the update is smaller ...
-  double convergence_rotation =
-      1e-4;  ///< ... and the rotation update (rad) too (tighter: same KITTI error, 1.6x slower)
+  double convergence_rotation = 1e-4;     ///< ... and the rotation update (rad) too (tighter costs time, not error)
   /// Gauss-Newton: after a step smaller than this (metres) and rematch_rotation (rad), the next
   /// iteration keeps the correspondences instead of re-matching (matching was ~2/3 of the
   /// odometry's time), and a converged solve reports cost and information on the last matches.
-  /// 0 = re-match every iteration and once more at the solution. KITTI snippets: 1.9x the
-  /// frames/s, error 3.45 -> 3.43 cm, 0.070 -> 0.069 deg (results/odometry/summary.md).
+  /// 0 = re-match every iteration and once more at the solution. Nearly twice the frames/s at
+  /// the same error (results/defaults.md).
   double rematch_translation = 0.01;
   double rematch_rotation = 1e-3;
   int ceres_inner_iterations = 5;  ///< LM iterations per outer iteration (Ceres solver)

@@ -61,8 +61,8 @@ struct DatasetSpec {
 /// stages.extract.ground_keypoints when the job does not set it.
 inline constexpr int kDefaultGroundKeypoints = 1000;
 
-/// Beyond the paper, on by default: ground samples for the odometry's z, roll and pitch
-/// (cloud::GroundSampleConfig; biased sim-kitti-short 0.70 -> 0.45 %).
+/// Beyond the paper, on by default: ground samples fix the odometry's z, roll and pitch, which the
+/// paper's keypoints leave to few upward-facing planes (cloud::GroundSampleConfig; results/defaults.md).
 inline cloud::ExtractionConfig default_extraction_config() {
   cloud::ExtractionConfig c;
   c.ground_samples.count = kDefaultGroundKeypoints;
@@ -116,8 +116,8 @@ struct CvStage {
   /// many frames centred on the window's last frame (0 or 1 = off, the paper's setting). Unlike
   /// input_smoothing the short-scale inputs stay, so the ARD kernel can use both: the window
   /// errors' slow part follows the slow part of the odometry's velocity (scripts/lowpass_r2.py),
-  /// their fast part the rates. Offline, like input_smoothing: later frames are known.
-  /// sim-kitti: -47.3 -> -49.4 % (41 frames: -47.4, 301: -48.8); sim-kitti-short: -56.2 -> -66.8 %.
+  /// their fast part the rates. Offline, like input_smoothing: later frames are known
+  /// (results/defaults.md).
   int slow_inputs = 101;
   /// Beyond the paper: training targets are clipped to median +- target_clip * 1.4826 MAD of
   /// the pooled training errors per DOF, so that transient registration failures (the errors'
