@@ -22,6 +22,11 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
+set(DEBIAS_ALL_PARTS base geometry io cloud features odometry gp correction eval sim map pipeline cli)
+if(DEBIAS_BUILD_BENCH)
+  list(APPEND DEBIAS_ALL_PARTS bench)
+endif()
+debias_find_dependencies(${DEBIAS_ALL_PARTS})
 
 add_library(debias_warnings INTERFACE)
 target_compile_options(debias_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -45,7 +50,18 @@ function(debias_module name)
   target_link_libraries(debias_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS}
     $<BUILD_INTERFACE:debias_warnings>)
   set_target_properties(debias_${name} PROPERTIES EXPORT_NAME ${name})
-  set(DEBIAS_MODULES ${DEBIAS_MODULES} debias_${name} PARENT_SCOPE)
+  # One export per module, so the installed package loads (and finds the dependencies of) only
+  # the components a project asks for.
+  install(TARGETS debias_${name} EXPORT debias_${name}Targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT debias_${name}Targets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+  set(modules "")
+  foreach(dep ${M_PUBLIC_DEPS} ${M_PRIVATE_DEPS})
+    if(dep MATCHES "^debias::(.+)$")
+      list(APPEND modules ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(DEBIAS_MODULE_NAMES ${DEBIAS_MODULE_NAMES} ${name} PARENT_SCOPE)
+  set(DEBIAS_MODULE_DEPS "${DEBIAS_MODULE_DEPS}set(_debias_deps_${name} ${modules})\n" PARENT_SCOPE)
 endfunction()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp @ONLY)
@@ -75,6 +91,9 @@ add_library(debias_core INTERFACE)
 add_library(debias::core ALIAS debias_core)
 target_link_libraries(debias_core INTERFACE debias::pipeline)
 set_target_properties(debias_core PROPERTIES EXPORT_NAME core)
+install(TARGETS debias_core EXPORT debias_coreTargets)
+install(EXPORT debias_coreTargets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+string(APPEND DEBIAS_MODULE_DEPS "set(_debias_deps_core pipeline)\n")
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(debias ${cli_sources})
@@ -90,14 +109,10 @@ if(DEBIAS_BUILD_BENCH)
 endif()
 
 # Install: libraries, headers, the executable and a CMake package config.
-install(TARGETS ${DEBIAS_MODULES} debias_core debias_warnings EXPORT debiasTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS debias RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/debias DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/debias)
-install(EXPORT debiasTargets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/debiasConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/debiasConfig.cmake

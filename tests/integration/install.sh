@@ -13,3 +13,8 @@ cmake -S "$src/tests/consumer" -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="
   { cat "$tmp/configure.log"; exit 1; }
 cmake --build "$tmp/consumer" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 "$tmp/consumer/consumer"
+# The whole package from a C++-only project: every dependency found without the C language.
+cmake -S "$src/tests/consumer" -B "$tmp/consumer-all" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCONSUMER_ALL=ON \
+  > "$tmp/configure-all.log" 2>&1 || { cat "$tmp/configure-all.log"; exit 1; }
+cmake --build "$tmp/consumer-all" > "$tmp/build-all.log" || { cat "$tmp/build-all.log"; exit 1; }
+"$tmp/consumer-all/consumer"
