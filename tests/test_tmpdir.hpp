@@ -1,7 +1,9 @@
 #pragma once
 // A unique temporary folder removed at the end of a test.
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 class TempDir {
@@ -22,3 +24,11 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// The whole content of a file, bytes as they are ("" when it cannot be read).
+inline std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}

@@ -8,25 +8,16 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
-
 TEST(TextFile, ReplacesByRenameSoHardLinksKeepTheOldContent) {
   TempDir tmp;
   const fs::path report = tmp.path() / "results" / "report.md";  // parent folders created
   debias::base::write_file_atomically(report, "first\n");
-  EXPECT_EQ(slurp(report), "first\n");
+  EXPECT_EQ(file_bytes(report), "first\n");
   const fs::path copy = tmp.path() / "copy.md";
   fs::create_hard_link(report, copy);  // what `cp -al results/ backup/` makes
   debias::base::write_file_atomically(report, std::string("second\0binary", 13));
-  EXPECT_EQ(slurp(report), std::string("second\0binary", 13));
-  EXPECT_EQ(slurp(copy), "first\n");
+  EXPECT_EQ(file_bytes(report), std::string("second\0binary", 13));
+  EXPECT_EQ(file_bytes(copy), "first\n");
   EXPECT_FALSE(fs::exists(report.string() + ".tmp"));
 }
 

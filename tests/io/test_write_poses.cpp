@@ -10,15 +10,6 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
-
 // Pose files are results like the reports: replaced by a rename, so a hard-linked copy of
 // results/ keeps its trajectory, and a failed write is bad input naming the file.
 TEST(WritePoses, ReplacesByRenameSoHardLinksKeepTheOldTrajectory) {
@@ -26,7 +17,7 @@ TEST(WritePoses, ReplacesByRenameSoHardLinksKeepTheOldTrajectory) {
   const fs::path file = tmp.path() / "poses" / "00.txt";
   debias::io::Trajectory one{debias::io::Mat4::Identity()};
   debias::io::write_poses(file, one);
-  const std::string first = slurp(file);
+  const std::string first = file_bytes(file);
   EXPECT_EQ(first,
             "1.00000000000000000e+00 0.00000000000000000e+00 0.00000000000000000e+00 0.00000000000000000e+00 "
             "0.00000000000000000e+00 1.00000000000000000e+00 0.00000000000000000e+00 0.00000000000000000e+00 "
@@ -35,7 +26,7 @@ TEST(WritePoses, ReplacesByRenameSoHardLinksKeepTheOldTrajectory) {
   one.push_back(debias::io::Mat4::Identity());
   one.back()(0, 3) = -1.0 / 3.0;
   debias::io::write_poses(file, one);
-  EXPECT_EQ(slurp(tmp.path() / "copy.txt"), first);
+  EXPECT_EQ(file_bytes(tmp.path() / "copy.txt"), first);
   const auto back = debias::io::read_poses(file);
   ASSERT_EQ(back.size(), 2U);
   EXPECT_EQ(back[1](0, 3), -1.0 / 3.0);  // %.17e round-trips a double

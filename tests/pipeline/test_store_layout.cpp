@@ -6,15 +6,7 @@
 
 #include "debias/cloud/keypoint.hpp"
 #include "store_layout.hpp"
-
-namespace {
-std::string file_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
+#include "test_tmpdir.hpp"
 
 // Every keypoint flag the extraction sets is named where readers look: the dataset's
 // `convention` attribute and schemas/store.md.
@@ -25,7 +17,7 @@ TEST(StoreLayout, EveryKeypointFlagIsDocumented) {
     EXPECT_NE(doc.find(std::to_string(flag) + " "), std::string::npos) << "flag " << int{flag};
   }
   EXPECT_NE(debias::pipeline::keypoint_meta().convention.find(doc), std::string::npos);
-  const std::string store_md = file_text(std::string(DEBIAS_SOURCE_DIR) + "/schemas/store.md");
+  const std::string store_md = file_bytes(std::string(DEBIAS_SOURCE_DIR) + "/schemas/store.md");
   ASSERT_FALSE(store_md.empty());
   EXPECT_NE(store_md.find("flags (" + doc + ")"), std::string::npos) << "schemas/store.md's keypoint row";
 }
