@@ -1,4 +1,5 @@
 // The stage subcommands: each takes a job file and runs one stage (or, for `run`, all of them).
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -44,9 +45,25 @@ pipeline::StageOptions options(const PipelineArgs& a) {
   return o;
 }
 
+// The job keys whose settings enter the stage's hash, with their defaults, from the field tables
+// (a default job holds every default). Built only when --help asks.
+std::string stage_keys_help(const std::string& stage) {
+  std::string keys;
+  for (const auto& s : pipeline::job_settings(pipeline::Job{})) {
+    if (s.stage != stage && !(stage == "cv" && s.stage == "cv_fit")) continue;
+    keys += fmt::format("  {} = {}  [{}] {}\n", s.key, s.value, s.range, s.doc);
+  }
+  if (keys.empty()) {
+    return "\nThis stage has no job keys of its own: it follows the settings of the stages it reads "
+           "(`debias config JOB` lists every key).\n";
+  }
+  return "\nJob keys of this stage (key = default  [range] doc; `debias config JOB` shows a job's values):\n" + keys;
+}
+
 CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& help,
                     const std::shared_ptr<PipelineArgs>& args) {
   auto* cmd = app.add_subcommand(name, help);
+  if (name != "run") cmd->footer([name] { return stage_keys_help(name); });
   cmd->add_option("job", args->job, "job file (YAML, see schemas/job.schema.json)")
       ->required()
       ->check(CLI::ExistingFile);
