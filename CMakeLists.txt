@@ -22,6 +22,11 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
+set(DEBIAS_ALL_PARTS base geometry io cloud features odometry gp correction eval sim map pipeline cli)
+if(DEBIAS_BUILD_BENCH)
+  list(APPEND DEBIAS_ALL_PARTS bench)
+endif()
+debias_find_dependencies(${DEBIAS_ALL_PARTS})
 
 add_library(debias_warnings INTERFACE)
 target_compile_options(debias_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -45,14 +50,26 @@ function(debias_module name)
   target_link_libraries(debias_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS}
     $<BUILD_INTERFACE:debias_warnings>)
   set_target_properties(debias_${name} PROPERTIES EXPORT_NAME ${name})
-  set(DEBIAS_MODULES ${DEBIAS_MODULES} debias_${name} PARENT_SCOPE)
+  # One export per module, so the installed package loads (and finds the dependencies of) only
+  # the components a project asks for.
+  install(TARGETS debias_${name} EXPORT debias_${name}Targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT debias_${name}Targets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+  set(modules "")
+  foreach(dep ${M_PUBLIC_DEPS} ${M_PRIVATE_DEPS})
+    if(dep MATCHES "^debias::(.+)$")
+      list(APPEND modules ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(DEBIAS_MODULE_NAMES ${DEBIAS_MODULE_NAMES} ${name} PARENT_SCOPE)
+  set(DEBIAS_MODULE_DEPS "${DEBIAS_MODULE_DEPS}set(_debias_deps_${name} ${modules})\n" PARENT_SCOPE)
 endfunction()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp @ONLY)
 
+debias_module(base       PUBLIC_DEPS TBB::tbb)
 debias_module(geometry   PUBLIC_DEPS Eigen3::Eigen)
-debias_module(io         PUBLIC_DEPS debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO} ${DEBIAS_ROSBAG}
-                                   spdlog::spdlog fmt::fmt)
+debias_module(io         PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS ${DEBIAS_HDF5_TARGETS} ${DEBIAS_PCL_IO}
+                                   ${DEBIAS_ROSBAG} spdlog::spdlog fmt::fmt)
 # ROS 1's generated message headers use std::allocator<void>::rebind, which C++20 removed: the one
 # translation unit that includes them is compiled as C++17 (its own header is C++17 too).
 set_source_files_properties(src/io/rosbag.cpp TARGET_DIRECTORY debias_io PROPERTIES COMPILE_OPTIONS -std=c++17)
@@ -66,10 +83,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   set_source_files_properties(src/gp/dense_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mavx2;-mfma")
 endif()
-debias_module(correction PUBLIC_DEPS debias::io)
-debias_module(eval       PUBLIC_DEPS debias::io PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
+debias_module(correction PUBLIC_DEPS debias::base debias::geometry)
+debias_module(eval       PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
 debias_module(sim        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_EMBREE} TBB::tbb spdlog::spdlog fmt::fmt)
-debias_module(map        PUBLIC_DEPS debias::io PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
+debias_module(map        PUBLIC_DEPS debias::base debias::geometry PRIVATE_DEPS ${DEBIAS_OCTOMAP} TBB::tbb spdlog::spdlog fmt::fmt ZLIB::ZLIB)
 debias_module(pipeline   PUBLIC_DEPS debias::features debias::odometry debias::gp debias::correction
                                      debias::eval debias::sim debias::map
                          PRIVATE_DEPS yaml-cpp TBB::tbb spdlog::spdlog nlohmann_json::nlohmann_json fmt::fmt Boost::headers)
@@ -78,6 +95,9 @@ add_library(debias_core INTERFACE)
 add_library(debias::core ALIAS debias_core)
 target_link_libraries(debias_core INTERFACE debias::pipeline)
 set_target_properties(debias_core PROPERTIES EXPORT_NAME core)
+install(TARGETS debias_core EXPORT debias_coreTargets)
+install(EXPORT debias_coreTargets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
+string(APPEND DEBIAS_MODULE_DEPS "set(_debias_deps_core pipeline)\n")
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(debias ${cli_sources})
@@ -93,14 +113,10 @@ if(DEBIAS_BUILD_BENCH)
 endif()
 
 # Install: libraries, headers, the executable and a CMake package config.
-install(TARGETS ${DEBIAS_MODULES} debias_core debias_warnings EXPORT debiasTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS debias RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/debias DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/debias/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/debias)
-install(EXPORT debiasTargets NAMESPACE debias:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/debias)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/debiasConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/debiasConfig.cmake

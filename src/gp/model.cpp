@@ -1,9 +1,9 @@
 #include <cmath>
 
+#include "debias/base/error.hpp"
+#include "debias/base/for_blocks.hpp"
 #include "debias/gp/kernel.hpp"
 #include "debias/gp/model.hpp"
-#include "debias/io/error.hpp"
-#include "parallel_blocks.hpp"
 
 namespace debias::gp {
 
@@ -27,7 +27,7 @@ Eigen::VectorXd GpModel::predict_mean(const Eigen::MatrixXd& Xstar) const {
     throw InputError("gp predict: inputs have " + std::to_string(Xstar.cols()) + " columns, model expects " +
                      std::to_string(basis.cols()));
   mean.resize(Xstar.rows());
-  detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
+  base::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
     const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     mean.segment(i0, i1 - i0) = (se_ard(basis, Xs, hyper_std).transpose() * weights).array() * y_scale + y_mean;
   });
@@ -41,7 +41,7 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
   mean.resize(Xstar.rows());
   var.resize(Xstar.rows());
   const double sf2 = std::exp(2.0 * hyper_std.log_sf);
-  detail::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
+  base::for_blocks(Xstar.rows(), kPredictBlock, [&](std::ptrdiff_t i0, std::ptrdiff_t i1) {
     const Eigen::MatrixXd Xs = (Xstar.middleRows(i0, i1 - i0).rowwise() - x_mean).array().rowwise() / x_scale.array();
     const Eigen::MatrixXd Ks = se_ard(basis, Xs, hyper_std);
     mean.segment(i0, i1 - i0) = (Ks.transpose() * weights).array() * y_scale + y_mean;
@@ -51,23 +51,17 @@ void GpModel::predict(const Eigen::MatrixXd& Xstar, Eigen::VectorXd& mean, Eigen
   });
 }
 
-std::string to_string(Method m) {
-  switch (m) {
-    case Method::Exact:
-      return "exact";
-    case Method::SubsetOfData:
-      return "subset";
-    case Method::Vfe:
-      return "vfe";
-  }
-  return "?";
+const base::EnumNames<Method>& method_names() {
+  static const base::EnumNames<Method> n{
+      {{Method::Exact, {"exact"}}, {Method::SubsetOfData, {"subset"}}, {Method::Vfe, {"vfe"}}}};
+  return n;
 }
-
-Method method_from_string(const std::string& s) {
-  if (s == "exact") return Method::Exact;
-  if (s == "subset") return Method::SubsetOfData;
-  if (s == "vfe") return Method::Vfe;
-  throw InputError("gp: unknown method '" + s + "' (expected exact, subset or vfe)");
+const base::EnumNames<SubsetPredict>& subset_predict_names() {
+  static const base::EnumNames<SubsetPredict> n{
+      {{SubsetPredict::Subset, {"subset"}}, {SubsetPredict::FullVfe, {"full_vfe"}}}};
+  return n;
 }
+std::string to_string(Method m) { return method_names().to(m); }
+Method method_from_string(const std::string& s) { return method_names().parse(s, "gp method"); }
 
 }  // namespace debias::gp

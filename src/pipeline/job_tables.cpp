@@ -31,32 +31,18 @@ const Names<io::TimeUnit> kTimeUnits{{{io::TimeUnit::kAuto, {"auto"}},
 const Names<io::TimeReference> kTimeReferences{{{io::TimeReference::kAuto, {"auto"}},
                                                 {io::TimeReference::kStamp, {"stamp"}},
                                                 {io::TimeReference::kSweepStart, {"sweep_start"}}}};
-const Names<sim::SensorModel> kSensors{{{sim::SensorModel::kHdl64, {"hdl64"}},
-                                        {sim::SensorModel::kHdl32, {"hdl32"}},
-                                        {sim::SensorModel::kVlp16, {"vlp16"}}}};
-// "leading-edge" is the spelling of `debias simulate --combine`.
-const Names<FootprintCombine> kCombines{{{FootprintCombine::kLeadingEdge, {"leading_edge", "leading-edge"}},
-                                         {FootprintCombine::kMean, {"mean"}},
-                                         {FootprintCombine::kFirst, {"first"}},
-                                         {FootprintCombine::kStrongest, {"strongest"}}}};
-const Names<sim::Scene> kScenes{{{sim::Scene::kStreet, {"street"}},
-                                 {sim::Scene::kTunnel, {"tunnel"}},
-                                 {sim::Scene::kOpenField, {"open_field"}},
-                                 {sim::Scene::kHighway, {"highway"}}}};
-const Names<sim::PathKind> kPaths{{{sim::PathKind::kStraight, {"straight"}},
-                                   {sim::PathKind::kLoop, {"loop"}},
-                                   {sim::PathKind::kHills, {"hills"}},
-                                   {sim::PathKind::kStopAndGo, {"stop_and_go"}}}};
+const Names<sim::SensorModel>& kSensors = sim::sensor_model_names();
+const Names<FootprintCombine>& kCombines = sim::footprint_combine_names();
+const Names<sim::Scene>& kScenes = sim::scene_names();
+const Names<sim::PathKind>& kPaths = sim::path_kind_names();
 const Names<cloud::NeighbourSearch> kSearches{
     {{cloud::NeighbourSearch::kRangeImage, {"range_image"}}, {cloud::NeighbourSearch::kKdTree, {"kdtree"}}}};
 const Names<odometry::SolverKind> kSolvers{
     {{odometry::SolverKind::kGaussNewton, {"gauss_newton"}}, {odometry::SolverKind::kCeres, {"ceres"}}}};
 const Names<odometry::NormalSource> kNormals{
     {{odometry::NormalSource::kKeypoint, {"keypoint"}}, {odometry::NormalSource::kMap, {"map"}}}};
-const Names<gp::Method> kMethods{
-    {{gp::Method::Exact, {"exact"}}, {gp::Method::SubsetOfData, {"subset"}}, {gp::Method::Vfe, {"vfe"}}}};
-const Names<gp::SubsetPredict> kSubsetPredicts{
-    {{gp::SubsetPredict::Subset, {"subset"}}, {gp::SubsetPredict::FullVfe, {"full_vfe"}}}};
+const Names<gp::Method>& kMethods = gp::method_names();
+const Names<gp::SubsetPredict>& kSubsetPredicts = gp::subset_predict_names();
 const Names<bool> kSelections{{{true, {"inner_cv"}}, {false, {"always_gp"}}}};
 
 // --- leaves that no generic entry fits ---
@@ -95,13 +81,15 @@ geometry::Mat4 read_Tr(YamlReader& r, const std::string& key) {
   const auto n = r.node()[key];
   if (!n.IsSequence() || (n.size() != 12 && n.size() != 16)) r.fail(n, key, "expected 12 numbers (3x4 row-major)");
   geometry::Mat4 T = geometry::Mat4::Identity();
-  for (std::size_t i = 0; i < 12; ++i) {
+  for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0;
     if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
       r.fail(n, key, "expected 12 finite numbers (3x4 row-major)");
     }
     T(static_cast<int>(i / 4), static_cast<int>(i % 4)) = v;
   }
+  // 16 numbers are a whole 4x4 matrix: read only when its last row is the homogeneous one.
+  if (T.row(3) != geometry::Mat4::Identity().row(3)) r.fail(n, key, "a 4x4 Tr must end in the row 0 0 0 1");
   const double det = T.topLeftCorner<3, 3>().determinant();
   if (!(std::abs(det) > 1e-6)) r.fail(n, key, "Tr is singular (det of its 3x3 part = " + std::to_string(det) + ")");
   return T;
@@ -750,16 +738,6 @@ const FieldTable<Job>& stages_table() {
 
 }  // namespace
 
-const Names<Dof>& dof_names() {
-  static const Names<Dof> n{{{Dof::kX, {"x"}},
-                             {Dof::kY, {"y"}},
-                             {Dof::kZ, {"z"}},
-                             {Dof::kRoll, {"roll"}},
-                             {Dof::kPitch, {"pitch"}},
-                             {Dof::kYaw, {"yaw"}}}};
-  return n;
-}
-
 const Names<InputWindow>& input_window_names() {
   static const Names<InputWindow> n{{{InputWindow::kFrame, {"frame"}}, {InputWindow::kKappa, {"window"}}}};
   return n;
@@ -767,16 +745,7 @@ const Names<InputWindow>& input_window_names() {
 
 std::string to_string(DatasetSpec::Kind kind) { return kKinds.to(kind); }
 
-Dof dof_from_string(const std::string& s) {
-  if (const auto d = dof_names().from(s)) return *d;
-  throw InputError("unknown degree of freedom '" + s + "' (x, y, z, roll, pitch, yaw)");
-}
-std::string to_string(Dof d) { return dof_names().to(d); }
-
-InputWindow input_window_from_string(const std::string& s) {
-  if (const auto w = input_window_names().from(s)) return *w;
-  throw InputError("unknown cv inputs '" + s + "' (frame, window)");
-}
+InputWindow input_window_from_string(const std::string& s) { return input_window_names().parse(s, "cv inputs"); }
 std::string to_string(InputWindow w) { return input_window_names().to(w); }
 
 const FieldTable<Job>& job_table() {

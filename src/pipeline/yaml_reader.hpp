@@ -4,13 +4,16 @@
 //   jobs/x.yaml:12: stages.odometry.max_iterations: expected a positive integer, got -3
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::pipeline {
 

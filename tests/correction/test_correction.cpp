@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -68,6 +69,7 @@ double kitti_t_err(const Fixture& f, const Trajectory& T_w_velo) {
 }
 
 TEST(KappaWindowErrors, OneFrameErrorOfAConstantBiasIsMinusTheBias) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const auto xi = kappa_window_errors(f.gt, f.odom, 1);
   ASSERT_EQ(xi.size(), f.gt.size() - 1);
@@ -75,6 +77,7 @@ TEST(KappaWindowErrors, OneFrameErrorOfAConstantBiasIsMinusTheBias) {
 }
 
 TEST(KappaWindowErrors, RowCountAndIdentityForPerfectOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   for (int kappa : {1, 5, 20}) {
     const auto xi = kappa_window_errors(f.gt, f.gt, kappa);
@@ -85,6 +88,7 @@ TEST(KappaWindowErrors, RowCountAndIdentityForPerfectOdometry) {
 
 // Row i must be the window (kappa + i, i): check one row against a direct computation.
 TEST(KappaWindowErrors, RowIndexing) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = 7;
   const auto xi = kappa_window_errors(f.gt, f.odom, kappa);
@@ -97,6 +101,7 @@ TEST(KappaWindowErrors, RowIndexing) {
 }
 
 TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const auto xi = kappa_window_errors(f.gt, f.odom, 1);
   const Trajectory corrected = apply_correction(f.odom, xi, 1);
@@ -106,6 +111,7 @@ TEST(Algorithm1, KappaOneWithExactErrorsRecoversGroundTruth) {
 }
 
 TEST(Algorithm1, ZeroCorrectionKeepsOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const std::vector<Vec6> zero(f.odom.size() - 5, Vec6::Zero());
   EXPECT_LT(max_pose_difference(apply_correction(f.odom, zero, 5), f.odom), 1e-9);
@@ -113,6 +119,7 @@ TEST(Algorithm1, ZeroCorrectionKeepsOdometry) {
 
 // Frames before kappa - 1 are untouched and frame kappa - 1 starts the recursion.
 TEST(Algorithm1, EarlyFramesKeepOdometry) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = 10;
   const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
@@ -123,6 +130,7 @@ TEST(Algorithm1, EarlyFramesKeepOdometry) {
 
 // With a translation-only bias the even split of Algorithm 1 is nearly exact for every kappa.
 TEST(Algorithm1, TranslationBiasIsRemovedForEveryKappa) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   Vec6 b = Vec6::Zero();
   b(2) = 0.01;
@@ -138,6 +146,7 @@ TEST(Algorithm1, TranslationBiasIsRemovedForEveryKappa) {
 class OracleCorrection : public ::testing::TestWithParam<int> {};
 
 TEST_P(OracleCorrection, ReducesKittiErrorByALargeMargin) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   const int kappa = GetParam();
   const auto corrected = apply_correction(f.odom, kappa_window_errors(f.gt, f.odom, kappa), kappa);
@@ -155,7 +164,8 @@ INSTANTIATE_TEST_SUITE_P(Kappas, OracleCorrection, ::testing::Values(2, 5, 10, 2
 TEST(Algorithm1, SelectDofsKeepsOnlyTheChosenOnes) {
   Vec6 a;
   a << 1, 2, 3, 4, 5, 6;
-  const auto out = debias::correction::select_dofs({a, 2 * a}, {debias::correction::kZ, debias::correction::kPitch});
+  const auto out =
+      debias::correction::select_dofs({a, 2 * a}, {debias::correction::Dof::kZ, debias::correction::Dof::kPitch});
   Vec6 e;
   e << 0, 0, 3, 0, 5, 0;
   EXPECT_EQ(out[0], e);
@@ -166,6 +176,7 @@ TEST(Algorithm1, SelectDofsKeepsOnlyTheChosenOnes) {
 // The paper's setting on a z/pitch bias: correcting z, roll, pitch with oracle errors removes
 // most of the drift even though x, y and yaw are left alone.
 TEST(Algorithm1, PaperDofsOnAVerticalBias) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   Vec6 b = Vec6::Zero();
   b(2) = 0.01;
@@ -182,6 +193,7 @@ TEST(Algorithm1, PaperDofsOnAVerticalBias) {
 }
 
 TEST(Algorithm1, SizeMismatchIsInputError) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt");
   const Fixture& f = fixture();
   EXPECT_THROW(apply_correction(f.odom, std::vector<Vec6>(3), 5), debias::InputError);
   EXPECT_THROW(apply_correction(f.odom, {}, 0), debias::InputError);

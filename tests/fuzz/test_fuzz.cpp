@@ -14,12 +14,13 @@
 #include <tuple>
 #include <typeinfo>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
 #include "debias/io/scan_folder.hpp"
 #include "debias/io/tum.hpp"
 #include "debias/pipeline/job.hpp"
+#include "shared_data.hpp"
 #include "test_tmpdir.hpp"
 
 using namespace debias;
@@ -154,6 +155,7 @@ std::string small_scan_bytes() {
 }  // namespace
 
 TEST(Fuzz, ScanBin) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(small_scan_bytes(), tmp.path() / "000000.bin", 3000, [](const fs::path& p) { (void)io::read_velodyne_bin(p); });
 }
@@ -165,6 +167,7 @@ TEST(Fuzz, PointTimes) {
 }
 
 TEST(Fuzz, Poses) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   std::string seed;
   {
@@ -175,18 +178,21 @@ TEST(Fuzz, Poses) {
 }
 
 TEST(Fuzz, Calibration) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(read_bytes(kSnippet / "calib.txt"), tmp.path() / "calib.txt", 3000,
        [](const fs::path& p) { (void)io::read_calib(p); });
 }
 
 TEST(Fuzz, Times) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   fuzz(read_bytes(kSnippet / "times.txt"), tmp.path() / "times.txt", 3000,
        [](const fs::path& p) { (void)io::read_times(p); });
 }
 
 TEST(Fuzz, Pcd) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   io::Scan scan;
   const std::string bytes = small_scan_bytes();

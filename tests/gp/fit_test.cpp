@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <random>
 
+#include "debias/base/error.hpp"
 #include "debias/gp/exact.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/gp/model_io.hpp"
-#include "debias/io/error.hpp"
 #include "fixture.hpp"
 
 namespace debias::gp {

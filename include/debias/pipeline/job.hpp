@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "debias/cloud/extract.hpp"
+#include "debias/correction/correction.hpp"
 #include "debias/geometry/se3.hpp"
 #include "debias/gp/model.hpp"
 #include "debias/io/point_fields.hpp"
@@ -93,8 +94,8 @@ std::string to_string(DatasetSpec::Kind kind);
 /// stages.extract.ground_keypoints when the job does not set it.
 inline constexpr int kDefaultGroundKeypoints = 1000;
 
-/// Beyond the paper, on by default: ground samples for the odometry's z, roll and pitch
-/// (cloud::GroundSampleConfig; biased sim-kitti-short 0.70 -> 0.45 %).
+/// Beyond the paper, on by default: ground samples fix the odometry's z, roll and pitch, which the
+/// paper's keypoints leave to few upward-facing planes (cloud::GroundSampleConfig; results/defaults.md).
 inline cloud::ExtractionConfig default_extraction_config() {
   cloud::ExtractionConfig c;
   c.ground_samples.count = kDefaultGroundKeypoints;
@@ -111,10 +112,10 @@ struct ExtractStage {
   std::size_t batch_frames = 32;  ///< frames processed in parallel between store writes
 };
 
-/// The six DOF of xi_err = [rho; phi] (DESIGN.md): x, y, z, roll, pitch, yaw.
-enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
-Dof dof_from_string(const std::string& s);
-std::string to_string(Dof d);
+/// The six DOF of xi_err = [rho; phi] (docs/architecture.md): x, y, z, roll, pitch, yaw.
+using correction::Dof;
+using correction::dof_from_string;
+using correction::to_string;
 
 /// What a window error xi(tau) is regressed on: the features of frame tau alone (the paper) or
 /// their mean over the kappa frames tau-kappa+1..tau the window's error accumulated over.
@@ -148,8 +149,8 @@ struct CvStage {
   /// many frames centred on the window's last frame (0 or 1 = off, the paper's setting). Unlike
   /// input_smoothing the short-scale inputs stay, so the ARD kernel can use both: the window
   /// errors' slow part follows the slow part of the odometry's velocity (scripts/lowpass_r2.py),
-  /// their fast part the rates. Offline, like input_smoothing: later frames are known.
-  /// sim-kitti: -47.3 -> -49.4 % (41 frames: -47.4, 301: -48.8); sim-kitti-short: -56.2 -> -66.8 %.
+  /// their fast part the rates. Offline, like input_smoothing: later frames are known
+  /// (results/defaults.md).
   int slow_inputs = 101;
   /// Beyond the paper: training targets are clipped to median +- target_clip * 1.4826 MAD of
   /// the pooled training errors per DOF, so that transient registration failures (the errors'
