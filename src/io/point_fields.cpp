@@ -65,6 +65,13 @@ double read_value(const std::uint8_t* p, std::uint8_t t) {
   }
 }
 
+// A double beyond float's range has no float (the conversion is undefined): it becomes infinite,
+// and its point is dropped as non-finite.
+float to_float(double v) {
+  return std::abs(v) <= std::numeric_limits<float>::max() ? static_cast<float>(v)
+                                                          : std::numeric_limits<float>::infinity();
+}
+
 const FieldLayout* find_field(const CloudLayout& layout, const std::string& name) {
   for (const auto& f : layout.fields)
     if (f.name == name) return &f;
@@ -171,10 +178,10 @@ DecodedCloud decode_cloud(const CloudLayout& layout, const std::uint8_t* data, s
       const std::uint8_t* p = row + std::size_t{c} * layout.point_step;
       // float32 fields stay the same float, so a KITTI scan in any format gives the same points.
       const auto value = [p](const FieldLayout& f) { return read_value(p + f.offset, f.datatype); };
-      const auto x = static_cast<float>(value(*axis[0]));
-      const auto y = static_cast<float>(value(*axis[1]));
-      const auto z = static_cast<float>(value(*axis[2]));
-      const auto i = intensity ? static_cast<float>(value(*intensity)) : 0.0F;
+      const float x = to_float(value(*axis[0]));
+      const float y = to_float(value(*axis[1]));
+      const float z = to_float(value(*axis[2]));
+      const float i = intensity ? to_float(value(*intensity)) : 0.0F;
       if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(i))) {
         ++out.scan.dropped_nonfinite;
         continue;
