@@ -191,7 +191,11 @@ def main():
               f"(ratio of summed gains: {100 * gains / oracle_gains:.0f} %; "
               f"{'ok' if mean_capture >= MIN_MEAN_CAPTURE else 'FAILS'}: at least {100 * MIN_MEAN_CAPTURE:.0f} %)")
     ok_all &= mean_capture >= MIN_MEAN_CAPTURE
-    md += ["", f"All checks: {'pass' if ok_all else 'not all pass'}.", ""]
+    md += ["", f"All checks: {'pass' if ok_all else 'not all pass'}.", "",
+           "What any correction learned on other sequences could reach here, the population's bias",
+           "known exactly and shrunk by the best factor per configuration included, and how much of the",
+           "sequences' spread is the odometry's own random walk: `bias-ceiling.md`",
+           "(`scripts/suite_bias_ceiling.py jobs/suite/*.yaml`).", ""]
 
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     tmp = a.out + ".tmp"
