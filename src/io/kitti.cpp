@@ -1,4 +1,5 @@
 #include "debias/io/kitti.hpp"
+#include "text_parse.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -18,13 +19,7 @@
 namespace debias::io {
 namespace {
 
-// Appended in steps: GCC 12 warns falsely (-Wrestrict) on "'" + std::string once inlined.
-std::string quoted(const fs::path& p) {
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
+using detail::quoted;
 
 std::ifstream open_text(const fs::path& path, const char* what) {
   std::ifstream in(path);
@@ -32,19 +27,7 @@ std::ifstream open_text(const fs::path& path, const char* what) {
   return in;
 }
 
-// Parses whitespace-separated doubles; returns false on any token that is not a number.
-bool parse_numbers(const std::string& text, std::vector<double>& out) {
-  out.clear();
-  std::istringstream ss(text);
-  std::string tok;
-  while (ss >> tok) {
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') return false;
-    out.push_back(v);
-  }
-  return true;
-}
+using detail::parse_numbers;
 
 bool is_blank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });

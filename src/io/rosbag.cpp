@@ -1,4 +1,5 @@
 #include "debias/io/rosbag.hpp"
+#include "text_parse.hpp"
 
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -16,12 +17,7 @@
 namespace debias::io {
 namespace {
 
-std::string quoted(const fs::path& p) {
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
+using detail::quoted;
 
 // rosbag throws its own exceptions (rosbag::BagException, ros::Exception) for a file that is
 // not a bag, is truncated or is encrypted; each becomes an InputError naming the bag.

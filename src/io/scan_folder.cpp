@@ -1,4 +1,5 @@
 #include "debias/io/scan_folder.hpp"
+#include "text_parse.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -16,12 +17,7 @@
 namespace debias::io {
 namespace {
 
-std::string quoted(const fs::path& p) {
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
+using detail::quoted;
 
 bool all_digits(const std::string& s) {
   return !s.empty() && s.size() < 19 &&

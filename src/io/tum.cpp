@@ -1,4 +1,5 @@
 #include "debias/io/tum.hpp"
+#include "text_parse.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,25 +15,7 @@
 namespace debias::io {
 namespace {
 
-std::string quoted(const fs::path& p) {
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
-
-bool numbers_of(const std::string& line, std::vector<double>& out) {
-  out.clear();
-  std::istringstream ss(line);
-  std::string tok;
-  while (ss >> tok) {
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') return false;
-    out.push_back(v);
-  }
-  return true;
-}
+using detail::quoted;
 
 bool skipped(const std::string& line) {
   const auto first = line.find_first_not_of(" \t\r");
@@ -56,7 +39,7 @@ StampedTrajectory read_tum(const fs::path& path) {
   for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
     if (skipped(line)) continue;
     const std::string at = "pose file " + quoted(path) + " line " + std::to_string(line_no) + ": ";
-    if (!numbers_of(line, v) || v.size() != 8) {
+    if (!detail::parse_numbers(line, v) || v.size() != 8) {
       throw InputError(at + "expected 8 numbers (TUM: time tx ty tz qx qy qz qw), got '" + line + "'");
     }
     if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
@@ -109,8 +92,8 @@ PoseFormat detect_pose_format(const fs::path& path) {
   std::vector<double> v;
   for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
     if (skipped(line)) continue;
-    if (numbers_of(line, v) && v.size() == 12) return PoseFormat::kKitti;
-    if (numbers_of(line, v) && v.size() == 8) return PoseFormat::kTum;
+    if (detail::parse_numbers(line, v) && v.size() == 12) return PoseFormat::kKitti;
+    if (detail::parse_numbers(line, v) && v.size() == 8) return PoseFormat::kTum;
     throw InputError("pose file " + quoted(path) + " line " + std::to_string(line_no) +
                      ": neither KITTI (12 numbers) nor TUM (8 numbers: time tx ty tz qx qy qz qw): '" + line + "'");
   }
