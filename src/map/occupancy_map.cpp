@@ -59,6 +59,10 @@ void MapConfig::validate() const {
   need(clamp_min > 0.0 && clamp_min < clamp_max && clamp_max < 1.0, "need 0 < clamp_min < clamp_max < 1");
 }
 
+namespace {
+struct ScanEnds;
+}  // namespace
+
 struct OccupancyMap::Impl {
   MapConfig config;
   octomap::OcTree tree;
@@ -116,6 +120,12 @@ struct OccupancyMap::Impl {
   void release(std::int64_t idx) {
     if (idx >= 0) bits[static_cast<std::size_t>(idx >> 6)].store(0, std::memory_order_relaxed);
   }
+  // The free voxels of one scan's rays, each listed once: deduplicated by the bitmap around the
+  // sensor, or by hash sets when there is none.
+  std::vector<octomap::OcTreeKey> free_by_bitmap(const ScanEnds& s, const octomap::point3d& origin,
+                                                 const octomap::OcTreeKey& origin_key);
+  [[nodiscard]] std::vector<octomap::OcTreeKey> free_by_hash_set(const ScanEnds& s,
+                                                                 const octomap::point3d& origin) const;
 };
 
 OccupancyMap::OccupancyMap(const MapConfig& config) {
@@ -128,18 +138,21 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 const MapConfig& OccupancyMap::config() const { return impl_->config; }
 
-void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geometry::Mat4& T_w_s) {
-  Impl& im = *impl_;
-  octomap::OcTree& tree = im.tree;
-  const MapConfig& c = im.config;
+namespace {
+
+// The ray ends of one scan: one per voxel a return fell into (OctoMap's discretize = true), in
+// block order; those within max_range are also the voxels marked occupied.
+struct ScanEnds {
+  std::vector<octomap::OcTreeKey> ends, occupied;
+  std::vector<char> within;  // per end: 1 within max_range
+  std::size_t returns = 0;   // returns that fell into the tree
+};
+
+ScanEnds end_voxels(const octomap::OcTree& tree, const std::vector<Eigen::Vector3f>& points,
+                    const geometry::Mat4& T_w_s, const octomap::point3d& origin, const MapConfig& c) {
   const Eigen::Matrix3d R = T_w_s.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = T_w_s.topRightCorner<3, 1>();
-  const octomap::point3d origin(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z()));
-  octomap::OcTreeKey origin_key;
-  if (!tree.coordToKeyChecked(origin, origin_key)) throw std::invalid_argument("map: sensor origin outside the octree");
   const double min2 = c.min_range * c.min_range;
-
-  // 1. End voxels (OctoMap's discretize = true): one ray per voxel a return fell into.
   const std::size_t nb = base::block_count(points.size(), kBlock);
   std::vector<std::vector<octomap::OcTreeKey>> block_ends(nb);
   base::for_blocks(points.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
@@ -151,72 +164,96 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geom
       if (tree.coordToKeyChecked(w.x(), w.y(), w.z(), key)) block_ends[b].push_back(key);
     }
   });
+  ScanEnds s;
   octomap::KeySet end_set;
-  std::vector<octomap::OcTreeKey> ends;
   for (std::size_t b = 0; b < nb; ++b) {
-    im.points += block_ends[b].size();
+    s.returns += block_ends[b].size();
     for (const auto& k : block_ends[b])
-      if (end_set.insert(k).second) ends.push_back(k);
+      if (end_set.insert(k).second) s.ends.push_back(k);
   }
-  std::vector<char> within(ends.size());
-  std::vector<octomap::OcTreeKey> occupied;
-  for (std::size_t i = 0; i < ends.size(); ++i) {
-    within[i] = (tree.keyToCoord(ends[i]) - origin).norm() <= c.max_range ? 1 : 0;
-    if (within[i] != 0) occupied.push_back(ends[i]);
+  s.within.resize(s.ends.size());
+  for (std::size_t i = 0; i < s.ends.size(); ++i) {
+    s.within[i] = (tree.keyToCoord(s.ends[i]) - origin).norm() <= c.max_range ? 1 : 0;
+    if (s.within[i] != 0) s.occupied.push_back(s.ends[i]);
   }
+  return s;
+}
 
-  // 2. Rays from the sensor to each end voxel's centre; ends beyond max_range are cut there and
-  //    mark nothing occupied. A voxel that is an end of this scan is never also free (occupied
-  //    wins, as in OctoMap's computeUpdate).
+// Where the ray to end i stops: the end voxel's centre, or the point at max_range on the way
+// (an end beyond max_range marks nothing occupied).
+octomap::point3d ray_target(const octomap::OcTree& tree, const ScanEnds& s, std::size_t i,
+                            const octomap::point3d& origin, double max_range) {
+  octomap::point3d target = tree.keyToCoord(s.ends[i]);
+  if (s.within[i] == 0) target = origin + (target - origin) * static_cast<float>(max_range / (target - origin).norm());
+  return target;
+}
+
+}  // namespace
+
+std::vector<octomap::OcTreeKey> OccupancyMap::Impl::free_by_bitmap(const ScanEnds& s, const octomap::point3d& origin,
+                                                                   const octomap::OcTreeKey& origin_key) {
+  for (const auto& k : s.occupied) claim(cell(k, origin_key));
+  std::vector<std::vector<octomap::OcTreeKey>> block_free(base::block_count(s.ends.size(), kBlock));
+  base::for_blocks(s.ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    octomap::KeyRay ray;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!tree.computeRayKeys(origin, ray_target(tree, s, i, origin, config.max_range), ray)) continue;
+      for (const auto& k : ray) {
+        const std::int64_t idx = cell(k, origin_key);
+        if (claim(idx)) block_free[b].push_back(k);
+      }
+    }
+  });
+  // Which block listed a voxel first depends on the threads; the sorted union does not.
   std::vector<octomap::OcTreeKey> free_cells;
-  const std::size_t ne = base::block_count(ends.size(), kBlock);
-  if (im.bits) {
-    for (const auto& k : occupied) im.claim(im.cell(k, origin_key));
-    std::vector<std::vector<octomap::OcTreeKey>> block_free(ne);
-    base::for_blocks(ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
-      octomap::KeyRay ray;
-      for (std::size_t i = begin; i < end; ++i) {
-        octomap::point3d target = tree.keyToCoord(ends[i]);
-        if (within[i] == 0)
-          target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
-        if (!tree.computeRayKeys(origin, target, ray)) continue;
-        for (const auto& k : ray) {
-          const std::int64_t idx = im.cell(k, origin_key);
-          if (im.claim(idx)) block_free[b].push_back(k);
-        }
-      }
-    });
-    // Which block listed a voxel first depends on the threads; the sorted union does not.
-    for (const auto& v : block_free) free_cells.insert(free_cells.end(), v.begin(), v.end());
-    for (const auto& k : free_cells) im.release(im.cell(k, origin_key));
-    for (const auto& k : occupied) im.release(im.cell(k, origin_key));
-  } else {
-    std::vector<octomap::KeySet> block_free(ne);
-    base::for_blocks(ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
-      octomap::KeyRay ray;
-      for (std::size_t i = begin; i < end; ++i) {
-        octomap::point3d target = tree.keyToCoord(ends[i]);
-        if (within[i] == 0)
-          target = origin + (target - origin) * static_cast<float>(c.max_range / (target - origin).norm());
-        if (tree.computeRayKeys(origin, target, ray)) block_free[b].insert(ray.begin(), ray.end());
-      }
-    });
-    octomap::KeySet all;
-    for (const auto& s : block_free) all.insert(s.begin(), s.end());
-    const octomap::KeySet occ(occupied.begin(), occupied.end());
-    for (const auto& k : all)
-      if (occ.find(k) == occ.end()) free_cells.push_back(k);
-  }
+  for (const auto& v : block_free) free_cells.insert(free_cells.end(), v.begin(), v.end());
+  for (const auto& k : free_cells) release(cell(k, origin_key));
+  for (const auto& k : s.occupied) release(cell(k, origin_key));
+  return free_cells;
+}
+
+std::vector<octomap::OcTreeKey> OccupancyMap::Impl::free_by_hash_set(const ScanEnds& s,
+                                                                     const octomap::point3d& origin) const {
+  std::vector<octomap::KeySet> block_free(base::block_count(s.ends.size(), kBlock));
+  base::for_blocks(s.ends.size(), kBlock, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    octomap::KeyRay ray;
+    for (std::size_t i = begin; i < end; ++i)
+      if (tree.computeRayKeys(origin, ray_target(tree, s, i, origin, config.max_range), ray))
+        block_free[b].insert(ray.begin(), ray.end());
+  });
+  octomap::KeySet all;
+  for (const auto& b : block_free) all.insert(b.begin(), b.end());
+  const octomap::KeySet occ(s.occupied.begin(), s.occupied.end());
+  std::vector<octomap::OcTreeKey> free_cells;
+  for (const auto& k : all)
+    if (occ.find(k) == occ.end()) free_cells.push_back(k);
+  return free_cells;
+}
+
+void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& points, const geometry::Mat4& T_w_s) {
+  Impl& im = *impl_;
+  octomap::OcTree& tree = im.tree;
+  const octomap::point3d origin(static_cast<float>(T_w_s(0, 3)), static_cast<float>(T_w_s(1, 3)),
+                                static_cast<float>(T_w_s(2, 3)));
+  octomap::OcTreeKey origin_key;
+  if (!tree.coordToKeyChecked(origin, origin_key)) throw std::invalid_argument("map: sensor origin outside the octree");
+
+  // 1. End voxels; 2. rays from the sensor to each of them. A voxel that is an end of this scan is
+  //    never also free (occupied wins, as in OctoMap's computeUpdate).
+  ScanEnds s = end_voxels(tree, points, T_w_s, origin, im.config);
+  im.points += s.returns;
+  std::vector<octomap::OcTreeKey> free_cells =
+      im.bits ? im.free_by_bitmap(s, origin, origin_key) : im.free_by_hash_set(s, origin);
   // A fixed update order (x, y, z major) also walks the tree with some locality.
   const auto less = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
     return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);
   };
   tbb::parallel_sort(free_cells.begin(), free_cells.end(), less);
-  std::sort(occupied.begin(), occupied.end(), less);
+  std::sort(s.occupied.begin(), s.occupied.end(), less);
 
   // 3. Updates: each voxel once per scan. Per-voxel log-odds sums do not depend on the order.
   for (const auto& k : free_cells) tree.updateNode(k, false, /*lazy_eval=*/true);
-  for (const auto& k : occupied) {
+  for (const auto& k : s.occupied) {
     tree.updateNode(k, true, /*lazy_eval=*/true);
     ++im.hits[k];
   }

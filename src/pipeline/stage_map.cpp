@@ -141,42 +141,32 @@ nlohmann::json read_figures(const io::H5Store& store, const std::string& t) {
   return j;
 }
 
-void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
-  const Job& job = ctx.job;
-  const fs::path file = stage_file(job, seq.name(), kMap);
-  const std::string hash = job.hash("map", seq.name());
-  std::optional<io::H5Store> old;  // the figures of the last run, read-only
-  if (fs::exists(file)) old.emplace(file, io::H5Store::Mode::kRead);
-  const bool had = old && old->is_complete(kMap, hash);
-  std::vector<Source> todo;
-  for (auto& s : sources(ctx, seq)) {
-    const bool fresh = had && old->has_attribute(kMap, s.name + "_poses_hash") &&
-                       old->string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
-                       fs::exists(bt_path(job, seq.name(), s.name));
-    if (fresh && !ctx.options.force) {
-      spdlog::info("map {} {}: complete for this job, skipped", seq.name(), s.name);
-    } else {
-      todo.push_back(std::move(s));
-    }
-  }
-  if (todo.empty()) return;
+// Figures of the trajectories not remapped now, read from the last run's file so that they
+// survive its rewrite: per trajectory its figures and its poses hash.
+using KeptFigures = std::map<std::string, std::pair<nlohmann::json, std::string>>;
 
-  // Figures of trajectories not remapped now survive the rewrite of the file.
-  std::map<std::string, std::pair<nlohmann::json, std::string>> kept;
-  if (had) {
-    for (const auto& t : kTrajectories) {
-      const bool redo = std::any_of(todo.begin(), todo.end(), [&](const Source& s) { return s.name == t; });
-      if (!redo && old->has_attribute(kMap, t + "_poses_hash"))
-        kept[t] = {read_figures(*old, t), old->string_attribute(kMap, t + "_poses_hash")};
-    }
+KeptFigures kept_figures(const io::H5Store& old, const std::vector<Source>& todo) {
+  KeptFigures kept;
+  for (const auto& t : kTrajectories) {
+    const bool redo = std::any_of(todo.begin(), todo.end(), [&](const Source& s) { return s.name == t; });
+    if (!redo && old.has_attribute(kMap, t + "_poses_hash"))
+      kept[t] = {read_figures(old, t), old.string_attribute(kMap, t + "_poses_hash")};
   }
-  old.reset();
+  return kept;
+}
 
+map::BuildConfig build_config(const Job& job) {
   map::BuildConfig bc;
   bc.map.resolution = job.map.resolution;
   bc.map.max_range = job.map.max_range;
   bc.map.min_range = kMinRange;
   bc.every_kth_frame = job.map.every_kth_frame;
+  return bc;
+}
+
+// One map per trajectory to do, over the sequence's scans (or its stored keypoints).
+std::vector<map::BuiltMap> build(const Job& job, const SequenceSource& seq, const std::vector<Source>& todo,
+                                 const map::BuildConfig& bc) {
   std::vector<map::NamedTrajectory> trajs;
   std::string names;
   for (const auto& s : todo) {
@@ -196,11 +186,16 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
     shown = done;
   });
   progress.finish();
+  return built;
+}
 
+// Writes each new map's .bt and the figures of all of them into the stage file.
+void publish_maps(const Job& job, const SequenceSource& seq, const std::string& hash, const std::vector<Source>& todo,
+                  const KeptFigures& kept, std::vector<map::BuiltMap>& built, const map::BuildConfig& bc) {
   Inputs inputs;
   for (const auto& s : todo) inputs.add(s.name, s.poses_hash);
   for (const auto& [t, fig] : kept) inputs.add(t, fig.second);
-  io::H5Store store = begin_stage_file(file, kMap, "map", hash, inputs);
+  io::H5Store store = begin_stage_file(stage_file(job, seq.name(), kMap), kMap, "map", hash, inputs);
   store.set_attribute(kMap, "resolution", job.map.resolution);
   store.set_attribute(kMap, "max_range", job.map.max_range);
   store.set_attribute(kMap, "min_range", kMinRange);
@@ -230,8 +225,11 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
     store.set_attribute(kMap, t + "_poses_hash", fig.second);
   }
   publish_stage_file(store, kMap, job, seq.name());
+}
 
-  // Picture: every map of this sequence on disk, before (odometry) and after correction, then gt.
+// Picture: every map of this sequence on disk, before (odometry) and after correction, then gt.
+void write_picture(const Job& job, const SequenceSource& seq, const std::vector<Source>& todo,
+                   const std::vector<map::BuiltMap>& built) {
   std::vector<map::Panel> panels;
   for (const auto& t : kTrajectories) {
     auto it = std::find_if(todo.begin(), todo.end(), [&](const Source& s) { return s.name == t; });
@@ -243,6 +241,33 @@ void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
   }
   for (auto& p : panels) p.label = seq.name() + " " + (p.label == "gt" ? std::string("ground truth") : p.label);
   map::write_topdown_png(job.output / "maps" / (seq.name() + "_topdown.png"), panels);
+}
+
+void map_sequence(const StageContext& ctx, const SequenceSource& seq) {
+  const Job& job = ctx.job;
+  const fs::path file = stage_file(job, seq.name(), kMap);
+  const std::string hash = job.hash("map", seq.name());
+  std::optional<io::H5Store> old;  // the figures of the last run, read-only
+  if (fs::exists(file)) old.emplace(file, io::H5Store::Mode::kRead);
+  const bool had = old && old->is_complete(kMap, hash);
+  std::vector<Source> todo;
+  for (auto& s : sources(ctx, seq)) {
+    const bool fresh = had && old->has_attribute(kMap, s.name + "_poses_hash") &&
+                       old->string_attribute(kMap, s.name + "_poses_hash") == s.poses_hash &&
+                       fs::exists(bt_path(job, seq.name(), s.name));
+    if (fresh && !ctx.options.force) {
+      spdlog::info("map {} {}: complete for this job, skipped", seq.name(), s.name);
+    } else {
+      todo.push_back(std::move(s));
+    }
+  }
+  if (todo.empty()) return;
+  const KeptFigures kept = had ? kept_figures(*old, todo) : KeptFigures{};
+  old.reset();
+  const map::BuildConfig bc = build_config(job);
+  std::vector<map::BuiltMap> built = build(job, seq, todo, bc);
+  publish_maps(job, seq, hash, todo, kept, built, bc);
+  write_picture(job, seq, todo, built);
 }
 
 std::string num(const nlohmann::json& j, const char* key, const char* format) {
