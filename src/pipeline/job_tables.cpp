@@ -673,6 +673,9 @@ const FieldTable<CvStage>& cv_table() {
           .in_stage("cv_fit"),
       number<C>("variance_gate", &C::variance_gate, {0.0, 1e6},
                 "each predicted row m shrunk to m * m^2 / (m^2 + gate * var) (0 = off, the paper)"),
+      choice<C>("constant", &C::constant, constant_model_names(),
+                "the constant candidate: per_metre (the training errors' rate per metre times the window's length) "
+                "or per_window (the training windows' mean)"),
       choice<C>("selection", &C::select_by_inner_cv, kSelections,
                 "inner_cv: the GP only where CV on the training sequences shows it helps; always_gp: the paper"),
       number<C>("selection_min_t", &C::selection_min_t, {0.0, 1e6}, "paired t a correction needs over none"),
@@ -742,6 +745,17 @@ const Names<InputWindow>& input_window_names() {
   static const Names<InputWindow> n{{{InputWindow::kFrame, {"frame"}}, {InputWindow::kKappa, {"window"}}}};
   return n;
 }
+
+const Names<ConstantModel>& constant_model_names() {
+  static const Names<ConstantModel> n{
+      {{ConstantModel::kPerWindow, {"per_window"}}, {ConstantModel::kPerMetre, {"per_metre", "per_meter"}}}};
+  return n;
+}
+
+ConstantModel constant_model_from_string(const std::string& s) {
+  return constant_model_names().parse(s, "cv constant");
+}
+std::string to_string(ConstantModel m) { return constant_model_names().to(m); }
 
 std::string to_string(DatasetSpec::Kind kind) { return kKinds.to(kind); }
 

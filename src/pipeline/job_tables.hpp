@@ -11,5 +11,6 @@ const fields::FieldTable<Job>& job_table();
 
 using correction::dof_names;
 const fields::Names<InputWindow>& input_window_names();
+const fields::Names<ConstantModel>& constant_model_names();
 
 }  // namespace debias::pipeline

@@ -30,13 +30,29 @@ Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
   return centred_moving_average(v, static_cast<int>(window)).col(0);
 }
 
-Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean,
+double constant_level(const std::vector<const SequenceData*>& train, int dof, const CvStage& cv) {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  // Any feature set will do: only the targets are used, and every set has one row per window.
+  stack_training(train, train.front()->inputs.begin()->first, dof, cv.target_clip, X, y);
+  if (cv.constant == ConstantModel::kPerWindow) return y.mean();
+  double metres = 0;
+  for (const auto* s : train) metres += s->window_length.sum();
+  return metres > 0 ? y.sum() / metres : 0.0;
+}
+
+Eigen::VectorXd constant_prediction(double level, ConstantModel model, const SequenceData& d) {
+  if (model == ConstantModel::kPerWindow) return Eigen::VectorXd::Constant(d.window_length.size(), level);
+  return level * d.window_length;
+}
+
+Eigen::VectorXd corrected_prediction(const Eigen::VectorXd& constant, Correction choice, const Eigen::VectorXd& gp_mean,
                                      double scale) {
   switch (choice) {
     case Correction::kGp:
       return scale * gp_mean;
     case Correction::kConstant:
-      return Eigen::VectorXd::Constant(gp_mean.size(), scale * model.y_mean);
+      return scale * constant;
     case Correction::kNone:
       return Eigen::VectorXd::Zero(gp_mean.size());
   }
@@ -171,7 +187,7 @@ InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<c
     } else {
       out.gp.push_back(model.predict_mean(Xj));  // a failed inner factorisation falls back to the full fit
     }
-    out.constant.push_back(Eigen::VectorXd::Constant(yj.size(), y.mean()));
+    out.constant.push_back(constant_prediction(constant_level(rest, dof, cv), cv.constant, *train[j]));
   }
   return out;
 }

@@ -78,9 +78,18 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                             const std::string& feature, int dof, int kappa, const CvStage& cv);
 
-/// The correction's xi* under `choice` and its factor `scale`, given the GP's predicted mean for
-/// the same rows.
-Eigen::VectorXd corrected_prediction(const gp::GpModel& model, Correction choice, const Eigen::VectorXd& gp_mean,
+/// The constant candidate learned on `train` for column `dof` of xi, from the targets as the fit
+/// sees them (clipped, cv.target_clip): their mean (ConstantModel::kPerWindow) or their sum over
+/// the summed window lengths, a rate per metre (kPerMetre; 0 where the odometry never moved).
+double constant_level(const std::vector<const SequenceData*>& train, int dof, const CvStage& cv);
+
+/// That constant's prediction for the windows of `d`: `level` for every row, or `level` times the
+/// window's length.
+Eigen::VectorXd constant_prediction(double level, ConstantModel model, const SequenceData& d);
+
+/// The correction's xi* under `choice` and its factor `scale`, given the GP's and the constant's
+/// predictions for the same rows.
+Eigen::VectorXd corrected_prediction(const Eigen::VectorXd& constant, Correction choice, const Eigen::VectorXd& gp_mean,
                                      double scale = 1.0);
 
 /// Centred moving average over `window` rows (shrinking at the ends).

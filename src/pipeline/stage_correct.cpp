@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <optional>
 
 #include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
@@ -92,6 +93,7 @@ void run_train(const StageContext& ctx) {
   std::vector<const SequenceData*> all;
   for (const auto& d : data) all.push_back(&d);
   std::vector<gp::GpModel> models(job.cv.dofs.size());
+  std::vector<double> constants(job.cv.dofs.size());
   std::vector<InnerPredictions> inner(job.cv.dofs.size());
   tbb::parallel_for(std::size_t{0}, job.cv.dofs.size(), [&](std::size_t k) {
     Eigen::MatrixXd X;
@@ -100,6 +102,7 @@ void run_train(const StageContext& ctx) {
     stack_training(all, feature, static_cast<int>(job.cv.dofs[k]), job.cv.target_clip, X, y);
     stop_point("train " + to_string(job.cv.dofs[k]) + " (model.h5 is written only when every fit is done)");
     models[k] = gp::fit_gp(X, y, job.cv.gp);
+    constants[k] = constant_level(all, static_cast<int>(job.cv.dofs[k]), job.cv);
     if (job.cv.select_by_inner_cv)
       inner[k] = inner_predictions(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.cv);
   });
@@ -124,8 +127,10 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "inputs", to_string(job.cv.inputs));
     store.set_attribute("/", "input_smoothing", static_cast<std::int64_t>(job.cv.input_smoothing));
     store.set_attribute("/", "slow_inputs", static_cast<std::int64_t>(job.cv.slow_inputs));
+    store.set_attribute("/", "constant_model", to_string(job.cv.constant));
     for (std::size_t k = 0; k < models.size(); ++k) {
       const std::string dof = to_string(job.cv.dofs[k]);
+      store.set_attribute("/", "constant_" + dof, constants[k]);
       store.set_attribute("/", "correction_" + dof, to_string(selections[k].choice));
       store.set_attribute("/", "correction_scale_" + dof, selections[k].scale);
       store.set_attribute(
@@ -151,6 +156,9 @@ void run_apply(const StageContext& ctx) {
   std::vector<std::string> feats;
   std::vector<Correction> choices;
   std::vector<double> scales;
+  // Models written before the constant had a model of its own: the fit's mean target, per window.
+  ConstantModel constant_model = ConstantModel::kPerWindow;
+  std::vector<std::optional<double>> constants;
   int kappa = 0;
   InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
   int smoothing = 0;                         // ... or smoothed ones
@@ -165,6 +173,8 @@ void run_apply(const StageContext& ctx) {
     if (meta.has_attribute("/", "input_smoothing"))
       smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
     if (meta.has_attribute("/", "slow_inputs")) slow_average = static_cast<int>(meta.int_attribute("/", "slow_inputs"));
+    if (meta.has_attribute("/", "constant_model"))
+      constant_model = constant_model_from_string(meta.string_attribute("/", "constant_model"));
     for (Dof d : dofs) {
       // Models written before model selection existed carry no choice: the GP, as then.
       const std::string key = "correction_" + to_string(d);
@@ -172,6 +182,10 @@ void run_apply(const StageContext& ctx) {
                                                      : Correction::kGp);
       const std::string scale_key = "correction_scale_" + to_string(d);  // models before shrinkage: 1
       scales.push_back(meta.has_attribute("/", scale_key) ? meta.double_attribute("/", scale_key) : 1.0);
+      const std::string constant_key = "constant_" + to_string(d);
+      constants.push_back(meta.has_attribute("/", constant_key)
+                              ? std::optional<double>(meta.double_attribute("/", constant_key))
+                              : std::nullopt);
     }
   }
   if (kappa != job.kappa) {
@@ -199,7 +213,10 @@ void run_apply(const StageContext& ctx) {
     std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) {
       models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
-      means[k] = corrected_prediction(models[k], choices[k], means[k], scales[k]);
+      const double level = constants[k].value_or(models[k].y_mean);
+      means[k] = corrected_prediction(
+          constant_prediction(level, constants[k] ? constant_model : ConstantModel::kPerWindow, data), choices[k],
+          means[k], scales[k]);
     }
     const auto xi =
         assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);

@@ -54,7 +54,7 @@ std::optional<gp::GpModel> cached_fit(const fs::path& path, const std::string& g
 
 // One (fold, DOF) of the cross-validation.
 struct DofResult {
-  Eigen::VectorXd gp_mean, mean, var;
+  Eigen::VectorXd gp_mean, constant, mean, var;
   Selection selection;
   gp::GpModel model;
   bool from_cache = false;
@@ -145,6 +145,8 @@ std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& 
       r.model = gp::fit_gp(X, y, cfg);
     }
     r.model.predict(Xs, r.gp_mean, r.var);
+    r.constant = constant_prediction(constant_level(train, static_cast<int>(task.dof), job.cv), job.cv.constant,
+                                     d.data[task.fold]);
     if (job.cv.select_by_inner_cv)
       r.inner = inner_predictions(r.model, train, feature, static_cast<int>(task.dof), job.cv);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -163,7 +165,7 @@ std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& 
       const auto chosen = select_corrections(train, inner, job.kappa, job.cv);
       for (std::size_t k = 0; k < of_fold.size(); ++k) of_fold[k].selection = chosen[k];
     }
-    for (auto& r : of_fold) r.mean = corrected_prediction(r.model, r.selection.choice, r.gp_mean, r.selection.scale);
+    for (auto& r : of_fold) r.mean = corrected_prediction(r.constant, r.selection.choice, r.gp_mean, r.selection.scale);
   });
   progress.finish();
   return results;

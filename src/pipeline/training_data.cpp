@@ -32,6 +32,11 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
     }
     d.inputs[f] = window_inputs(all, job.kappa, window, smoothing, slow_average);
   }
+  d.window_length = window_lengths(read_odometry(job, seq), job.kappa);
+  if (d.window_length.size() != static_cast<Eigen::Index>(d.frames) - job.kappa) {
+    throw InputError("sequence " + seq + ": the odometry has " + std::to_string(d.window_length.size() + job.kappa) +
+                     " poses but the extract stage " + std::to_string(d.frames) + " frames");
+  }
   if (with_errors) {
     if (!store.is_complete(kErrors, job.hash("errors", seq))) {
       throw InputError("sequence " + seq + ": no complete errors stage in " + store.path().string());
@@ -39,6 +44,17 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
     d.xi = store.read_matrix(kErrors + "/xi");
   }
   return d;
+}
+
+Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa) {
+  const auto n = static_cast<Eigen::Index>(odometry.size());
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(std::max<Eigen::Index>(0, n - kappa));
+  for (Eigen::Index tau = kappa; tau < n; ++tau) {
+    const auto a = static_cast<std::size_t>(tau - kappa), b = static_cast<std::size_t>(tau);
+    // |t_b - t_a| rotated into b: the translation of T_b^-1 T_a, without forming the product.
+    out(tau - kappa) = (odometry[a].block<3, 1>(0, 3) - odometry[b].block<3, 1>(0, 3)).norm();
+  }
+  return out;
 }
 
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d) {

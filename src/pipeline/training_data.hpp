@@ -17,6 +17,9 @@ struct SequenceData {
   std::map<std::string, Eigen::MatrixXd> inputs;
   /// xi_err rows for tau = kappa..N-1 (empty without ground truth).
   Eigen::MatrixXd xi;
+  /// Per window tau = kappa..N-1: how far the odometry moved over it, |t| of T_odom(tau, tau-kappa)
+  /// (m). Known without ground truth, so a correction may scale with it.
+  Eigen::VectorXd window_length;
   /// Odometry and ground truth (T_w_velo) and velodyne -> camera, for scoring a correction with
   /// the KITTI metric (set by attach_trajectories; empty otherwise).
   geometry::Trajectory odometry, ground_truth;
@@ -30,6 +33,9 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
 SequenceData load_sequence_data(const Job& job, const std::string& seq, bool with_errors,
                                 const std::set<std::string>& features, InputWindow window, int smoothing,
                                 int slow_average);
+
+/// |t| of T_odom(tau, tau-kappa) for tau = kappa..N-1 (see SequenceData::window_length).
+Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa);
 
 /// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);

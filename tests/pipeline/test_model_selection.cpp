@@ -33,12 +33,14 @@ std::vector<SequenceData> make_sequences(double signal, double offset, double no
     out[s].frames = static_cast<std::size_t>(n);
     out[s].inputs["f"] = x;
     out[s].xi = xi;
+    out[s].window_length = Eigen::VectorXd::Ones(n);
   }
   return out;
 }
 
 // Fits the GP of DOF pitch on feature "f" of every sequence and selects its correction.
-Selection fit_and_select(const std::vector<SequenceData>& seqs, int inducing_points, int kappa) {
+Selection fit_and_select(const std::vector<SequenceData>& seqs, int inducing_points, int kappa,
+                         const CvStage& cv = CvStage{}) {
   std::vector<const SequenceData*> all;
   for (const auto& s : seqs) all.push_back(&s);
   Eigen::MatrixXd X;
@@ -47,7 +49,7 @@ Selection fit_and_select(const std::vector<SequenceData>& seqs, int inducing_poi
   gp::GpConfig cfg;
   cfg.inducing_points = inducing_points;
   cfg.restarts = 1;
-  return select_correction(gp::fit_gp(X, y, cfg), all, "f", 4, kappa, CvStage{});
+  return select_correction(gp::fit_gp(X, y, cfg), all, "f", 4, kappa, cv);
 }
 
 Selection select(const std::vector<SequenceData>& seqs) { return fit_and_select(seqs, 32, 2); }
@@ -88,11 +90,12 @@ TEST(ModelSelection, ChoicesRoundTripThroughTheirNames) {
   EXPECT_THROW(correction_from_string("sometimes"), std::exception);
 }
 
-// Drift scoring, with real trajectories: a drive along x at 1 m a frame whose odometry carries a
-// constant pitch error per frame (plus noise), as a miscalibrated lidar's does.
+// Drift scoring, with real trajectories: a drive along x at `speed` m a frame whose odometry carries a
+// constant pitch error per metre (plus noise), as a miscalibrated lidar's does.
 namespace {
 
-SequenceData drive(const std::string& name, double pitch_per_frame, std::uint32_t seed, int kappa = 5) {
+SequenceData drive(const std::string& name, double pitch_per_metre, std::uint32_t seed, int kappa = 5,
+                   double speed = 1.0) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 2e-5);
   const int n = 400;
@@ -102,11 +105,11 @@ SequenceData drive(const std::string& name, double pitch_per_frame, std::uint32_
     gt.push_back(T);
     odom.push_back(O);
     geometry::Vec6 step = geometry::Vec6::Zero();
-    step(0) = 1.0;
+    step(0) = speed;
     step(5) = 0.002;  // a gentle curve, so the segments are not all alike
     const geometry::Mat4 dT = geometry::se3_exp(step);
     geometry::Vec6 err = geometry::Vec6::Zero();
-    err(4) = pitch_per_frame + noise(rng);
+    err(4) = pitch_per_metre * speed + noise(rng);
     T = T * dT;
     O = O * dT * geometry::se3_exp(err);
   }
@@ -120,6 +123,7 @@ SequenceData drive(const std::string& name, double pitch_per_frame, std::uint32_
   d.inputs["f"] = Eigen::MatrixXd::NullaryExpr(d.xi.rows(), 1, [&] { return u(rng); });  // uninformative
   d.odometry = odom;
   d.ground_truth = gt;
+  d.window_length = window_lengths(odom, kappa);
   return d;
 }
 
@@ -151,4 +155,56 @@ TEST(ModelSelectionByDrift, RefusesWithTooFewTrainingSequences) {
   const auto s = select_by_drift({drive("a", 1e-4, 1), drive("b", 1.1e-4, 2)});
   EXPECT_EQ(s.choice, Correction::kNone);
   EXPECT_NE(s.reason.find("selection_min_sequences"), std::string::npos) << s.reason;
+}
+
+// The sensor's bias drifts the odometry per metre: a drive at half the speed gets half the error a
+// window. The per-metre constant learned on faster drives predicts a slow one; the per-window
+// mean of the others overshoots it.
+TEST(ConstantModel, PerMetreFollowsTheHeldOutDrivesSpeed) {
+  const std::vector<SequenceData> seqs = {drive("slow", 1e-4, 1, 5, 0.4), drive("a", 1e-4, 2, 5, 1.0),
+                                          drive("b", 1e-4, 3, 5, 1.5), drive("c", 1e-4, 4, 5, 2.0)};
+  const std::vector<const SequenceData*> others = {&seqs[1], &seqs[2], &seqs[3]};
+  const double own = seqs[0].xi.col(4).mean();
+  CvStage cv;
+  cv.constant = ConstantModel::kPerMetre;
+  const double per_metre = constant_prediction(constant_level(others, 4, cv), cv.constant, seqs[0]).mean();
+  EXPECT_NEAR(constant_level(others, 4, cv), 1e-4, 5e-6);
+  EXPECT_NEAR(per_metre, own, 0.05 * std::abs(own));
+  cv.constant = ConstantModel::kPerWindow;
+  const double per_window = constant_prediction(constant_level(others, 4, cv), cv.constant, seqs[0]).mean();
+  EXPECT_GT(per_window, 3.0 * own);  // the others' windows are 2.5 to 5 times as long
+}
+
+TEST(ConstantModel, PerMetreLetsTheSelectionCorrectDrivesOfMixedSpeed) {
+  const std::vector<SequenceData> seqs = {drive("a", 1e-4, 1, 5, 0.3), drive("b", 1e-4, 2, 5, 1.0),
+                                          drive("c", 1e-4, 3, 5, 2.0), drive("d", 1e-4, 4, 5, 0.6),
+                                          drive("e", 1e-4, 5, 5, 1.5)};
+  CvStage cv;
+  cv.constant = ConstantModel::kPerMetre;
+  const auto per_metre = fit_and_select(seqs, 16, 5, cv);
+  cv.constant = ConstantModel::kPerWindow;
+  const auto per_window = fit_and_select(seqs, 16, 5, cv);
+  ASSERT_TRUE(per_metre.scored_by_drift);
+  EXPECT_EQ(per_metre.choice, Correction::kConstant) << per_metre.reason;
+  EXPECT_GE(per_metre.scale, 0.75) << per_metre.reason;
+  EXPECT_GT(per_metre.joint_gain, 0.5) << per_metre.reason;
+  EXPECT_GT(per_metre.joint_gain, per_window.joint_gain + 0.1) << per_window.reason;
+}
+
+TEST(ConstantModel, WindowLengthsAreTheOdometrysDisplacementOverKappaFrames) {
+  geometry::Trajectory odom;
+  for (int k = 0; k < 6; ++k) {
+    geometry::Vec6 v = geometry::Vec6::Zero();
+    v(0) = 0.5 * k * k;  // accelerating along x, turning: the length must not depend on the heading
+    v(5) = 0.3 * k;
+    odom.push_back(geometry::se3_exp(v));
+  }
+  const Eigen::VectorXd L = window_lengths(odom, 2);
+  ASSERT_EQ(L.size(), 4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const geometry::Mat4 relative = odom[i + 2].inverse() * odom[i];
+    const double length = relative.topRightCorner<3, 1>().norm();
+    EXPECT_NEAR(L(static_cast<Eigen::Index>(i)), length, 1e-9);
+  }
+  EXPECT_GT(L(3), L(0));
 }

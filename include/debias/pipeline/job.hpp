@@ -123,6 +123,15 @@ enum class InputWindow { kFrame, kKappa };
 InputWindow input_window_from_string(const std::string& s);
 std::string to_string(InputWindow w);
 
+/// Beyond the paper: what the `constant` correction candidate predicts for a window. per_window:
+/// the training windows' mean error, the same for every window. per_metre: the training errors'
+/// rate per metre the odometry travelled (sum of errors / sum of window lengths) times the window's
+/// own length, so a slow or stopped stretch gets a small correction and a fast one a large one: the
+/// sensor's biases drift the odometry per metre driven, not per frame (results/suite/README.md).
+enum class ConstantModel { kPerWindow, kPerMetre };
+ConstantModel constant_model_from_string(const std::string& s);
+std::string to_string(ConstantModel m);
+
 struct CvStage {
   std::vector<Dof> dofs = {Dof::kZ, Dof::kRoll, Dof::kPitch};
   /// Every DOF has one, so that which DOF are corrected does not change what a fit sees.
@@ -156,6 +165,8 @@ struct CvStage {
   /// the pooled training errors per DOF, so that transient registration failures (the errors'
   /// heavy tails) do not become the "bias" the GP learns. 0 = off, the paper's setting.
   double target_clip = 3.0;
+  /// Beyond the paper: see ConstantModel.
+  ConstantModel constant = ConstantModel::kPerMetre;
   /// Model selection: the paired t statistic of the inner-CV gain a correction needs over no
   /// correction. 1 is the one-standard-error rule (Hastie et al., ESL 7.10); 2 is stricter.
   double selection_min_t = 1.0;
