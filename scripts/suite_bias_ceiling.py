@@ -12,13 +12,16 @@ rows):
   population the mean window error of all sequences of the configuration, held-out one included:
             the bias a perfect cross-sequence learner would know (a ceiling, not a method)
   own       each sequence's own mean error (diagnose's oracle constant)
+  ... per metre  the same errors as a rate per metre the odometry moved (sum of the window errors
+            over the sum of the window lengths), applied to each window times its own length
+            (what `stages.cv.constant: per_metre` predicts)
   oracle    each sequence's own window errors (diagnose's oracle z, roll, pitch)
 
 for the DOF sets z/roll/pitch and pitch alone, with the share of the total gain of `oracle` each
 reaches and the worst sequence's relative change. Then the frontier over the whole suite: the
 population's bias applied at a fraction of its size (the shrinkage a selection may choose), the
 mean share of the oracle's gain it captures against how many configurations it leaves with a
-sequence made worse by more than 10 %. It also asks whether the spread of the
+sequence made worse by more than 10 %, per window and per metre. It also asks whether the spread of the
 sequences' mean errors is more than the odometry's own frame-to-frame noise makes: per DOF, the
 spread the sequence means would have if the window errors were the overlapping sums of white
 per-frame noise (long-run variance from the autocovariances at lags below kappa), against the
@@ -117,7 +120,10 @@ def load(job_path):
         gt = np.loadtxt(os.path.join(out_dir, "poses", "ground_truth", name + ".txt")).reshape(-1, 3, 4)
         gt = np.concatenate([gt, np.tile([[[0, 0, 0, 1]]], (len(gt), 1, 1))], axis=1)
         poses = os.path.normpath(os.path.join(os.path.dirname(job_path), "..", "..", s["poses"]))
-        seqs.append({"name": name, "odom": odom, "xi": xi, "gt_cam": gt[: len(odom)], "Tr": read_tr(poses)})
+        # |t| of T_odom(tau, tau-kappa): the window's length, as pipeline::window_lengths.
+        length = np.linalg.norm(odom[kappa:, :3, 3] - odom[:-kappa, :3, 3], axis=1)
+        seqs.append({"name": name, "odom": odom, "xi": xi, "gt_cam": gt[: len(odom)], "Tr": read_tr(poses),
+                     "length": length})
     return job, kappa, seqs
 
 
@@ -147,9 +153,9 @@ def noise_spread(seqs, kappa):
     return observed, np.sqrt(np.mean(predicted, axis=0))
 
 
-def best_within(frontier, dofs_name, harm=0.1):
+def best_within(frontier, dofs_name, model, harm=0.1):
     """Per configuration, the capture of the largest fraction whose worst sequence is within harm."""
-    per_scale = sorted((sc, v) for (d, sc), v in frontier.items() if d == dofs_name)
+    per_scale = sorted((sc, v) for (d, m, sc), v in frontier.items() if d == dofs_name and m == model)
     best = [0.0] * len(per_scale[0][1])
     for _, v in per_scale:
         for i, (capture, worst) in enumerate(v):
@@ -171,12 +177,20 @@ def main():
         cfg = os.path.splitext(os.path.basename(job_path))[0]
         all_xi = np.vstack([q["xi"] for q in seqs])
         population = all_xi.mean(0)
+        population_rate = all_xi.sum(0) / sum(q["length"].sum() for q in seqs)
 
         def constant(value_of, mask):
             return [np.tile(np.where(mask, value_of(i), 0.0), (len(q["xi"]), 1)) for i, q in enumerate(seqs)]
 
         def others(i):
             return np.vstack([q["xi"] for j, q in enumerate(seqs) if j != i]).mean(0)
+
+        def per_metre(rate_of, mask):
+            return [np.where(mask, rate_of(i), 0.0)[None, :] * q["length"][:, None] for i, q in enumerate(seqs)]
+
+        def others_rate(i):
+            rest = [q for j, q in enumerate(seqs) if j != i]
+            return sum(q["xi"].sum(0) for q in rest) / sum(q["length"].sum() for q in rest)
 
         base, base_per = drift(seqs, [None] * len(seqs), kappa)
         results = {}
@@ -186,6 +200,8 @@ def main():
                 "others": constant(others, mask),
                 "population": constant(lambda i: population, mask),
                 "own": constant(lambda i: seqs[i]["xi"].mean(0), mask),
+                "others per metre": per_metre(others_rate, mask),
+                "population per metre": per_metre(lambda i: population_rate, mask),
                 "oracle": [np.where(mask, q["xi"], 0.0) for q in seqs],
             }
             for v, rows in variants.items():
@@ -195,12 +211,15 @@ def main():
         for dofs_name, dofs in [("z/roll/pitch", [2, 3, 4]), ("pitch", [4])]:
             mask = np.isin(np.arange(6), dofs)
             for scale in scales:
-                t, per = drift(seqs, constant(lambda i: scale * population, mask), kappa)
-                frontier.setdefault((dofs_name, scale), []).append(((base - t) / oracle_gain,
-                                                                    np.nanmax(per / base_per - 1)))
+                for model, rows in [("per window", constant(lambda i: scale * population, mask)),
+                                    ("per metre", per_metre(lambda i: scale * population_rate, mask))]:
+                    t, per = drift(seqs, rows, kappa)
+                    frontier.setdefault((dofs_name, model, scale), []).append(((base - t) / oracle_gain,
+                                                                               np.nanmax(per / base_per - 1)))
         cells = []
-        for key in [("z/roll/pitch", "others"), ("z/roll/pitch", "population"), ("pitch", "others"),
-                    ("pitch", "population"), ("z/roll/pitch", "own"), ("z/roll/pitch", "oracle")]:
+        for key in [("z/roll/pitch", "others"), ("z/roll/pitch", "population"), ("z/roll/pitch", "others per metre"),
+                    ("z/roll/pitch", "population per metre"), ("pitch", "others"), ("pitch", "population"),
+                    ("z/roll/pitch", "own"), ("z/roll/pitch", "oracle")]:
             t, worst = results[key]
             cells.append(f"{100 * (t / base - 1):+.1f} % ({100 * (base - t) / oracle_gain:.0f} %; worst {100 * worst:+.0f} %)")
         rows_md.append(f"| `{cfg}` | {len(seqs)} | {base:.4f} % | " + " | ".join(cells) + " |")
@@ -216,18 +235,21 @@ def main():
           "not a method: it knows the mean error of all sequences of the configuration, the held-out one",
           "included.", "",
           "| configuration | seqs | uncorrected | others' constant z/roll/pitch | population z/roll/pitch |"
+          " others' per metre z/roll/pitch | population per metre z/roll/pitch |"
           " others' constant pitch | population pitch | own constant z/roll/pitch | oracle z/roll/pitch |",
-          "|---|---|---|---|---|---|---|---|---|"] + rows_md + [
+          "|---|---|---|---|---|---|---|---|---|---|---|"] + rows_md + [
           "", "## The frontier: the population's bias, shrunk", "",
-          "Over the configurations above: the population's mean error applied at a fraction of its size,",
-          "the mean share of the oracle z/roll/pitch gain it captures, and how many configurations then",
-          "have a sequence made worse by more than 10 % (issue #16's per-sequence check).", "",
-          "| DOF | fraction | captured of the oracle (mean) | configurations failing the 10 % check | worst sequence |",
-          "|---|---|---|---|---|"] + [
-          f"| {d} | {s} | {100 * np.mean([c for c, _ in v]):.0f} % | {sum(w > 0.1 for _, w in v)} of {len(v)} |"
-          f" {100 * max(w for _, w in v):+.0f} % |" for (d, s), v in frontier.items()] + [
-          f"| {d} | per configuration the largest within the check (an oracle selection) | "
-          f"{100 * np.mean(best_within(frontier, d)):.0f} % | 0 of {len(rows_md)} | |" for d in ["z/roll/pitch", "pitch"]] + [
+          "Over the configurations above: the population's bias (its mean error per window, or its rate",
+          "per metre times each window's length) applied at a fraction of its size, the mean share of the",
+          "oracle z/roll/pitch gain it captures, and how many configurations then have a sequence made",
+          "worse by more than 10 % (issue #16's per-sequence check).", "",
+          "| DOF | bias | fraction | captured of the oracle (mean) | configurations failing the 10 % check | worst sequence |",
+          "|---|---|---|---|---|---|"] + [
+          f"| {d} | {m} | {s} | {100 * np.mean([c for c, _ in v]):.0f} % | {sum(w > 0.1 for _, w in v)} of {len(v)} |"
+          f" {100 * max(w for _, w in v):+.0f} % |" for (d, m, s), v in sorted(frontier.items())] + [
+          f"| {d} | {m} | per configuration the largest within the check (an oracle selection) | "
+          f"{100 * np.mean(best_within(frontier, d, m)):.0f} % | 0 of {len(rows_md)} | |"
+          for d in ["z/roll/pitch", "pitch"] for m in ["per window", "per metre"]] + [
           "", "## Is the spread of the sequences' mean errors more than the odometry's own noise?", "",
           "Per DOF: the observed standard deviation of the sequences' mean window errors / the one the",
           "window errors' own frame-to-frame noise predicts (overlapping windows of white per-frame",
