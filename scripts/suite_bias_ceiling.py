@@ -119,10 +119,12 @@ def load(job_path):
             xi = f["errors/xi"][()]
         gt = np.loadtxt(os.path.join(out_dir, "poses", "ground_truth", name + ".txt")).reshape(-1, 3, 4)
         gt = np.concatenate([gt, np.tile([[[0, 0, 0, 1]]], (len(gt), 1, 1))], axis=1)
-        poses = os.path.normpath(os.path.join(os.path.dirname(job_path), "..", "..", s["poses"]))
+        # A synthetic path (`path:` instead of `poses:`) uses the simulator's KITTI 00 calibration.
+        tr = (read_tr(os.path.normpath(os.path.join(os.path.dirname(job_path), "..", "..", s["poses"])))
+              if "poses" in s else KITTI00_TR)
         # |t| of T_odom(tau, tau-kappa): the window's length, as pipeline::window_lengths.
         length = np.linalg.norm(odom[kappa:, :3, 3] - odom[:-kappa, :3, 3], axis=1)
-        seqs.append({"name": name, "odom": odom, "xi": xi, "gt_cam": gt[: len(odom)], "Tr": read_tr(poses),
+        seqs.append({"name": name, "odom": odom, "xi": xi, "gt_cam": gt[: len(odom)], "Tr": tr,
                      "length": length})
     return job, kappa, seqs
 
