@@ -93,6 +93,92 @@ Hyperparameters exact_subset_start(const Eigen::MatrixXd& Xs, const Eigen::Vecto
   return r.ok ? r.h : starts.front();
 }
 
+void check_training_data(const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
+  if (X.rows() != y.size())
+    throw InputError("gp fit: X has " + std::to_string(X.rows()) + " rows but y has " + std::to_string(y.size()));
+  if (X.rows() < 2 || X.cols() < 1) throw InputError("gp fit: need at least 2 points and 1 input");
+  if (!X.allFinite() || !y.allFinite()) throw InputError("gp fit: non-finite training data");
+}
+
+// Sets the model's input and output scaling and returns the centre of the log length-scale
+// prior: the log std of each input in the units the GP sees (a constant input counts as 1).
+Eigen::VectorXd set_scaling(GpModel& model, const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool standardize) {
+  const Eigen::Index D = X.cols();
+  model.x_mean = Eigen::RowVectorXd::Zero(D);
+  model.x_scale = Eigen::RowVectorXd::Ones(D);
+  Eigen::VectorXd log_std_x(D);
+  for (Eigen::Index d = 0; d < D; ++d) {
+    const double s = stddev(X.col(d));
+    log_std_x(d) = std::log(s > 0.0 ? s : 1.0);
+  }
+  if (standardize) {
+    model.x_mean = X.colwise().mean();
+    model.x_scale = log_std_x.array().exp().matrix().transpose();
+    model.y_mean = y.mean();
+    const double sy = stddev(y);
+    model.y_scale = sy > 0.0 ? sy : 1.0;
+    log_std_x.setZero();
+  }
+  return log_std_x;
+}
+
+// Whether the model predicts from inducing inputs (VFE, or a subset fit predicting with the full data).
+bool predicts_with_vfe(const GpConfig& config) {
+  return config.method == Method::Vfe ||
+         (config.method == Method::SubsetOfData && config.subset_predict == SubsetPredict::FullVfe);
+}
+
+// The rows the hyperparameters are fitted on; empty = all n.
+std::vector<Eigen::Index> hyper_rows(const GpConfig& config, Eigen::Index n) {
+  if (config.method == Method::SubsetOfData && n > config.subset_size)
+    return random_subset(n, config.subset_size, config.seed);
+  if (config.method == Method::Vfe && config.hyper_subset > 0 && n > config.hyper_subset)
+    return random_subset(n, config.hyper_subset, config.seed);
+  return {};
+}
+
+// The objective the restarts maximize; it keeps references to Xh, yh and Z.
+detail::Objective make_objective(const GpConfig& config, const Eigen::MatrixXd& Xh, const Eigen::VectorXd& yh,
+                                 const Eigen::MatrixXd& Z, double std_y, const Eigen::VectorXd& log_std_x) {
+  detail::Objective obj;
+  obj.noise_floor = config.noise_floor * std_y;
+  obj.prior_sd = config.length_prior_sd;
+  obj.prior_mean = log_std_x;
+  if (config.method == Method::Vfe) {
+    obj.make_lml = [&Xh, &yh, &Z]() -> detail::Objective::Lml {
+      auto ws = std::make_shared<VfeWorkspace>();
+      return [&Xh, &yh, &Z, ws](const Hyperparameters& h, Eigen::VectorXd* g) {
+        return vfe_bound(Xh, yh, Z, h, g, ws.get());
+      };
+    };
+  } else {
+    obj.make_lml = [&Xh, &yh]() -> detail::Objective::Lml {
+      auto ws = std::make_shared<ExactWorkspace>();
+      return [&Xh, &yh, ws](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xh, yh, h, g, ws.get()); };
+    };
+  }
+  return obj;
+}
+
+// The posterior at h: on the inducing inputs Z from all data (Xs, ys), or exact on the fitted rows (Xh, yh).
+void set_posterior(GpModel& model, bool full_vfe, const Eigen::MatrixXd& Xs, const Eigen::VectorXd& ys,
+                   const Eigen::MatrixXd& Xh, const Eigen::VectorXd& yh, const Eigen::MatrixXd& Z,
+                   const Hyperparameters& h) {
+  if (full_vfe) {
+    auto post = vfe_posterior(Xs, ys, Z, h);
+    if (!post) throw std::runtime_error("gp fit: VFE posterior failed at the optimum");
+    model.basis = Z;
+    model.weights = std::move(post->weights);
+    model.V = std::move(post->V);
+  } else {
+    auto post = exact_posterior(Xh, yh, h);
+    if (!post) throw std::runtime_error("gp fit: exact posterior failed at the optimum");
+    model.basis = Xh;
+    model.weights = std::move(post->weights);
+    model.V = std::move(post->Vinv);
+  }
+}
+
 }  // namespace
 
 void GpConfig::validate() const {
@@ -108,68 +194,27 @@ void GpConfig::validate() const {
 
 GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfig& config) {
   config.validate();
-  if (X.rows() != y.size())
-    throw InputError("gp fit: X has " + std::to_string(X.rows()) + " rows but y has " + std::to_string(y.size()));
-  if (X.rows() < 2 || X.cols() < 1) throw InputError("gp fit: need at least 2 points and 1 input");
-  if (!X.allFinite() || !y.allFinite()) throw InputError("gp fit: non-finite training data");
+  check_training_data(X, y);
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::Index n = X.rows(), D = X.cols();
 
   GpModel model;
   model.method = config.method;
   model.n_train = static_cast<long>(n);
-  model.x_mean = Eigen::RowVectorXd::Zero(D);
-  model.x_scale = Eigen::RowVectorXd::Ones(D);
-  Eigen::VectorXd log_std_x(D);
-  for (Eigen::Index d = 0; d < D; ++d) {
-    const double s = stddev(X.col(d));
-    log_std_x(d) = std::log(s > 0.0 ? s : 1.0);
-  }
-  if (config.standardize) {
-    model.x_mean = X.colwise().mean();
-    model.x_scale = log_std_x.array().exp().matrix().transpose();
-    model.y_mean = y.mean();
-    const double sy = stddev(y);
-    model.y_scale = sy > 0.0 ? sy : 1.0;
-    log_std_x.setZero();
-  }
+  const Eigen::VectorXd log_std_x = set_scaling(model, X, y, config.standardize);
   const Eigen::MatrixXd Xs = (X.rowwise() - model.x_mean).array().rowwise() / model.x_scale.array();
   const Eigen::VectorXd ys = (y.array() - model.y_mean) / model.y_scale;
   double std_y = stddev(ys);
   if (!(std_y > 0.0)) std_y = 1.0;
 
-  // Data the hyperparameters are fitted on.
-  std::vector<Eigen::Index> hyper_idx;
-  if (config.method == Method::SubsetOfData && n > config.subset_size) {
-    hyper_idx = random_subset(n, config.subset_size, config.seed);
-  } else if (config.method == Method::Vfe && config.hyper_subset > 0 && n > config.hyper_subset) {
-    hyper_idx = random_subset(n, config.hyper_subset, config.seed);
-  }
+  const std::vector<Eigen::Index> hyper_idx = hyper_rows(config, n);
   const Eigen::MatrixXd Xh = hyper_idx.empty() ? Xs : rows(Xs, hyper_idx);
   const Eigen::VectorXd yh = hyper_idx.empty() ? ys : rows(ys, hyper_idx);
+  const bool full_vfe = predicts_with_vfe(config);
   Eigen::MatrixXd Z;
-  if (config.method == Method::Vfe ||
-      (config.method == Method::SubsetOfData && config.subset_predict == SubsetPredict::FullVfe)) {
-    Z = select_inducing_kmeanspp(Xs, config.inducing_points, config.seed + 1);
-  }
+  if (full_vfe) Z = select_inducing_kmeanspp(Xs, config.inducing_points, config.seed + 1);
 
-  detail::Objective obj;
-  obj.noise_floor = config.noise_floor * std_y;
-  obj.prior_sd = config.length_prior_sd;
-  obj.prior_mean = log_std_x;
-  if (config.method == Method::Vfe) {
-    obj.make_lml = [&]() -> detail::Objective::Lml {
-      auto ws = std::make_shared<VfeWorkspace>();
-      return [&Xh, &yh, &Z, ws](const Hyperparameters& h, Eigen::VectorXd* g) {
-        return vfe_bound(Xh, yh, Z, h, g, ws.get());
-      };
-    };
-  } else {
-    obj.make_lml = [&]() -> detail::Objective::Lml {
-      auto ws = std::make_shared<ExactWorkspace>();
-      return [&Xh, &yh, ws](const Hyperparameters& h, Eigen::VectorXd* g) { return exact_lml(Xh, yh, h, g, ws.get()); };
-    };
-  }
+  const detail::Objective obj = make_objective(config, Xh, yh, Z, std_y, log_std_x);
   auto starts = make_starts(log_std_x, std_y, config.restarts, config.seed);
   if (config.method == Method::Vfe && config.vfe_init_subset > 0) {
     starts = {exact_subset_start(Xs, ys, config, obj, starts)};
@@ -181,22 +226,8 @@ GpModel fit_gp(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpConfi
   model.objective = best.lml;
   model.iterations = best.iterations;
   model.evaluations = best.evaluations;
+  set_posterior(model, full_vfe, Xs, ys, Xh, yh, Z, best.h);
 
-  const bool full_vfe = config.method == Method::Vfe ||
-                        (config.method == Method::SubsetOfData && config.subset_predict == SubsetPredict::FullVfe);
-  if (full_vfe) {
-    auto post = vfe_posterior(Xs, ys, Z, best.h);
-    if (!post) throw std::runtime_error("gp fit: VFE posterior failed at the optimum");
-    model.basis = Z;
-    model.weights = std::move(post->weights);
-    model.V = std::move(post->V);
-  } else {
-    auto post = exact_posterior(Xh, yh, best.h);
-    if (!post) throw std::runtime_error("gp fit: exact posterior failed at the optimum");
-    model.basis = Xh;
-    model.weights = std::move(post->weights);
-    model.V = std::move(post->Vinv);
-  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("gp: {} fit, n = {}, D = {}, basis {} points, objective {:.4f}, {} iterations, {} evaluations, {:.2f} s",
                to_string(config.method), n, D, model.basis.rows(), best.lml, best.iterations, best.evaluations, secs);
