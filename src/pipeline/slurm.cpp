@@ -211,31 +211,93 @@ bool still_queued(const std::string& state) {
   return false;
 }
 
-}  // namespace
-
-void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
-  StageContext ctx{job, open_sequences(job), {}};
-  const UnitStates units = unit_states(ctx);
-  const bool cv = runs_cv(ctx);
-
+// One array task per sequence whose extract, odometry and errors are not all complete.
+Batch sequence_batch(const Job& job, const SubmitOptions& o, const UnitStates& units) {
   Batch seqs{"sequences", {}, units.sequences, &job.cluster.sequence, {}};
   for (std::size_t i = 0; i < units.sequences.size(); ++i)
     if (!units.sequence_complete[i]) seqs.tasks.push_back(i);
   seqs.body = "# Array index -> sequence: the job's sequences in order.\n" + table_lines("sequences", units.sequences) +
               "exec " + debias_command(job, o, "run") +
               " --stages extract,odometry,errors --sequence \"${sequences[$SLURM_ARRAY_TASK_ID]}\"\n";
+  return seqs;
+}
 
+// One array task per cv fold not complete.
+Batch fold_batch(const Job& job, const SubmitOptions& o, const UnitStates& units) {
   Batch folds{"folds", {}, units.folds, &job.cluster.fold, {}};
   for (std::size_t i = 0; i < units.folds.size(); ++i)
     if (!units.fold_complete[i]) folds.tasks.push_back(i);
   folds.body = "# Array index -> held-out sequence: the job's sequences with ground truth in order.\n" +
                table_lines("folds", units.folds) + "exec " + debias_command(job, o, "cv") +
                " --fold \"${folds[$SLURM_ARRAY_TASK_ID]}\"\n";
+  return folds;
+}
 
+// One job: the cv merge, then the rest of the run (which skips what the units completed).
+Batch finish_batch(const Job& job, const SubmitOptions& o, bool cv) {
   Batch finish{"finish", {}, {}, &job.cluster.finish, {}};
   if (cv) finish.body += debias_command(job, o, "cv") + " --merge\n";
   finish.body += debias_command(job, o, "run") + "\n";
   if (job.cluster.map) finish.body += debias_command(job, o, "map") + "\n";
+  return finish;
+}
+
+// Units of an earlier submit still queued or running would be submitted twice.
+void refuse_if_still_queued(const Job& job) {
+  const auto job_of = latest_jobs(job);
+  const auto state_of = scheduler_states(job_of);
+  std::string queued;
+  for (const auto& [unit, id] : job_of)
+    if (const auto it = state_of.find(id); it != state_of.end() && still_queued(it->second))
+      queued += (queued.empty() ? "" : ", ") + unit + " (job " + id + " " + it->second + ")";
+  if (!queued.empty())
+    throw InputError("submit " + job.source.string() + ": units of an earlier submit are still queued or running: " +
+                     queued + "; wait for them (debias status --engine slurm) or scancel them, then submit again");
+}
+
+/// sbatch of `script`, after every job in `waits`.
+std::vector<std::string> sbatch_argv(const fs::path& script, const std::vector<std::string>& waits) {
+  std::vector<std::string> argv = {"sbatch", "--parsable"};
+  if (!waits.empty()) {
+    std::string dep = "afterok";
+    for (const auto& w : waits) dep += ":" + w;
+    argv.push_back("--dependency=" + dep);
+    argv.push_back("--kill-on-invalid-dep=yes");
+  }
+  argv.push_back(script.string());
+  return argv;
+}
+
+/// Writes `script` to `path`, runs `argv` and returns the job id sbatch printed.
+std::string submit_script(const fs::path& path, const std::string& script, const std::vector<std::string>& argv) {
+  base::write_file_atomically(path, script);
+  const CommandResult r = run_command(argv);
+  const std::string id = trimmed(r.output).substr(0, trimmed(r.output).find(';'));
+  if (r.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError("sbatch " + path.string() + " failed (exit " + std::to_string(r.status) +
+                     "): " + trimmed(r.output));
+  return id;
+}
+
+/// The units of `b` -> their job id ("<id>_<task>" for an array task), in a record of submitted.json.
+void record_units(json& record, const Batch& b, const std::string& id) {
+  if (b.tasks.empty()) {
+    record["units"][b.name] = id;
+    return;
+  }
+  for (std::size_t t : b.tasks)
+    record["units"][(b.name == "sequences" ? "sequence " : "fold ") + b.table[t]] = id + "_" + std::to_string(t);
+}
+
+}  // namespace
+
+void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
+  StageContext ctx{job, open_sequences(job), {}};
+  const UnitStates units = unit_states(ctx);
+  const bool cv = runs_cv(ctx);
+  const Batch seqs = sequence_batch(job, o, units);
+  const Batch folds = fold_batch(job, o, units);
+  const Batch finish = finish_batch(job, o, cv);
 
   std::vector<const Batch*> todo;
   if (!seqs.tasks.empty()) todo.push_back(&seqs);
@@ -249,16 +311,7 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
     return;
   }
   if (!o.dry_run) {
-    // Units of an earlier submit still queued or running would be submitted twice.
-    const auto job_of = latest_jobs(job);
-    const auto state_of = scheduler_states(job_of);
-    std::string queued;
-    for (const auto& [unit, id] : job_of)
-      if (const auto it = state_of.find(id); it != state_of.end() && still_queued(it->second))
-        queued += (queued.empty() ? "" : ", ") + unit + " (job " + id + " " + it->second + ")";
-    if (!queued.empty())
-      throw InputError("submit " + job.source.string() + ": units of an earlier submit are still queued or running: " +
-                       queued + "; wait for them (debias status --engine slurm) or scancel them, then submit again");
+    refuse_if_still_queued(job);
     fs::create_directories(slurm_dir(job) / "logs");
   }
 
@@ -269,38 +322,21 @@ void submit_slurm(const Job& job, const SubmitOptions& o, std::ostream& out) {
   for (const Batch* b : todo) {
     const std::string script = sbatch_header(job, o, *b) + b->body;
     const fs::path path = fs::absolute(slurm_dir(job) / (b->name + ".sbatch"));
-    std::vector<std::string> argv = {"sbatch", "--parsable"};
-    if (!waits.empty()) {
-      std::string dep = "afterok";
-      for (const auto& w : waits) dep += ":" + w;
-      argv.push_back("--dependency=" + dep);
-      argv.push_back("--kill-on-invalid-dep=yes");
-    }
-    argv.push_back(path.string());
-    std::string shown;
-    for (const auto& a : argv) shown += (shown.empty() ? "" : " ") + a;
+    const std::vector<std::string> argv = sbatch_argv(path, waits);
     if (o.dry_run) {
+      std::string shown;
+      for (const auto& a : argv) shown += (shown.empty() ? "" : " ") + a;
       out << "--- " << path.string() << "\n" << script << "--- $ " << shown << "\n";
       waits.push_back("<" + b->name + " job id>");
       continue;
     }
-    base::write_file_atomically(path, script);
-    const CommandResult r = run_command(argv);
-    const std::string id = trimmed(r.output).substr(0, trimmed(r.output).find(';'));
-    if (r.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("sbatch " + path.string() + " failed (exit " + std::to_string(r.status) +
-                       "): " + trimmed(r.output));
+    const std::string id = submit_script(path, script, argv);
     std::string after;
     for (const auto& w : waits) after += (after.empty() ? " (after " : ", ") + w;
     const std::size_t n = b->tasks.size();
     out << "submitted " << b->name << (n == 0 ? "" : " (" + std::to_string(n) + (n == 1 ? " task)" : " tasks)"))
         << " as job " << id << (after.empty() ? "" : after + ")") << "\n";
-    if (b->tasks.empty()) {
-      record["units"][b->name] = id;
-    } else {
-      for (std::size_t t : b->tasks)
-        record["units"][(b->name == "sequences" ? "sequence " : "fold ") + b->table[t]] = id + "_" + std::to_string(t);
-    }
+    record_units(record, *b, id);
     waits.push_back(id);
     // Recorded after each sbatch: if a later one fails, the jobs already queued are still known.
     base::write_file_atomically(submitted_path(job), all.dump(2) + "\n");
