@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include <fmt/format.h>
@@ -139,6 +140,85 @@ Selection select_by_low_pass(const std::vector<const SequenceData*>& train, cons
   return s;
 }
 
+using JointDrift = std::function<std::vector<double>(const std::vector<Candidate>&)>;
+
+// Do no harm: a joint correction is admissible only if no inner held-out sequence's drift grows
+// by more than selection_max_harm and its mean relative gain has a paired t above
+// selection_min_t. The held-out sequence is one more draw from the population the inner
+// sequences sample: its relative change is predicted as mean + q sd sqrt(1 + 1/n) with q the
+// Student-t quantile at selection_harm_level (n - 1 degrees of freedom), and that bound must not
+// exceed the harm budget either. With few sequences q is large, so only a correction that helps
+// every inner sequence by a similar amount passes.
+bool admissible(const RelativeGain& g, const CvStage& cv) {
+  if (g.sequences < 2 || g.mean <= 0 || g.t <= cv.selection_min_t || g.worst > cv.selection_max_harm) return false;
+  const double n = static_cast<double>(g.sequences);
+  const double q = boost::math::quantile(boost::math::students_t(n - 1.0), cv.selection_harm_level);
+  return -g.mean + q * g.sd * std::sqrt(1.0 + 1.0 / n) <= cv.selection_max_harm;
+}
+
+// DOF are coupled (a pitch error tilts the translation, so z alone may only help beside pitch),
+// hence coordinate ascent over the DOF on the joint drift, two passes. Returns the gain of the
+// final `state`.
+RelativeGain coordinate_ascent(std::vector<Candidate>& state, const std::vector<double>& none, const JointDrift& drift,
+                               const std::vector<InnerPredictions>& inner, const CvStage& cv) {
+  std::vector<Candidate> options = {{Correction::kNone, 0.0}};
+  for (Correction c : {Correction::kConstant, Correction::kGp})
+    for (double scale : cv.selection_scales) options.push_back({c, scale});
+  RelativeGain current;
+  for (int pass = 0; pass < 2; ++pass) {
+    bool changed = false;
+    for (std::size_t k = 0; k < inner.size(); ++k) {
+      for (const Candidate& option : options) {
+        if (option == state[k]) continue;
+        auto trial = state;
+        trial[k] = option;
+        if (std::ranges::all_of(trial, [](const Candidate& c) { return c.choice == Correction::kNone; })) continue;
+        const auto d = drift(trial);
+        const RelativeGain g = relative_gain(none, d);
+        if (spdlog::should_log(spdlog::level::debug)) {
+          std::string per;
+          for (std::size_t j = 0; j < d.size(); ++j) per += fmt::format(" {:+.1f}", 100.0 * (d[j] / none[j] - 1.0));
+          spdlog::debug("selection: dof {} {} x{}: gain {:.3f} t {:.2f} worst {:+.3f}; inner changes (%){}",
+                        inner[k].dof, to_string(option.choice), option.scale, g.mean, g.t, g.worst, per);
+        }
+        if (admissible(g, cv) && g.mean > current.mean + 1e-9) state = trial, current = g, changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return current;
+}
+
+// For the record: DOF k's best constant and GP given the other DOF's choices in `state`.
+void score_alternatives(Selection& s, std::size_t k, const std::vector<Candidate>& state,
+                        const std::vector<double>& none, const JointDrift& drift, const CvStage& cv) {
+  for (Correction c : {Correction::kConstant, Correction::kGp}) {
+    double* score = c == Correction::kGp ? &s.score_gp : &s.score_constant;
+    double* t = c == Correction::kGp ? &s.t_gp : &s.t_constant;
+    double* worst = c == Correction::kGp ? &s.worst_gp : &s.worst_constant;
+    double* scale = c == Correction::kGp ? &s.scale_gp : &s.scale_constant;
+    *score = -1e300;
+    for (double f : cv.selection_scales) {
+      auto trial = state;
+      trial[k] = {c, f};
+      const RelativeGain g = relative_gain(none, drift(trial));
+      if (g.mean > *score) *score = g.mean, *t = g.t, *worst = g.worst, *scale = f;
+    }
+  }
+}
+
+std::string selection_reason(const Selection& s, const RelativeGain& joint, const CvStage& cv) {
+  if (s.choice == Correction::kNone)
+    return "no correction of this DOF improved the inner held-out sequences' drift consistently (paired t > " +
+           fmt_number(cv.selection_min_t) + ") while neither one of them nor the predicted held-out sequence (" +
+           fmt_number(100.0 * cv.selection_harm_level) + " % bound) got worse by more than " +
+           fmt_number(100.0 * cv.selection_max_harm) + " %";
+  return to_string(s.choice) + " scaled by " + fmt_number(s.scale) + "; with the other DOF's choices the " +
+         "inner-CV drift gain is " + fmt_number(100.0 * joint.mean) + " % (t " + fmt_number(joint.t) +
+         "), neither an inner sequence nor the predicted held-out one worse by more than " +
+         fmt_number(100.0 * cv.selection_max_harm) + " %";
+}
+
 }  // namespace
 
 InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
@@ -190,7 +270,7 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
   const bool have_trajectories =
       std::all_of(train.begin(), train.end(), [](const SequenceData* q) { return !q->odometry.empty(); });
   std::vector<Candidate> state(inner.size());
-  const auto drift = [&](const std::vector<Candidate>& st) {
+  const JointDrift drift = [&](const std::vector<Candidate>& st) {
     return drift_after(train, rows_of(train, inner, st), kappa);
   };
   const std::vector<double> none = have_trajectories ? drift(state) : std::vector<double>{};
@@ -198,77 +278,15 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
     for (std::size_t k = 0; k < inner.size(); ++k) out[k] = select_by_low_pass(train, inner[k], kappa);
     return out;
   }
-  // Do no harm: a joint correction is admissible only if no inner held-out sequence's drift grows
-  // by more than selection_max_harm and its mean relative gain has a paired t above
-  // selection_min_t. DOF are coupled (a pitch error tilts the translation, so z alone may only
-  // help beside pitch), hence coordinate ascent over the DOF on the joint drift, two passes.
-  // The held-out sequence is one more draw from the population the inner sequences sample: its
-  // relative change is predicted as mean + q sd sqrt(1 + 1/n) with q the Student-t quantile at
-  // selection_harm_level (n - 1 degrees of freedom), and that bound must not exceed the harm
-  // budget either. With few sequences q is large, so only a correction that helps every inner
-  // sequence by a similar amount passes.
-  const auto admissible = [&](const RelativeGain& g) {
-    if (g.sequences < 2 || g.mean <= 0 || g.t <= cv.selection_min_t || g.worst > cv.selection_max_harm) return false;
-    const double n = static_cast<double>(g.sequences);
-    const double q = boost::math::quantile(boost::math::students_t(n - 1.0), cv.selection_harm_level);
-    return -g.mean + q * g.sd * std::sqrt(1.0 + 1.0 / n) <= cv.selection_max_harm;
-  };
-  std::vector<Candidate> options = {{Correction::kNone, 0.0}};
-  for (Correction c : {Correction::kConstant, Correction::kGp})
-    for (double scale : cv.selection_scales) options.push_back({c, scale});
-  RelativeGain current;
-  for (int pass = 0; pass < 2; ++pass) {
-    bool changed = false;
-    for (std::size_t k = 0; k < inner.size(); ++k) {
-      for (const Candidate& option : options) {
-        if (option == state[k]) continue;
-        auto trial = state;
-        trial[k] = option;
-        if (std::ranges::all_of(trial, [](const Candidate& c) { return c.choice == Correction::kNone; })) continue;
-        const auto d = drift(trial);
-        const RelativeGain g = relative_gain(none, d);
-        if (spdlog::should_log(spdlog::level::debug)) {
-          std::string per;
-          for (std::size_t j = 0; j < d.size(); ++j) per += fmt::format(" {:+.1f}", 100.0 * (d[j] / none[j] - 1.0));
-          spdlog::debug("selection: dof {} {} x{}: gain {:.3f} t {:.2f} worst {:+.3f}; inner changes (%){}",
-                        inner[k].dof, to_string(option.choice), option.scale, g.mean, g.t, g.worst, per);
-        }
-        if (admissible(g) && g.mean > current.mean + 1e-9) state = trial, current = g, changed = true;
-      }
-    }
-    if (!changed) break;
-  }
+  const RelativeGain current = coordinate_ascent(state, none, drift, inner, cv);
   for (std::size_t k = 0; k < inner.size(); ++k) {
     Selection& s = out[k];
     s.scored_by_drift = true;
     s.choice = state[k].choice;
     s.scale = state[k].choice == Correction::kNone ? 1.0 : state[k].scale;
     s.joint_gain = current.mean, s.joint_t = current.t, s.joint_worst = current.worst;
-    // For the record: this DOF's best constant and GP given the other DOF's choices.
-    for (Correction c : {Correction::kConstant, Correction::kGp}) {
-      double* score = c == Correction::kGp ? &s.score_gp : &s.score_constant;
-      double* t = c == Correction::kGp ? &s.t_gp : &s.t_constant;
-      double* worst = c == Correction::kGp ? &s.worst_gp : &s.worst_constant;
-      double* scale = c == Correction::kGp ? &s.scale_gp : &s.scale_constant;
-      *score = -1e300;
-      for (double f : cv.selection_scales) {
-        auto trial = state;
-        trial[k] = {c, f};
-        const RelativeGain g = relative_gain(none, drift(trial));
-        if (g.mean > *score) *score = g.mean, *t = g.t, *worst = g.worst, *scale = f;
-      }
-    }
-    if (s.choice == Correction::kNone) {
-      s.reason = "no correction of this DOF improved the inner held-out sequences' drift consistently (paired t > " +
-                 fmt_number(cv.selection_min_t) + ") while neither one of them nor the predicted held-out sequence (" +
-                 fmt_number(100.0 * cv.selection_harm_level) + " % bound) got worse by more than " +
-                 fmt_number(100.0 * cv.selection_max_harm) + " %";
-    } else {
-      s.reason = to_string(s.choice) + " scaled by " + fmt_number(s.scale) + "; with the other DOF's choices the " +
-                 "inner-CV drift gain is " + fmt_number(100.0 * current.mean) + " % (t " + fmt_number(current.t) +
-                 "), neither an inner sequence nor the predicted held-out one worse by more than " +
-                 fmt_number(100.0 * cv.selection_max_harm) + " %";
-    }
+    score_alternatives(s, k, state, none, drift, cv);
+    s.reason = selection_reason(s, current, cv);
   }
   return out;
 }
