@@ -30,50 +30,81 @@ void prepare(const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
 }
 
+// Distance travelled up to each pose.
+std::vector<double> path_lengths(const Trajectory& poses) {
+  std::vector<double> dist(poses.size(), 0.0);
+  for (std::size_t k = 1; k < poses.size(); ++k)
+    dist[k] = dist[k - 1] + (poses[k].block<3, 1>(0, 3) - poses[k - 1].block<3, 1>(0, 3)).norm();
+  return dist;
+}
+
+struct PlotCoords {
+  std::vector<std::vector<Axes2>> points;  ///< per trajectory, per pose
+  svg::Range horizontal, forward, up;      ///< over all of them
+};
+
+PlotCoords trajectory_coords(const std::vector<LabelledTrajectory>& trajectories, PoseFrame frame) {
+  PlotCoords out;
+  for (const LabelledTrajectory& t : trajectories) {
+    std::vector<Axes2> cs;
+    cs.reserve(t.poses.size());
+    for (const auto& T : t.poses) {
+      cs.push_back(plot_coords(T, frame));
+      out.horizontal.include(cs.back().horizontal);
+      out.forward.include(cs.back().forward);
+      out.up.include(cs.back().up);
+    }
+    out.points.push_back(std::move(cs));
+  }
+  return out;
+}
+
+// Trajectory i in the top view and in the height profile (against `along`), each clipped to its area.
+void draw_trajectory(svg::Canvas& c, const svg::PlotArea& top, const svg::PlotArea& prof, const std::vector<Axes2>& cs,
+                     const std::vector<double>& along, std::size_t i) {
+  std::vector<std::pair<double, double>> tp, hp;
+  tp.reserve(cs.size());
+  hp.reserve(cs.size());
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    tp.emplace_back(top.px(cs[k].horizontal), top.py(cs[k].forward));
+    hp.emplace_back(prof.px(along[k]), prof.py(cs[k].up));
+  }
+  const std::string& col = svg::colour(i);
+  const double width = i == 0 ? 2.0 : 1.6;
+  c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", top.clip_id()));
+  c.polyline(tp, col, width, dash_of(i));
+  c.raw("</g>\n");
+  c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", prof.clip_id()));
+  c.polyline(hp, col, width, dash_of(i));
+  c.raw("</g>\n");
+}
+
 }  // namespace
 
 void write_trajectory_svg(const fs::path& path, const std::vector<LabelledTrajectory>& trajectories,
                           const std::string& title, PoseFrame frame) {
   if (trajectories.empty() || trajectories.front().poses.empty())
     throw std::invalid_argument("write_trajectory_svg: nothing to plot for " + path.string());
-  // Distance along the first trajectory gives the height profile a shared x axis.
+  // Distance along the first trajectory gives the height profile a shared x axis; trajectories
+  // with another frame count fall back to their own path length.
   const Trajectory& ref = trajectories.front().poses;
-  std::vector<double> dist(ref.size(), 0.0);
-  for (std::size_t k = 1; k < ref.size(); ++k)
-    dist[k] = dist[k - 1] + (ref[k].block<3, 1>(0, 3) - ref[k - 1].block<3, 1>(0, 3)).norm();
+  const std::vector<double> dist = path_lengths(ref);
+  std::vector<std::vector<double>> along;
+  for (const LabelledTrajectory& t : trajectories)
+    along.push_back(t.poses.size() == ref.size() ? dist : path_lengths(t.poses));
 
-  std::vector<std::vector<Axes2>> coords;
-  svg::Range hr, fr, ur;
-  for (const LabelledTrajectory& t : trajectories) {
-    std::vector<Axes2> cs;
-    cs.reserve(t.poses.size());
-    for (const auto& T : t.poses) {
-      cs.push_back(plot_coords(T, frame));
-      hr.include(cs.back().horizontal);
-      fr.include(cs.back().forward);
-      ur.include(cs.back().up);
-    }
-    coords.push_back(std::move(cs));
-  }
-  hr.pad(0.04);
-  fr.pad(0.04);
+  PlotCoords coords = trajectory_coords(trajectories, frame);
+  coords.horizontal.pad(0.04);
+  coords.forward.pad(0.04);
   // The top view's height follows the data's aspect ratio (within limits), so a straight drive
   // does not leave most of the figure empty.
   const double W = 900, left = 80, right = 30, pw = W - left - right, prof_h = 200;
-  const double top_h = std::clamp(pw * fr.span() / hr.span(), 260.0, 720.0);
+  const double top_h = std::clamp(pw * coords.forward.span() / coords.horizontal.span(), 260.0, 720.0);
   svg::Canvas c(W, 50 + top_h + 70 + prof_h + 60);
   c.text(W / 2, 26, title, 17, "middle", 0, "bold");
-  svg::PlotArea top{left, 60, pw, top_h, hr, fr};
-  svg::PlotArea prof{left, 60 + top_h + 70, pw, prof_h, {}, ur};
-  auto along = [&](std::size_t i, std::size_t k) {
-    // Trajectories with another frame count fall back to their own path length.
-    if (trajectories[i].poses.size() == ref.size()) return dist[k];
-    double d = 0;
-    for (std::size_t j = 1; j <= k; ++j)
-      d += (trajectories[i].poses[j].block<3, 1>(0, 3) - trajectories[i].poses[j - 1].block<3, 1>(0, 3)).norm();
-    return d;
-  };
-  for (std::size_t i = 0; i < trajectories.size(); ++i) prof.xr.include(along(i, trajectories[i].poses.size() - 1));
+  svg::PlotArea top{left, 60, pw, top_h, coords.horizontal, coords.forward};
+  svg::PlotArea prof{left, 60 + top_h + 70, pw, prof_h, {}, coords.up};
+  for (const auto& a : along) prof.xr.include(a.back());
   prof.xr.include(0);
   top.equal_aspect();
   prof.xr.pad(0.0);
@@ -87,31 +118,12 @@ void write_trajectory_svg(const fs::path& path, const std::vector<LabelledTrajec
 
   std::vector<svg::LegendEntry> entries;
   for (std::size_t i = 0; i < trajectories.size(); ++i) {
-    const auto& cs = coords[i];
-    std::vector<std::pair<double, double>> tp, hp;
-    tp.reserve(cs.size());
-    hp.reserve(cs.size());
-    double d = 0;
-    const bool shared = trajectories[i].poses.size() == ref.size();
-    for (std::size_t k = 0; k < cs.size(); ++k) {
-      if (!shared && k > 0)
-        d += (trajectories[i].poses[k].block<3, 1>(0, 3) - trajectories[i].poses[k - 1].block<3, 1>(0, 3)).norm();
-      tp.emplace_back(top.px(cs[k].horizontal), top.py(cs[k].forward));
-      hp.emplace_back(prof.px(shared ? dist[k] : d), prof.py(cs[k].up));
-    }
-    const std::string& col = svg::colour(i);
-    const double width = i == 0 ? 2.0 : 1.6;
-    c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", top.clip_id()));
-    c.polyline(tp, col, width, dash_of(i));
-    c.raw("</g>\n");
-    c.raw(fmt::format("<g clip-path=\"url(#{})\">\n", prof.clip_id()));
-    c.polyline(hp, col, width, dash_of(i));
-    c.raw("</g>\n");
-    entries.push_back({trajectories[i].label, col, dash_of(i), false});
+    draw_trajectory(c, top, prof, coords.points[i], along[i], i);
+    entries.push_back({trajectories[i].label, svg::colour(i), dash_of(i), false});
   }
   // Start and end of the reference, so the direction of travel is clear.
-  const auto& r0 = coords.front().front();
-  const auto& r1 = coords.front().back();
+  const auto& r0 = coords.points.front().front();
+  const auto& r1 = coords.points.front().back();
   c.circle(top.px(r0.horizontal), top.py(r0.forward), 5, "#2ca02c", "white");
   c.circle(top.px(r1.horizontal), top.py(r1.forward), 5, "#d62728", "white");
   entries.push_back({"start", "#2ca02c", "", true});
