@@ -70,6 +70,10 @@ endforeach()
 add_test(NAME style.include_direction
   COMMAND ${DEBIAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/include_direction.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(style.include_direction PROPERTIES LABELS style)
+# No function over 80 lines (issue #21).
+add_test(NAME style.function_length
+  COMMAND ${DEBIAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(style.function_length PROPERTIES LABELS style)
 # The committed .clang-format holds for every C++ source.
 find_program(DEBIAS_CLANG_FORMAT clang-format)
 if(DEBIAS_CLANG_FORMAT)
