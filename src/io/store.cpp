@@ -7,7 +7,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/hdf5_exit.hpp"
 #include "debias/version.hpp"
 
@@ -131,17 +131,19 @@ struct H5Store::Impl {
                      " free; the published file is unchanged: free some space and rerun");
   }
 
-  H5::H5File& f() {
+  /// The file, opened on first use.
+  H5::H5File& opened_file() {
     if (!is_open) open();
     return *file;
   }
-  const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
-  [[nodiscard]] hid_t id() const { return f().getId(); }
+  const H5::H5File& opened_file() const { return const_cast<Impl*>(this)->opened_file(); }
+  [[nodiscard]] hid_t id() const { return opened_file().getId(); }
 
-  H5::H5File& w() {
+  /// The file for a change; a read-only or already published store refuses (a programming error).
+  H5::H5File& writable_file() {
     if (mode == Mode::kRead) throw std::logic_error("store opened read-only: " + path.string());
     if (published) throw std::logic_error("store already published: " + path.string());
-    return f();
+    return opened_file();
   }
 
   // After an H5Fclose that failed (a full disk) HDF5 1.10 can leave the file half torn down, and
@@ -215,7 +217,7 @@ struct H5Store::Impl {
     std::string cur;
     for (const auto& part : split_path(abs)) {
       cur += "/" + part;
-      if (!link_exists(id(), cur)) f().createGroup(cur);
+      if (!link_exists(id(), cur)) opened_file().createGroup(cur);
     }
   }
 
@@ -233,11 +235,11 @@ struct H5Store::Impl {
   };
   Object open_object(const std::string& abs) const {
     Object o;
-    if (abs != "/" && f().childObjType(abs) == H5O_TYPE_DATASET) {
-      o.dataset = f().openDataSet(abs);
+    if (abs != "/" && opened_file().childObjType(abs) == H5O_TYPE_DATASET) {
+      o.dataset = opened_file().openDataSet(abs);
       o.is_dataset = true;
     } else {
-      o.group = f().openGroup(abs);
+      o.group = opened_file().openGroup(abs);
     }
     return o;
   }
@@ -246,7 +248,7 @@ struct H5Store::Impl {
   template <typename Put>
   void put_attribute(const std::string& p, const std::string& name, const H5::DataType& type, Put&& put) {
     std::lock_guard lock(hdf5_mutex());
-    w();
+    writable_file();
     const std::string abs = resolve(p);
     guard("write attribute " + name + " of", abs, [&] {
       auto obj = open_object(abs);
@@ -299,13 +301,13 @@ struct H5Store::Impl {
   void write_array(const std::string& p, const T* data, const std::vector<hsize_t>& dims, const H5::PredType& type,
                    const DatasetMeta& meta) {
     std::lock_guard lock(hdf5_mutex());
-    w();
+    writable_file();
     const std::string abs = resolve(p);
     guard("write", abs, [&] {
       ensure_group(parent_of(abs));
       delete_link(id(), abs);
       H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-      H5::DataSet ds = f().createDataSet(abs, type, space, layout(dims));
+      H5::DataSet ds = opened_file().createDataSet(abs, type, space, layout(dims));
       if (space.getSimpleExtentNpoints() > 0) ds.write(data, type);
       write_meta(ds, meta);
     });
@@ -320,7 +322,7 @@ struct H5Store::Impl {
       if (!link_exists(id(), abs)) {
         throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
       }
-      H5::DataSet ds = f().openDataSet(abs);
+      H5::DataSet ds = opened_file().openDataSet(abs);
       H5::DataSpace space = ds.getSpace();
       std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
       space.getSimpleExtentDims(dims.data());
@@ -360,7 +362,7 @@ const std::filesystem::path& H5Store::path() const { return impl_->path; }
 
 void H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string g = "/" + name;
   impl_->guard("begin group", g, [&] {
     delete_link(impl_->id(), g);
@@ -381,7 +383,7 @@ void H5Store::commit_group(const std::string& name) {
 
 void H5Store::link_external(const std::string& p, const std::string& file, const std::string& object) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string abs = Impl::resolve(p);
   impl_->guard("link", abs, [&] {
     impl_->ensure_group(Impl::parent_of(abs));
@@ -414,7 +416,7 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
   const std::string g = "/" + name;
   return impl_->guard("read group", g, [&] {
     if (!link_exists(impl_->id(), g)) return false;
-    H5::Group group = impl_->f().openGroup(g);
+    H5::Group group = impl_->opened_file().openGroup(g);
     if (!group.attrExists("complete")) return false;
     std::int64_t complete = 0;
     group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
@@ -430,14 +432,14 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string abs = Impl::resolve(p);
   impl_->guard("remove", abs, [&] { delete_link(impl_->id(), abs); });
 }
 
 void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string from = Impl::resolve(source_path);
   const std::string abs = Impl::resolve(p);
   if (!source.exists(source_path))
@@ -466,7 +468,7 @@ std::vector<std::string> H5Store::list(const std::string& group) const {
   return impl_->guard("list group", abs, [&] {
     std::vector<std::string> names;
     if (abs != "/" && !link_exists(impl_->id(), abs)) return names;
-    H5::Group g = impl_->f().openGroup(abs);
+    H5::Group g = impl_->opened_file().openGroup(abs);
     const hsize_t n = g.getNumObjs();
     for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
     return names;
