@@ -6,15 +6,13 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "debias/base/error.hpp"
 #include "debias/base/text_file.hpp"
-#include "debias/io/error.hpp"
 
 namespace debias::io {
 namespace {
@@ -31,19 +29,6 @@ using detail::parse_numbers;
 
 bool is_blank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
-}
-
-// fclose() after writes: a full disk often shows only here, and a short file must not be
-// taken for a complete one.
-void close_written(std::FILE* f, const fs::path& path, const char* what) {
-  const bool failed = std::ferror(f) != 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || failed) {
-    std::error_code ec;
-    fs::remove(path, ec);
-    throw InputError(std::string("cannot write ") + what + " " + quoted(path) + ": " +
-                     std::strerror(errno != 0 ? errno : err));
-  }
 }
 
 std::string number(double v) {
@@ -156,12 +141,8 @@ Scan read_velodyne_bin(const fs::path& path) {
 }
 
 void write_velodyne_bin(const fs::path& path, const Scan& scan) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write scan " + quoted(path));
-  errno = 0;
-  std::fwrite(scan.points.data(), sizeof(PointXYZI), scan.points.size(), f);
-  close_written(f, path, "scan");
+  base::write_file_atomically(
+      path, {reinterpret_cast<const char*>(scan.points.data()), scan.points.size() * sizeof(PointXYZI)});
 }
 
 std::vector<float> read_point_times(const fs::path& path, std::size_t expected_points) {
@@ -201,12 +182,7 @@ std::vector<float> read_point_times(const fs::path& path, std::size_t expected_p
 }
 
 void write_point_times(const fs::path& path, const std::vector<float>& times) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write point times " + quoted(path));
-  errno = 0;
-  std::fwrite(times.data(), sizeof(float), times.size(), f);
-  close_written(f, path, "point times");
+  base::write_file_atomically(path, {reinterpret_cast<const char*>(times.data()), times.size() * sizeof(float)});
 }
 
 Trajectory read_poses(const fs::path& path) {
@@ -296,19 +272,20 @@ Calibration read_calib(const fs::path& path, const std::optional<Mat4>& fallback
 }
 
 void write_calib(const fs::path& path, const Calibration& calib) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write calibration " + quoted(path));
+  std::string text;
+  char number[32];
   auto row = [&](const std::string& name, const Eigen::Matrix<double, 3, 4>& M) {
-    std::fprintf(f, "%s:", name.c_str());
+    text += name + ":";
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) std::fprintf(f, " %.12e", M(r, c));
-    std::fprintf(f, "\n");
+      for (int c = 0; c < 4; ++c) {
+        std::snprintf(number, sizeof number, " %.12e", M(r, c));
+        text += number;
+      }
+    text += "\n";
   };
-  errno = 0;
   for (std::size_t i = 0; i < calib.projections.size(); ++i) row(calib.projection_names[i], calib.projections[i]);
   row("Tr", calib.Tr.topRows<3>());
-  close_written(f, path, "calibration");
+  base::write_file_atomically(path, text);
 }
 
 std::vector<double> read_times(const fs::path& path) {
@@ -334,12 +311,13 @@ std::vector<double> read_times(const fs::path& path) {
 }
 
 void write_times(const fs::path& path, const std::vector<double>& times) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write times " + quoted(path));
-  errno = 0;
-  for (double t : times) std::fprintf(f, "%.6e\n", t);
-  close_written(f, path, "times");
+  std::string text;
+  char number[32];
+  for (double t : times) {
+    std::snprintf(number, sizeof number, "%.6e\n", t);
+    text += number;
+  }
+  base::write_file_atomically(path, text);
 }
 
 // Tr as printed in calib.txt is orthonormal only to ~1e-7, so the general inverse keeps the

@@ -18,6 +18,8 @@ using geometry::Trajectory;
 /// Reads a KITTI .bin scan (float32 x, y, z, reflectance). Throws InputError when the size is
 /// not a multiple of 16 bytes. Non-finite points are dropped and counted in Scan::dropped_nonfinite.
 Scan read_velodyne_bin(const fs::path& path);
+/// The writers create the folders and replace the file by a rename (base::write_file_atomically):
+/// a reader never sees half a file, and a path that cannot be written is an InputError naming it.
 /// Writes a scan as KITTI .bin (times are not part of the format; see write_point_times).
 void write_velodyne_bin(const fs::path& path, const Scan& scan);
 /// Per-point time stamps sidecar velodyne_times/NNNNNN.bin: one float32 per point of the scan, in
