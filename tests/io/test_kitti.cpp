@@ -5,9 +5,10 @@
 #include <fstream>
 #include <limits>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
+#include "shared_data.hpp"
 #include "test_tmpdir.hpp"
 
 using namespace debias;
@@ -43,6 +44,7 @@ fs::path copy_sequence(const fs::path& root, const std::string& seq) {
 }  // namespace
 
 TEST(Kitti, ReadsRealSnippets) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   for (const std::string seq : {"00", "01", "02", "03", "04", "05"}) {
     KittiSequence s(kSnippets, seq);
     EXPECT_EQ(s.size(), 10U);
@@ -58,6 +60,7 @@ TEST(Kitti, ReadsRealSnippets) {
 }
 
 TEST(Kitti, RoundTripsScansPosesCalibAndTimes) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   KittiSequence s(kSnippets, "04");
   const Scan scan = s.read_scan(3);
@@ -83,6 +86,7 @@ TEST(Kitti, RoundTripsScansPosesCalibAndTimes) {
 }
 
 TEST(Kitti, CameraVelodyneConversionIsInvertible) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   KittiSequence s(kSnippets, "02");
   const Trajectory back = velodyne_to_camera(s.ground_truth_velodyne(), s.calib().Tr);
   for (std::size_t i = 0; i < back.size(); ++i) EXPECT_NEAR((back[i] - s.ground_truth_camera()[i]).norm(), 0.0, 1e-9);
@@ -118,6 +122,7 @@ TEST(Kitti, BadPoseLineNamesFileAndLine) {
 }
 
 TEST(Kitti, MissingAndExtraPoseLines) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   copy_sequence(tmp.path(), "01");
   const fs::path poses = tmp.path() / "poses" / "01.txt";
@@ -140,6 +145,7 @@ TEST(Kitti, MissingAndExtraPoseLines) {
 }
 
 TEST(Kitti, CalibrationWithoutTrIsAnErrorUnlessSupplied) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   copy_sequence(tmp.path(), "03");
   const fs::path calib = tmp.path() / "sequences" / "03" / "calib.txt";
@@ -167,6 +173,7 @@ TEST(Kitti, NonIncreasingTimesAndMissingSequence) {
 }
 
 TEST(Kitti, PosesMustHoldRotations) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-gt/poses");
   TempDir tmp;
   // Every real ground truth, printed with 7 digits, passes.
   for (const auto& e : fs::directory_iterator(fs::path(DEBIAS_DATA_DIR) / "kitti-gt" / "poses")) {
@@ -179,6 +186,7 @@ TEST(Kitti, PosesMustHoldRotations) {
 }
 
 TEST(Kitti, CalibrationTrMustBeFiniteAndInvertible) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   const std::string p0 = "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n";
   write_text(tmp.path() / "nan.txt", p0 + "Tr: nan 0 0 0 0 1 0 0 0 0 1 0\n");
@@ -192,6 +200,7 @@ TEST(Kitti, CalibrationTrMustBeFiniteAndInvertible) {
 }
 
 TEST(Kitti, WithoutTimesAMissingScanKeepsItsTimeSlot) {
+  DEBIAS_REQUIRE_SHARED_DATA("kitti-snippets");
   TempDir tmp;
   copy_sequence(tmp.path(), "02");
   const fs::path seq = tmp.path() / "sequences" / "02";
@@ -208,6 +217,7 @@ TEST(Kitti, WithoutTimesAMissingScanKeepsItsTimeSlot) {
 }
 
 TEST(PointCloudFiles, ReadsPcdAndPlyOfTheGicpPair) {
+  DEBIAS_REQUIRE_SHARED_DATA("gicp-pair");
   const fs::path dir = fs::path(DEBIAS_DATA_DIR) / "gicp-pair";
   const Scan pcd = read_point_cloud_file(dir / "fast_gicp_251370668.pcd");
   const Scan ply = read_point_cloud_file(dir / "small_gicp_target.ply");
