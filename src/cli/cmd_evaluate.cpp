@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "debias/base/error.hpp"
 #include "debias/eval/ground_truth_check.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/eval/plots.hpp"
 #include "debias/eval/report.hpp"
-#include "debias/io/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/tum.hpp"
 

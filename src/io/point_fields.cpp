@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::io {
 namespace {

@@ -14,7 +14,7 @@
 #include <fstream>
 #include <limits>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::io {
 

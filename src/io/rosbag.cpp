@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <mutex>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::io {
 namespace {

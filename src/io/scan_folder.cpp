@@ -10,7 +10,7 @@
 #include <map>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/pointcloud_files.hpp"
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 
 namespace debias::io {
 namespace {

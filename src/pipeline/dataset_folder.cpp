@@ -2,7 +2,7 @@
 #include <algorithm>
 
 #include "dataset_sources.hpp"
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/scan_folder.hpp"
 #include "debias/io/tum.hpp"

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/point_fields.hpp"
 #include "debias/io/pointcloud_files.hpp"

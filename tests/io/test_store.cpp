@@ -3,7 +3,7 @@
 #include <fstream>
 #include <functional>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/store.hpp"
 #include "test_tmpdir.hpp"
 
