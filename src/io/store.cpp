@@ -2,9 +2,11 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "debias/base/error.hpp"
@@ -560,6 +562,39 @@ std::vector<std::size_t> H5Store::shape(const std::string& p) const {
   });
 }
 
+H5Store::Storage H5Store::storage(const std::string& p) const {
+  return impl_->read_dataset(p, [](const H5::DataSet& ds, const std::vector<hsize_t>&) {
+    Storage out;
+    const std::string bits = std::to_string(8 * ds.getDataType().getSize());
+    switch (ds.getTypeClass()) {
+      case H5T_FLOAT:
+        out.dtype = "float" + bits;
+        break;
+      case H5T_INTEGER:
+        out.dtype = (ds.getIntType().getSign() == H5T_SGN_NONE ? "uint" : "int") + bits;
+        break;
+      case H5T_STRING:
+        out.dtype = "string";
+        break;
+      default:
+        out.dtype = "other";
+    }
+    const H5::DSetCreatPropList props = ds.getCreatePlist();
+    for (int i = 0; i < props.getNfilters(); ++i) {
+      unsigned flags = 0, config = 0, values[8] = {};
+      std::size_t n_values = 8;
+      char name[64] = {};
+      const H5Z_filter_t filter = props.getFilter(i, flags, n_values, values, sizeof name, name, config);
+      const std::string text = filter == H5Z_FILTER_DEFLATE   ? "gzip " + std::to_string(n_values > 0 ? values[0] : 0)
+                               : filter == H5Z_FILTER_SHUFFLE ? std::string("shuffle")
+                                                              : std::string(name);
+      out.filters += (out.filters.empty() ? "" : " + ") + text;
+    }
+    if (out.filters.empty()) out.filters = "none";
+    return out;
+  });
+}
+
 void H5Store::set_attribute(const std::string& p, const std::string& name, const std::string& value) {
   const H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(1, value.size()));
   impl_->put_attribute(p, name, t, [&](H5::Attribute a) { a.write(t, value.empty() ? std::string(" ") : value); });
@@ -658,43 +693,116 @@ void H5Store::commit_file() {
 }
 
 namespace {
-void describe_rec(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
+
+std::string member_path(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+// The shape of a dataset; nullopt for a group (a damaged dataset then fails as a group).
+std::optional<std::vector<std::size_t>> dataset_shape(const H5Store& s, const std::string& p) {
+  try {
+    return s.shape(p);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+std::string shape_text(const std::vector<std::size_t>& shape) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < shape.size(); ++i) out += (i ? " x " : "") + std::to_string(shape[i]);
+  return out + "]";
+}
+
+void describe_all(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
   const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
   auto attrs = [&](const std::string& p) {
     for (const auto& a : s.attribute_names(p)) {
       out << indent << "  @" << a << " = " << s.attribute_text(p, a) << "\n";
     }
   };
-  if (depth == 0) attrs("/");
+  if (depth == 0) attrs(group);
   for (const auto& name : s.list(group)) {
-    const std::string p = group == "/" ? "/" + name : group + "/" + name;
-    bool is_dataset = true;
-    std::vector<std::size_t> shp;
-    try {
-      shp = s.shape(p);
-    } catch (const InputError&) {
-      is_dataset = false;  // a group (a damaged dataset fails again below, as a group)
-    }
-    if (is_dataset) {
-      out << indent << name << "  [";
-      for (std::size_t i = 0; i < shp.size(); ++i) out << (i ? " x " : "") << shp[i];
-      out << "]\n";
+    const std::string p = member_path(group, name);
+    if (const auto shape = dataset_shape(s, p)) {
+      out << indent << name << "  " << shape_text(*shape) << "\n";
       attrs(p);
     } else {
       const std::string target = s.external_target(p);
       out << indent << name << "/" << (target.empty() ? "" : "  -> " + target) << "\n";
       attrs(p);
-      describe_rec(s, p, depth + 1, out);
+      describe_all(s, p, depth + 1, out);
     }
   }
 }
+
+// Element type, filters and units of a dataset: "float64, shuffle + gzip 1, units m".
+std::string storage_text(const H5Store& s, const std::string& p) {
+  const H5Store::Storage st = s.storage(p);
+  const std::string units = s.has_attribute(p, "units") ? s.attribute_text(p, "units") : "";
+  return st.dtype + ", " + st.filters + (units.empty() ? "" : ", units " + units);
+}
+
+// Groups with more datasets than this, all datasets, are listed as one line.
+constexpr std::size_t kManyDatasets = 12;
+
+// "1204 datasets 000000 .. 001203, [812..2410 x 8], float32, shuffle + gzip 1, units m" when
+// every member of `group` is a dataset and there are many; empty otherwise.
+std::string many_datasets_line(const H5Store& s, const std::string& group, const std::vector<std::string>& names) {
+  if (names.size() <= kManyDatasets) return "";
+  std::vector<std::size_t> lo, hi;
+  std::vector<std::string> kinds;
+  for (const auto& name : names) {
+    const std::string p = member_path(group, name);
+    const auto shape = dataset_shape(s, p);
+    if (!shape) return "";
+    if (lo.empty()) lo = hi = *shape;
+    if (shape->size() != lo.size()) return "";
+    for (std::size_t d = 0; d < lo.size(); ++d)
+      lo[d] = std::min(lo[d], (*shape)[d]), hi[d] = std::max(hi[d], (*shape)[d]);
+    std::string kind = storage_text(s, p);
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) kinds.push_back(std::move(kind));
+  }
+  std::string shapes = "[";
+  for (std::size_t d = 0; d < lo.size(); ++d)
+    shapes += (d ? " x " : "") + std::to_string(lo[d]) + (hi[d] == lo[d] ? "" : ".." + std::to_string(hi[d]));
+  std::string line =
+      std::to_string(names.size()) + " datasets " + names.front() + " .. " + names.back() + ", " + shapes + "]";
+  for (std::size_t k = 0; k < kinds.size(); ++k) line += (k == 0 ? ", " : " | ") + kinds[k];
+  return line;
+}
+
+void describe_summary(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
+  const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+  for (const auto& name : s.list(group)) {
+    const std::string p = member_path(group, name);
+    if (const auto shape = dataset_shape(s, p)) {
+      out << indent << name << "  " << shape_text(*shape) << "  " << storage_text(s, p) << "\n";
+      continue;
+    }
+    const std::string target = s.external_target(p);
+    const std::vector<std::string> members = s.list(p);
+    const std::string many = many_datasets_line(s, p, members);
+    out << indent << name << "/" << (target.empty() ? "" : "  -> " + target) << (many.empty() ? "" : "  " + many)
+        << "\n";
+    if (many.empty()) describe_summary(s, p, depth + 1, out);
+  }
+}
+
 }  // namespace
 
-std::string describe_store(const std::filesystem::path& path) {
+std::string describe_store(const std::filesystem::path& path, const DescribeOptions& options) {
   H5Store s(path, H5Store::Mode::kRead);
+  const std::string group = options.group.empty() ? "/" : options.group;
+  if (group != "/" && (!s.exists(group) || dataset_shape(s, group))) {
+    throw InputError("HDF5 store '" + path.string() + "' has no group '" + group + "'");
+  }
   std::ostringstream out;
-  out << path.string() << "\n";
-  describe_rec(s, "/", 0, out);
+  out << path.string() << (group == "/" ? "" : ":" + group) << "\n";
+  if (options.all) {
+    describe_all(s, group, 0, out);
+  } else {
+    describe_summary(s, group, 0, out);
+  }
   return out.str();
 }
 

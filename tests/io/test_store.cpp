@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 
@@ -209,4 +211,49 @@ TEST(Store, ExternalLinksMakeOneEntryPointToSeveralFiles) {
   EXPECT_EQ(index.external_target("extract"), "00/extract.h5:/extract");
   EXPECT_EQ(index.external_target("extract/v"), "");
   EXPECT_NE(describe_store(tmp.path() / "00.h5").find("odometry/  -> 00/odometry.h5:/odometry"), std::string::npos);
+}
+
+namespace {
+// A store like extract.h5: per-frame keypoints (many datasets alike), features and stats.
+fs::path write_extract_like(const fs::path& dir) {
+  const fs::path file = dir / "extract.h5";
+  H5Store s(file, H5Store::Mode::kWrite);
+  s.begin_group("extract", "extract", "abc123");
+  for (int k = 0; k < 20; ++k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%06d", k);
+    RowMatrixXf kp = RowMatrixXf::Constant(5 + k, 4, 1.0F);
+    s.write(std::string("extract/keypoints/") + name, kp, {"m", "sensor", ""});
+  }
+  const RowMatrixXd normals = RowMatrixXd::Zero(2000, 3);
+  s.write("extract/features/normals3", normals, {"1", "sensor", ""});
+  s.write("extract/stats", std::vector<std::int64_t>{1, 2, 3}, {});
+  s.commit_group("extract");
+  return file;
+}
+}  // namespace
+
+// The default listing is a summary: a group of many per-frame datasets is one line with their
+// count, names and shape range; --all lists each; a group argument lists only that group.
+TEST(Store, InspectSummarisesManyDatasetsAndListsAllOnRequest) {
+  TempDir tmp;
+  const fs::path file = write_extract_like(tmp.path());
+  const std::string summary = describe_store(file);
+  EXPECT_NE(summary.find("keypoints/  20 datasets 000000 .. 000019, [5..24 x 4], float32, none, units m\n"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("normals3  [2000 x 3]  float64, shuffle + gzip 1, units 1\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("stats  [3]  int64, none, units 1\n"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("000007"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find('@'), std::string::npos) << summary;
+
+  const std::string all = describe_store(file, {true, "/"});
+  EXPECT_NE(all.find("000007  [12 x 4]\n"), std::string::npos) << all;
+  EXPECT_NE(all.find("@software_version = "), std::string::npos) << all;
+  EXPECT_GT(std::count(all.begin(), all.end(), '\n'), 20 * 4);
+
+  const std::string one = describe_store(file, {false, "/extract/features"});
+  EXPECT_EQ(one, file.string() + ":/extract/features\nnormals3  [2000 x 3]  float64, shuffle + gzip 1, units 1\n");
+  EXPECT_THROW((void)describe_store(file, {false, "/extract/nothing"}), InputError);
+  EXPECT_THROW((void)describe_store(file, {false, "/extract/stats"}), InputError);
 }

@@ -77,6 +77,12 @@ class H5Store {
   [[nodiscard]] geometry::Trajectory read_poses(const std::string& path) const;
   /// Shape of a dataset.
   [[nodiscard]] std::vector<std::size_t> shape(const std::string& path) const;
+  /// How a dataset is stored, for listings: its element type ("float64", "int64", "string")
+  /// and its filters ("shuffle + gzip 1", "none").
+  struct Storage {
+    std::string dtype, filters;
+  };
+  [[nodiscard]] Storage storage(const std::string& path) const;
 
   /// Attributes on a group or dataset ("/" for the file).
   void set_attribute(const std::string& path, const std::string& name, const std::string& value);
@@ -100,8 +106,14 @@ class H5Store {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Human-readable listing of a store (groups, datasets with shape/dtype, attributes), as
-/// `debias inspect` prints it.
-std::string describe_store(const std::filesystem::path& path);
+/// What `debias inspect` prints of a store.
+struct DescribeOptions {
+  /// Every group, dataset and attribute; otherwise a summary: groups, and datasets with shape,
+  /// type, filters and units, a group of many datasets alike (the keypoints of every frame) in one line.
+  bool all = false;
+  std::string group = "/";  ///< only this group (with `all`: listed whole)
+};
+/// Human-readable listing of a store, as `debias inspect` prints it.
+std::string describe_store(const std::filesystem::path& path, const DescribeOptions& options = {});
 
 }  // namespace debias::io
