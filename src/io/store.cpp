@@ -2,12 +2,14 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
-#include "debias/io/error.hpp"
+#include "debias/base/error.hpp"
 #include "debias/io/hdf5_exit.hpp"
 #include "debias/version.hpp"
 
@@ -131,17 +133,19 @@ struct H5Store::Impl {
                      " free; the published file is unchanged: free some space and rerun");
   }
 
-  H5::H5File& f() {
+  /// The file, opened on first use.
+  H5::H5File& opened_file() {
     if (!is_open) open();
     return *file;
   }
-  const H5::H5File& f() const { return const_cast<Impl*>(this)->f(); }
-  [[nodiscard]] hid_t id() const { return f().getId(); }
+  const H5::H5File& opened_file() const { return const_cast<Impl*>(this)->opened_file(); }
+  [[nodiscard]] hid_t id() const { return opened_file().getId(); }
 
-  H5::H5File& w() {
+  /// The file for a change; a read-only or already published store refuses (a programming error).
+  H5::H5File& writable_file() {
     if (mode == Mode::kRead) throw std::logic_error("store opened read-only: " + path.string());
     if (published) throw std::logic_error("store already published: " + path.string());
-    return f();
+    return opened_file();
   }
 
   // After an H5Fclose that failed (a full disk) HDF5 1.10 can leave the file half torn down, and
@@ -215,7 +219,7 @@ struct H5Store::Impl {
     std::string cur;
     for (const auto& part : split_path(abs)) {
       cur += "/" + part;
-      if (!link_exists(id(), cur)) f().createGroup(cur);
+      if (!link_exists(id(), cur)) opened_file().createGroup(cur);
     }
   }
 
@@ -233,11 +237,11 @@ struct H5Store::Impl {
   };
   Object open_object(const std::string& abs) const {
     Object o;
-    if (abs != "/" && f().childObjType(abs) == H5O_TYPE_DATASET) {
-      o.dataset = f().openDataSet(abs);
+    if (abs != "/" && opened_file().childObjType(abs) == H5O_TYPE_DATASET) {
+      o.dataset = opened_file().openDataSet(abs);
       o.is_dataset = true;
     } else {
-      o.group = f().openGroup(abs);
+      o.group = opened_file().openGroup(abs);
     }
     return o;
   }
@@ -246,7 +250,7 @@ struct H5Store::Impl {
   template <typename Put>
   void put_attribute(const std::string& p, const std::string& name, const H5::DataType& type, Put&& put) {
     std::lock_guard lock(hdf5_mutex());
-    w();
+    writable_file();
     const std::string abs = resolve(p);
     guard("write attribute " + name + " of", abs, [&] {
       auto obj = open_object(abs);
@@ -299,13 +303,13 @@ struct H5Store::Impl {
   void write_array(const std::string& p, const T* data, const std::vector<hsize_t>& dims, const H5::PredType& type,
                    const DatasetMeta& meta) {
     std::lock_guard lock(hdf5_mutex());
-    w();
+    writable_file();
     const std::string abs = resolve(p);
     guard("write", abs, [&] {
       ensure_group(parent_of(abs));
       delete_link(id(), abs);
       H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-      H5::DataSet ds = f().createDataSet(abs, type, space, layout(dims));
+      H5::DataSet ds = opened_file().createDataSet(abs, type, space, layout(dims));
       if (space.getSimpleExtentNpoints() > 0) ds.write(data, type);
       write_meta(ds, meta);
     });
@@ -320,7 +324,7 @@ struct H5Store::Impl {
       if (!link_exists(id(), abs)) {
         throw InputError("HDF5 store '" + path.string() + "' has no dataset '" + abs + "'");
       }
-      H5::DataSet ds = f().openDataSet(abs);
+      H5::DataSet ds = opened_file().openDataSet(abs);
       H5::DataSpace space = ds.getSpace();
       std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
       space.getSimpleExtentDims(dims.data());
@@ -360,7 +364,7 @@ const std::filesystem::path& H5Store::path() const { return impl_->path; }
 
 void H5Store::begin_group(const std::string& name, const std::string& stage, const std::string& job_hash) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string g = "/" + name;
   impl_->guard("begin group", g, [&] {
     delete_link(impl_->id(), g);
@@ -381,7 +385,7 @@ void H5Store::commit_group(const std::string& name) {
 
 void H5Store::link_external(const std::string& p, const std::string& file, const std::string& object) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string abs = Impl::resolve(p);
   impl_->guard("link", abs, [&] {
     impl_->ensure_group(Impl::parent_of(abs));
@@ -414,7 +418,7 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
   const std::string g = "/" + name;
   return impl_->guard("read group", g, [&] {
     if (!link_exists(impl_->id(), g)) return false;
-    H5::Group group = impl_->f().openGroup(g);
+    H5::Group group = impl_->opened_file().openGroup(g);
     if (!group.attrExists("complete")) return false;
     std::int64_t complete = 0;
     group.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
@@ -430,14 +434,14 @@ bool H5Store::is_complete(const std::string& name, const std::string& job_hash) 
 
 void H5Store::remove(const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string abs = Impl::resolve(p);
   impl_->guard("remove", abs, [&] { delete_link(impl_->id(), abs); });
 }
 
 void H5Store::copy_from(const H5Store& source, const std::string& source_path, const std::string& p) {
   std::lock_guard lock(hdf5_mutex());
-  impl_->w();
+  impl_->writable_file();
   const std::string from = Impl::resolve(source_path);
   const std::string abs = Impl::resolve(p);
   if (!source.exists(source_path))
@@ -466,7 +470,7 @@ std::vector<std::string> H5Store::list(const std::string& group) const {
   return impl_->guard("list group", abs, [&] {
     std::vector<std::string> names;
     if (abs != "/" && !link_exists(impl_->id(), abs)) return names;
-    H5::Group g = impl_->f().openGroup(abs);
+    H5::Group g = impl_->opened_file().openGroup(abs);
     const hsize_t n = g.getNumObjs();
     for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
     return names;
@@ -555,6 +559,39 @@ geometry::Trajectory H5Store::read_poses(const std::string& p) const {
 std::vector<std::size_t> H5Store::shape(const std::string& p) const {
   return impl_->read_dataset(p, [](const H5::DataSet&, const std::vector<hsize_t>& dims) {
     return std::vector<std::size_t>(dims.begin(), dims.end());
+  });
+}
+
+H5Store::Storage H5Store::storage(const std::string& p) const {
+  return impl_->read_dataset(p, [](const H5::DataSet& ds, const std::vector<hsize_t>&) {
+    Storage out;
+    const std::string bits = std::to_string(8 * ds.getDataType().getSize());
+    switch (ds.getTypeClass()) {
+      case H5T_FLOAT:
+        out.dtype = "float" + bits;
+        break;
+      case H5T_INTEGER:
+        out.dtype = (ds.getIntType().getSign() == H5T_SGN_NONE ? "uint" : "int") + bits;
+        break;
+      case H5T_STRING:
+        out.dtype = "string";
+        break;
+      default:
+        out.dtype = "other";
+    }
+    const H5::DSetCreatPropList props = ds.getCreatePlist();
+    for (int i = 0; i < props.getNfilters(); ++i) {
+      unsigned flags = 0, config = 0, values[8] = {};
+      std::size_t n_values = 8;
+      char name[64] = {};
+      const H5Z_filter_t filter = props.getFilter(i, flags, n_values, values, sizeof name, name, config);
+      const std::string text = filter == H5Z_FILTER_DEFLATE   ? "gzip " + std::to_string(n_values > 0 ? values[0] : 0)
+                               : filter == H5Z_FILTER_SHUFFLE ? std::string("shuffle")
+                                                              : std::string(name);
+      out.filters += (out.filters.empty() ? "" : " + ") + text;
+    }
+    if (out.filters.empty()) out.filters = "none";
+    return out;
   });
 }
 
@@ -656,43 +693,116 @@ void H5Store::commit_file() {
 }
 
 namespace {
-void describe_rec(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
+
+std::string member_path(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+// The shape of a dataset; nullopt for a group (a damaged dataset then fails as a group).
+std::optional<std::vector<std::size_t>> dataset_shape(const H5Store& s, const std::string& p) {
+  try {
+    return s.shape(p);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+std::string shape_text(const std::vector<std::size_t>& shape) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < shape.size(); ++i) out += (i ? " x " : "") + std::to_string(shape[i]);
+  return out + "]";
+}
+
+void describe_all(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
   const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
   auto attrs = [&](const std::string& p) {
     for (const auto& a : s.attribute_names(p)) {
       out << indent << "  @" << a << " = " << s.attribute_text(p, a) << "\n";
     }
   };
-  if (depth == 0) attrs("/");
+  if (depth == 0) attrs(group);
   for (const auto& name : s.list(group)) {
-    const std::string p = group == "/" ? "/" + name : group + "/" + name;
-    bool is_dataset = true;
-    std::vector<std::size_t> shp;
-    try {
-      shp = s.shape(p);
-    } catch (const InputError&) {
-      is_dataset = false;  // a group (a damaged dataset fails again below, as a group)
-    }
-    if (is_dataset) {
-      out << indent << name << "  [";
-      for (std::size_t i = 0; i < shp.size(); ++i) out << (i ? " x " : "") << shp[i];
-      out << "]\n";
+    const std::string p = member_path(group, name);
+    if (const auto shape = dataset_shape(s, p)) {
+      out << indent << name << "  " << shape_text(*shape) << "\n";
       attrs(p);
     } else {
       const std::string target = s.external_target(p);
       out << indent << name << "/" << (target.empty() ? "" : "  -> " + target) << "\n";
       attrs(p);
-      describe_rec(s, p, depth + 1, out);
+      describe_all(s, p, depth + 1, out);
     }
   }
 }
+
+// Element type, filters and units of a dataset: "float64, shuffle + gzip 1, units m".
+std::string storage_text(const H5Store& s, const std::string& p) {
+  const H5Store::Storage st = s.storage(p);
+  const std::string units = s.has_attribute(p, "units") ? s.attribute_text(p, "units") : "";
+  return st.dtype + ", " + st.filters + (units.empty() ? "" : ", units " + units);
+}
+
+// Groups with more datasets than this, all datasets, are listed as one line.
+constexpr std::size_t kManyDatasets = 12;
+
+// "1204 datasets 000000 .. 001203, [812..2410 x 8], float32, shuffle + gzip 1, units m" when
+// every member of `group` is a dataset and there are many; empty otherwise.
+std::string many_datasets_line(const H5Store& s, const std::string& group, const std::vector<std::string>& names) {
+  if (names.size() <= kManyDatasets) return "";
+  std::vector<std::size_t> lo, hi;
+  std::vector<std::string> kinds;
+  for (const auto& name : names) {
+    const std::string p = member_path(group, name);
+    const auto shape = dataset_shape(s, p);
+    if (!shape) return "";
+    if (lo.empty()) lo = hi = *shape;
+    if (shape->size() != lo.size()) return "";
+    for (std::size_t d = 0; d < lo.size(); ++d)
+      lo[d] = std::min(lo[d], (*shape)[d]), hi[d] = std::max(hi[d], (*shape)[d]);
+    std::string kind = storage_text(s, p);
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) kinds.push_back(std::move(kind));
+  }
+  std::string shapes = "[";
+  for (std::size_t d = 0; d < lo.size(); ++d)
+    shapes += (d ? " x " : "") + std::to_string(lo[d]) + (hi[d] == lo[d] ? "" : ".." + std::to_string(hi[d]));
+  std::string line =
+      std::to_string(names.size()) + " datasets " + names.front() + " .. " + names.back() + ", " + shapes + "]";
+  for (std::size_t k = 0; k < kinds.size(); ++k) line += (k == 0 ? ", " : " | ") + kinds[k];
+  return line;
+}
+
+void describe_summary(const H5Store& s, const std::string& group, int depth, std::ostringstream& out) {
+  const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+  for (const auto& name : s.list(group)) {
+    const std::string p = member_path(group, name);
+    if (const auto shape = dataset_shape(s, p)) {
+      out << indent << name << "  " << shape_text(*shape) << "  " << storage_text(s, p) << "\n";
+      continue;
+    }
+    const std::string target = s.external_target(p);
+    const std::vector<std::string> members = s.list(p);
+    const std::string many = many_datasets_line(s, p, members);
+    out << indent << name << "/" << (target.empty() ? "" : "  -> " + target) << (many.empty() ? "" : "  " + many)
+        << "\n";
+    if (many.empty()) describe_summary(s, p, depth + 1, out);
+  }
+}
+
 }  // namespace
 
-std::string describe_store(const std::filesystem::path& path) {
+std::string describe_store(const std::filesystem::path& path, const DescribeOptions& options) {
   H5Store s(path, H5Store::Mode::kRead);
+  const std::string group = options.group.empty() ? "/" : options.group;
+  if (group != "/" && (!s.exists(group) || dataset_shape(s, group))) {
+    throw InputError("HDF5 store '" + path.string() + "' has no group '" + group + "'");
+  }
   std::ostringstream out;
-  out << path.string() << "\n";
-  describe_rec(s, "/", 0, out);
+  out << path.string() << (group == "/" ? "" : ":" + group) << "\n";
+  if (options.all) {
+    describe_all(s, group, 0, out);
+  } else {
+    describe_summary(s, group, 0, out);
+  }
   return out.str();
 }
 
