@@ -147,53 +147,81 @@ void run_train(const StageContext& ctx) {
   spdlog::info("train: {} models fitted on {} sequences -> {}", models.size(), gt.size(), path.string());
 }
 
+namespace {
+
+/// What `apply` needs of model.h5: per DOF its feature set, the GP, the selection's choice and
+/// factor and the constant candidate; and how the inputs were windowed.
+struct TrainedModel {
+  std::vector<Dof> dofs;
+  std::vector<std::string> features;
+  std::vector<gp::GpModel> gps;
+  std::vector<Correction> choices;
+  std::vector<double> scales;
+  /// Per DOF; models written before the constant had a model of its own carry none, and use the
+  /// fit's mean target per window.
+  std::vector<std::optional<double>> constants;
+  ConstantModel constant_model = ConstantModel::kPerWindow;
+  int kappa = 0;
+  InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
+  int smoothing = 0;                         // ... or smoothed ones
+  int slow_average = 0;                      // ... or slow copies
+};
+
+TrainedModel read_trained_model(const fs::path& path) {
+  TrainedModel m;
+  io::H5Store meta(path, io::H5Store::Mode::kRead);
+  std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
+  for (std::string s; std::getline(ds, s, ',');) m.dofs.push_back(dof_from_string(s));
+  for (std::string s; std::getline(fs_, s, ',');) m.features.push_back(s);
+  m.kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
+  if (meta.has_attribute("/", "inputs")) m.window = input_window_from_string(meta.string_attribute("/", "inputs"));
+  if (meta.has_attribute("/", "input_smoothing"))
+    m.smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
+  if (meta.has_attribute("/", "slow_inputs")) m.slow_average = static_cast<int>(meta.int_attribute("/", "slow_inputs"));
+  if (meta.has_attribute("/", "constant_model"))
+    m.constant_model = constant_model_from_string(meta.string_attribute("/", "constant_model"));
+  for (Dof d : m.dofs) {
+    // Models written before model selection existed carry no choice: the GP, as then.
+    const std::string key = "correction_" + to_string(d);
+    m.choices.push_back(meta.has_attribute("/", key) ? correction_from_string(meta.string_attribute("/", key))
+                                                     : Correction::kGp);
+    const std::string scale_key = "correction_scale_" + to_string(d);  // models before shrinkage: 1
+    m.scales.push_back(meta.has_attribute("/", scale_key) ? meta.double_attribute("/", scale_key) : 1.0);
+    const std::string constant_key = "constant_" + to_string(d);
+    m.constants.push_back(meta.has_attribute("/", constant_key)
+                              ? std::optional<double>(meta.double_attribute("/", constant_key))
+                              : std::nullopt);
+    m.gps.push_back(gp::load_model(path, to_string(d)));
+  }
+  return m;
+}
+
+/// The model's xi* for the windows of one sequence (before the variance gate), and the GP's variance.
+void predict_corrections(const TrainedModel& m, const SequenceData& data, std::vector<Eigen::VectorXd>& means,
+                         std::vector<Eigen::VectorXd>& vars) {
+  means.assign(m.dofs.size(), {});
+  vars.assign(m.dofs.size(), {});
+  for (std::size_t k = 0; k < m.dofs.size(); ++k) {
+    m.gps[k].predict(data.inputs.at(m.features[k]), means[k], vars[k]);
+    const Eigen::VectorXd constant = m.constants[k]
+                                         ? constant_prediction(*m.constants[k], m.constant_model, data)
+                                         : constant_prediction(m.gps[k].y_mean, ConstantModel::kPerWindow, data);
+    means[k] = corrected_prediction(constant, m.choices[k], means[k], m.scales[k]);
+  }
+}
+
+}  // namespace
+
 void run_apply(const StageContext& ctx) {
   const Job& job = ctx.job;
   const fs::path model_path = ctx.options.model.value_or(default_model_path(job));
   if (!fs::exists(model_path))
     throw InputError("apply: model '" + model_path.string() + "' does not exist; run `debias train`");
-  std::vector<Dof> dofs;
-  std::vector<std::string> feats;
-  std::vector<Correction> choices;
-  std::vector<double> scales;
-  // Models written before the constant had a model of its own: the fit's mean target, per window.
-  ConstantModel constant_model = ConstantModel::kPerWindow;
-  std::vector<std::optional<double>> constants;
-  int kappa = 0;
-  InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
-  int smoothing = 0;                         // ... or smoothed ones
-  int slow_average = 0;                      // ... or slow copies
-  {
-    io::H5Store meta(model_path, io::H5Store::Mode::kRead);
-    std::stringstream ds(meta.string_attribute("/", "dofs")), fs_(meta.string_attribute("/", "features"));
-    for (std::string s; std::getline(ds, s, ',');) dofs.push_back(dof_from_string(s));
-    for (std::string s; std::getline(fs_, s, ',');) feats.push_back(s);
-    kappa = static_cast<int>(meta.int_attribute("/", "kappa"));
-    if (meta.has_attribute("/", "inputs")) window = input_window_from_string(meta.string_attribute("/", "inputs"));
-    if (meta.has_attribute("/", "input_smoothing"))
-      smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
-    if (meta.has_attribute("/", "slow_inputs")) slow_average = static_cast<int>(meta.int_attribute("/", "slow_inputs"));
-    if (meta.has_attribute("/", "constant_model"))
-      constant_model = constant_model_from_string(meta.string_attribute("/", "constant_model"));
-    for (Dof d : dofs) {
-      // Models written before model selection existed carry no choice: the GP, as then.
-      const std::string key = "correction_" + to_string(d);
-      choices.push_back(meta.has_attribute("/", key) ? correction_from_string(meta.string_attribute("/", key))
-                                                     : Correction::kGp);
-      const std::string scale_key = "correction_scale_" + to_string(d);  // models before shrinkage: 1
-      scales.push_back(meta.has_attribute("/", scale_key) ? meta.double_attribute("/", scale_key) : 1.0);
-      const std::string constant_key = "constant_" + to_string(d);
-      constants.push_back(meta.has_attribute("/", constant_key)
-                              ? std::optional<double>(meta.double_attribute("/", constant_key))
-                              : std::nullopt);
-    }
+  const TrainedModel trained = read_trained_model(model_path);
+  if (trained.kappa != job.kappa) {
+    throw InputError("apply: model '" + model_path.string() + "' was trained with kappa " +
+                     std::to_string(trained.kappa) + ", the job uses " + std::to_string(job.kappa));
   }
-  if (kappa != job.kappa) {
-    throw InputError("apply: model '" + model_path.string() + "' was trained with kappa " + std::to_string(kappa) +
-                     ", the job uses " + std::to_string(job.kappa));
-  }
-  std::vector<gp::GpModel> models;
-  for (Dof d : dofs) models.push_back(gp::load_model(model_path, to_string(d)));
   const std::string model = model_identity(model_path);
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
@@ -208,19 +236,14 @@ void run_apply(const StageContext& ctx) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     const SequenceData data = load_sequence_data(
-        job, seq->name(), false, std::set<std::string>(feats.begin(), feats.end()), window, smoothing, slow_average);
+        job, seq->name(), false, std::set<std::string>(trained.features.begin(), trained.features.end()),
+        trained.window, trained.smoothing, trained.slow_average);
     const auto odom = read_odometry(job, seq->name());
-    std::vector<Eigen::VectorXd> means(dofs.size()), vars(dofs.size());
-    for (std::size_t k = 0; k < dofs.size(); ++k) {
-      models[k].predict(data.inputs.at(feats[k]), means[k], vars[k]);
-      const double level = constants[k].value_or(models[k].y_mean);
-      means[k] = corrected_prediction(
-          constant_prediction(level, constants[k] ? constant_model : ConstantModel::kPerWindow, data), choices[k],
-          means[k], scales[k]);
-    }
-    const auto xi =
-        assemble_xi_star(odom.size() - static_cast<std::size_t>(kappa), dofs, means, vars, job.cv.variance_gate);
-    const auto corrected = correction::apply_correction(odom, xi, kappa);
+    std::vector<Eigen::VectorXd> means, vars;
+    predict_corrections(trained, data, means, vars);
+    const auto xi = assemble_xi_star(odom.size() - static_cast<std::size_t>(trained.kappa), trained.dofs, means, vars,
+                                     job.cv.variance_gate);
+    const auto corrected = correction::apply_correction(odom, xi, trained.kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs);
     const io::H5Store store(stage_file(job, seq->name(), kOdometry), io::H5Store::Mode::kRead);
