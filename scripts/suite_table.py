@@ -132,7 +132,9 @@ def main():
     md = ["# The correction's benchmark suite", "",
           "Written by `scripts/suite_table.py` from what `scripts/suite.sh` ran (`scripts/suite.sh` runs every",
           "job in `jobs/suite/`, `--full` adds `jobs/suite/full/`). Every configuration is simulated with its",
-          "own sensor unit (seed); the correction's defaults were not chosen on any of them. Drift is the",
+          "own sensor unit (seed). The correction's defaults are judged here, so settings were compared on",
+          "these configurations (`exploration.md`, and the per-metre constant below); a configuration whose",
+          "job file says it was added after a choice had its first run held out from that choice. Drift is the",
           "devkit's total t_err (segment-weighted); changes are relative to the uncorrected odometry.", "",
           "| configuration | seqs / frames | uncorrected | **default** | improved / worse >10 % | worst sequence |"
           + "".join(f" {v} |" for v in variants_seen)
@@ -163,7 +165,8 @@ def main():
 
     md += ["", "## Which correction each outer fold chose", "",
            "Per DOF, how many of the leave-one-sequence-out folds applied the GP, a constant (the training",
-           "sequences' mean error, possibly shrunk) or nothing: chosen by the inner cross-validation on that",
+           "sequences' error per metre times the window's length, `stages.cv.constant: per_metre`, possibly",
+           "shrunk) or nothing: chosen by the inner cross-validation on that",
            "fold's training sequences alone (`stages.cv.selection: inner_cv`), never on the held-out one.", "",
            "| configuration | z | roll | pitch | other DOF |", "|---|---|---|---|---|"]
     for r in rows:
@@ -192,6 +195,15 @@ def main():
               f"{'ok' if mean_capture >= MIN_MEAN_CAPTURE else 'FAILS'}: at least {100 * MIN_MEAN_CAPTURE:.0f} %)")
     ok_all &= mean_capture >= MIN_MEAN_CAPTURE
     md += ["", f"All checks: {'pass' if ok_all else 'not all pass'}.", "",
+           "**The constant is a rate per metre (session 10).** A sensor's bias drifts the odometry per metre",
+           "driven, not per frame: over the suite's sequences the window errors' rate per metre varies far less",
+           "between sequences than their mean per window, which follows each drive's speed. So the constant",
+           "candidate is the training errors' sum over the summed window lengths, applied to each window",
+           "times its own length (a stop gets none). The `per-window` column is the previous default",
+           "(`stages.cv.constant: per_window`) on the same stores; `others' constant` is diagnose's plain",
+           "per-window mean of the other sequences, without selection. Found on the stores of",
+           "worlds-six, worlds-default and worlds-many (and checked across all twelve with",
+           "`scripts/suite_bias_ceiling.py`) before worlds-mixed-speed and worlds-default-c were first run.", "",
            "What any correction learned on other sequences could reach here, the population's bias",
            "known exactly and shrunk by the best factor per configuration included, and how much of the",
            "sequences' spread is the odometry's own random walk: `bias-ceiling.md`",
