@@ -31,15 +31,12 @@ Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window) {
   return centred_moving_average(v, static_cast<int>(window)).col(0);
 }
 
-double constant_level(const std::vector<const SequenceData*>& train, int dof, const CvStage& cv) {
-  Eigen::MatrixXd X;
-  Eigen::VectorXd y;
-  // Any feature set will do: only the targets are used, and every set has one row per window.
-  stack_training(train, train.front()->inputs.begin()->first, dof, cv.target_clip, X, y);
-  if (cv.constant == ConstantModel::kPerWindow) return y.mean();
+double constant_level(const Eigen::VectorXd& targets, const std::vector<const SequenceData*>& train,
+                      ConstantModel model) {
+  if (model == ConstantModel::kPerWindow) return targets.mean();
   double metres = 0;
   for (const auto* s : train) metres += s->window_length.sum();
-  return metres > 0 ? y.sum() / metres : 0.0;
+  return metres > 0 ? targets.sum() / metres : 0.0;
 }
 
 Eigen::VectorXd constant_prediction(double level, ConstantModel model, const SequenceData& d) {
@@ -267,7 +264,7 @@ InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<c
     } else {
       out.gp.push_back(model.predict_mean(Xj));  // a failed inner factorisation falls back to the full fit
     }
-    out.constant.push_back(constant_prediction(constant_level(rest, dof, cv), cv.constant, *train[j]));
+    out.constant.push_back(constant_prediction(constant_level(y, rest, cv.constant), cv.constant, *train[j]));
   }
   return out;
 }

@@ -78,10 +78,12 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
 Selection select_correction(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                             const std::string& feature, int dof, int kappa, const CvStage& cv);
 
-/// The constant candidate learned on `train` for column `dof` of xi, from the targets as the fit
-/// sees them (clipped, cv.target_clip): their mean (ConstantModel::kPerWindow) or their sum over
-/// the summed window lengths, a rate per metre (kPerMetre; 0 where the odometry never moved).
-double constant_level(const std::vector<const SequenceData*>& train, int dof, const CvStage& cv);
+/// The constant candidate learned from `targets`, one DOF's errors of the sequences `train` stacked
+/// as the fit sees them (stack_training: clipped by cv.target_clip): their mean
+/// (ConstantModel::kPerWindow) or their sum over the summed window lengths, a rate per metre
+/// (kPerMetre; 0 where the odometry never moved).
+double constant_level(const Eigen::VectorXd& targets, const std::vector<const SequenceData*>& train,
+                      ConstantModel model);
 
 /// That constant's prediction for the windows of `d`: `level` for every row, or `level` times the
 /// window's length.

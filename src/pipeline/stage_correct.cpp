@@ -102,7 +102,7 @@ void run_train(const StageContext& ctx) {
     stack_training(all, feature, static_cast<int>(job.cv.dofs[k]), job.cv.target_clip, X, y);
     stop_point("train " + to_string(job.cv.dofs[k]) + " (model.h5 is written only when every fit is done)");
     models[k] = gp::fit_gp(X, y, job.cv.gp);
-    constants[k] = constant_level(all, static_cast<int>(job.cv.dofs[k]), job.cv);
+    constants[k] = constant_level(y, all, job.cv.constant);
     if (job.cv.select_by_inner_cv)
       inner[k] = inner_predictions(models[k], all, feature, static_cast<int>(job.cv.dofs[k]), job.cv);
   });

@@ -145,8 +145,7 @@ std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& 
       r.model = gp::fit_gp(X, y, cfg);
     }
     r.model.predict(Xs, r.gp_mean, r.var);
-    r.constant = constant_prediction(constant_level(train, static_cast<int>(task.dof), job.cv), job.cv.constant,
-                                     d.data[task.fold]);
+    r.constant = constant_prediction(constant_level(y, train, job.cv.constant), job.cv.constant, d.data[task.fold]);
     if (job.cv.select_by_inner_cv)
       r.inner = inner_predictions(r.model, train, feature, static_cast<int>(task.dof), job.cv);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -157,6 +157,18 @@ TEST(ModelSelectionByDrift, RefusesWithTooFewTrainingSequences) {
   EXPECT_NE(s.reason.find("selection_min_sequences"), std::string::npos) << s.reason;
 }
 
+namespace {
+
+// constant_level() of column `dof` of `train`, from its targets stacked as the fit sees them.
+double level_of(const std::vector<const SequenceData*>& train, int dof, const CvStage& cv) {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  stack_training(train, "f", dof, cv.target_clip, X, y);
+  return constant_level(y, train, cv.constant);
+}
+
+}  // namespace
+
 // The sensor's bias drifts the odometry per metre: a drive at half the speed gets half the error a
 // window. The per-metre constant learned on faster drives predicts a slow one; the per-window
 // mean of the others overshoots it.
@@ -167,11 +179,11 @@ TEST(ConstantModel, PerMetreFollowsTheHeldOutDrivesSpeed) {
   const double own = seqs[0].xi.col(4).mean();
   CvStage cv;
   cv.constant = ConstantModel::kPerMetre;
-  const double per_metre = constant_prediction(constant_level(others, 4, cv), cv.constant, seqs[0]).mean();
-  EXPECT_NEAR(constant_level(others, 4, cv), 1e-4, 5e-6);
+  const double per_metre = constant_prediction(level_of(others, 4, cv), cv.constant, seqs[0]).mean();
+  EXPECT_NEAR(level_of(others, 4, cv), 1e-4, 5e-6);
   EXPECT_NEAR(per_metre, own, 0.05 * std::abs(own));
   cv.constant = ConstantModel::kPerWindow;
-  const double per_window = constant_prediction(constant_level(others, 4, cv), cv.constant, seqs[0]).mean();
+  const double per_window = constant_prediction(level_of(others, 4, cv), cv.constant, seqs[0]).mean();
   EXPECT_GT(per_window, 3.0 * own);  // the others' windows are 2.5 to 5 times as long
 }
 
