@@ -33,6 +33,15 @@ void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& i
   build_range_image(scan, config.image, image);
   const std::size_t n = scan.points.size();
   g.ring_ordered = image.ring_ordered;
+  // Elevation-bin rows are not lasers: only scan-order rings name the laser. Counted from the
+  // bottom: a ring without any return is one looking at the sky, so the top rings come and go
+  // from frame to frame while the lowest (on the road around the car) are always there.
+  if (image.ring_ordered) {
+    g.laser.resize(n);
+    for (std::size_t i = 0; i < n; ++i) g.laser[i] = static_cast<std::uint16_t>(image.rows - 1 - image.row[i]);
+  } else {
+    g.laser.clear();
+  }
   g.ground_points = 0;
   segment_ground(scan, image, config.ground, g.ground);
   g.normalized_intensity.resize(n);
@@ -165,6 +174,7 @@ KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& g, con
     kp.time = cloud.has_times ? scan.times[i] : 0.0F;
     kp.flags = static_cast<std::uint8_t>((planar ? kPlanar : 0) | (bright ? kIntensity : 0) | (ground ? kGround : 0));
     kp.index = static_cast<std::uint32_t>(i);
+    if (!g.laser.empty()) kp.laser = g.laser[i];
     cloud.points.push_back(kp);
   }
   // After the paper's keypoints, so those stay a prefix identical to the cloud without samples.
@@ -180,6 +190,7 @@ KeypointCloud select_keypoints(const io::Scan& scan, const FrameGeometry& g, con
     kp.time = cloud.has_times ? scan.times[i] : 0.0F;
     kp.flags = static_cast<std::uint8_t>(kPlanar | kGround | kGroundSample);
     kp.index = i;
+    if (!g.laser.empty()) kp.laser = g.laser[i];
     cloud.points.push_back(kp);
   }
   return cloud;

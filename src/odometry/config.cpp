@@ -56,6 +56,11 @@ void OdometryConfig::validate() const {
           velocity_step_cost_ratio, ">= 0");
   require(std::isfinite(basin_retry_ratio) && basin_retry_ratio >= 0.0 && basin_retry_ratio <= 1.0, "basin_retry_ratio",
           basin_retry_ratio, "in [0, 1]");
+  require(positive(laser_calibration_noise), "laser_calibration_noise", laser_calibration_noise, "> 0");
+  require(positive(laser_calibration_elevation_sigma), "laser_calibration_elevation_sigma",
+          laser_calibration_elevation_sigma, "> 0");
+  require(positive(laser_calibration_range_sigma), "laser_calibration_range_sigma", laser_calibration_range_sigma,
+          "> 0");
   require(basin_retry_window >= 1, "basin_retry_window", static_cast<double>(basin_retry_window), ">= 1");
 }
 
@@ -98,7 +103,12 @@ std::string OdometryConfig::fingerprint() const {
                            degeneracy_ratio,
                            static_cast<double>(block_size),
                            basin_retry_ratio,
-                           static_cast<double>(basin_retry_window)};
+                           static_cast<double>(basin_retry_window),
+                           static_cast<double>(laser_calibration),
+                           static_cast<double>(laser_calibration_start),
+                           laser_calibration_noise,
+                           laser_calibration_elevation_sigma,
+                           laser_calibration_range_sigma};
   for (const double f : fields) out << f << ' ';
   out << "speeds";
   for (const double v : initial_speeds) out << ' ' << v;

@@ -59,7 +59,8 @@ void add_warning(FrameResult& out, const std::string& text) {
 LidarOdometry::LidarOdometry(const OdometryConfig& config)
     : config_(config),
       map_(config.voxel_size, config.max_points_per_voxel, config.min_point_distance),
-      threshold_(config.initial_threshold, config.min_motion, config.max_range) {
+      threshold_(config.initial_threshold, config.min_motion, config.max_range),
+      calibration_(config) {
   config_.validate();
 }
 
@@ -89,7 +90,8 @@ std::vector<Sample> LidarOdometry::prepare(const cloud::KeypointCloud& keypoints
     const double r2 = p.squaredNorm();
     if (r2 < r2min || r2 > r2max) continue;
     Sample s;
-    s.p = p;
+    s.laser = k.laser;
+    s.p = config_.laser_calibration ? calibration_.corrected(p, k.laser) : p;
     const Vec3 n = k.normal.cast<double>();
     const double nn = n.norm();
     // A keypoint without a usable normal can only be a point-to-point term.
@@ -115,6 +117,17 @@ void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& 
   }
   map_.add(points);
   map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
+}
+
+void LidarOdometry::learn_calibration(const std::vector<Sample>& samples, const State& x,
+                                      const RegistrationOptions& opt, const OdometryConfig& config,
+                                      const FrameResult& out) {
+  // A frame whose motion is not to be trusted would teach the calibration its own error. A
+  // degenerate frame (a straight canyon: motion along it weakly held) still fits its planes.
+  if (out.fallback || out.suspect) return;
+  const std::vector<Correspondence> matches = match(samples, map_, x, opt.gate, opt.continuous, config);
+  calibration_.add_frame(samples, matches, x.T, x.w, opt.continuous, opt.gm_scale);
+  if (calibration_.frames() >= config_.laser_calibration_start) calibration_.update();
 }
 
 RegistrationResult LidarOdometry::register_from_speeds(const std::vector<Sample>& samples, Window& window,
@@ -412,6 +425,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
   const State cur = accept(reg, window, predicted.current.T, samples.size(), k, out);
   last_ = cur;
   last_time_ = timestamp;
+  if (config_.laser_calibration) learn_calibration(samples, cur, opt, frame_config, out);
   update_map(samples, cur, continuous);
   out.T_w_s = se3_inverse(cur.T);
   out.velocity = cur.w;

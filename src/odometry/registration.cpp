@@ -82,6 +82,7 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
       c.p = s.p;
       c.q = nb.point->position;
       c.t = s.t;
+      c.sample = i;
       if (config.normal_source == NormalSource::kKeypoint) {
         // The keypoint's plane, rotated into the world by the current estimate and then held
         // fixed until the next re-match (like q itself).

@@ -568,6 +568,16 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
       number<O>("basin_retry_ratio", &O::basin_retry_ratio, {0.0, 1.0},
                 "inlier fraction under this x the recent median: solve again from the wide gate; 0 = off"),
       integer<O>("basin_retry_window", &O::basin_retry_window, {1, 100000}, "frames in that recent median"),
+      flag<O>("laser_calibration", &O::laser_calibration,
+              "learn each laser's elevation and range error from the residuals and correct later frames"),
+      integer<O>("laser_calibration_start", &O::laser_calibration_start, {0, kUnbounded},
+                 "frames learned from before the first correction"),
+      number<O>("laser_calibration_noise", &O::laser_calibration_noise, {0.0, 10.0, true},
+                "sigma of one residual in the self-calibration [m]"),
+      number<O>("laser_calibration_elevation_sigma", &O::laser_calibration_elevation_sigma, {0.0, 1.0, true},
+                "prior sigma of a laser's elevation error [rad]"),
+      number<O>("laser_calibration_range_sigma", &O::laser_calibration_range_sigma, {0.0, 10.0, true},
+                "prior sigma of a laser's range error [m]"),
       integer<O>("block_size", &O::block_size, {1, 1 << 20}, "points per parallel block (fixes the sum order)"),
   }};
   return t;

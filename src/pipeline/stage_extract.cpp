@@ -249,6 +249,9 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const std::string hash = job.hash("extract", seq.name());
   Inputs inputs;
   inputs.add("data", seq.input_identity());
+  // What the stage writes is part of what a reader relies on: a store of another keypoint
+  // layout is extracted again.
+  inputs.add("keypoint_columns", std::to_string(kKeypointColumns));
   const std::string key = stage_key(hash, inputs);
   if (!ctx.options.force && is_current(file, kExtract, key)) {
     spdlog::info("extract {}: complete for this job, skipped", seq.name());

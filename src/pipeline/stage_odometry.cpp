@@ -15,6 +15,19 @@
 namespace debias::pipeline {
 namespace {
 
+// What the self-calibration learned, for inspection (laser_calibration on and lasers known).
+void write_laser_errors(io::H5Store& result, const odometry::LidarOdometry& odom) {
+  const auto& errors = odom.laser_errors();
+  if (errors.empty()) return;
+  io::RowMatrixXd m(static_cast<Eigen::Index>(errors.size()), 2);
+  for (std::size_t l = 0; l < errors.size(); ++l)
+    m.row(static_cast<Eigen::Index>(l)) << errors[l].elevation, errors[l].range;
+  result.write(kOdometry + "/laser_calibration", m,
+               {"rad|m", "sensor",
+                "per laser (ring from the bottom): elevation error (the beam leaves this much above where it is "
+                "reported), range error (added to its ranges); learned by stages.odometry.laser_calibration"});
+}
+
 void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const std::string hash = job.hash("odometry", seq.name());
@@ -70,6 +83,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   result.set_attribute(kOdometry, "suspect_frames", static_cast<std::int64_t>(suspect));
   result.set_attribute(kOdometry, "velocity_resolved_frames", static_cast<std::int64_t>(velocity_resolved));
   result.set_attribute(kOdometry, "seconds", progress.seconds());
+  write_laser_errors(result, odom);
   publish_stage_file(result, kOdometry, job, seq.name());
   write_trajectory_files(job.output / "poses" / "odometry", seq, poses);
   spdlog::info(

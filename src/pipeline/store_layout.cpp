@@ -8,7 +8,8 @@ io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud) {
     const auto& k = cloud.points[i];
     const auto r = static_cast<Eigen::Index>(i);
     m.row(r) << k.position.x(), k.position.y(), k.position.z(), k.normal.x(), k.normal.y(), k.normal.z(), k.planarity,
-        k.normalized_intensity, k.time, static_cast<float>(k.flags);
+        k.normalized_intensity, k.time, static_cast<float>(k.flags),
+        k.laser == cloud::kUnknownLaser ? -1.0F : static_cast<float>(k.laser);
   }
   return m;
 }
@@ -24,6 +25,7 @@ cloud::KeypointCloud keypoints_from_matrix(const io::RowMatrixXf& m) {
     k.normalized_intensity = m(r, 7);
     k.time = m(r, 8);
     k.flags = static_cast<std::uint8_t>(m(r, 9));
+    if (m.cols() > 10 && m(r, 10) >= 0.0F) k.laser = static_cast<std::uint16_t>(m(r, 10));
   }
   return cloud;
 }

@@ -21,13 +21,15 @@ inline std::string frame_path(const std::string& group, std::size_t frame) {
   return group + "/" + buf;
 }
 
-/// Keypoint columns: x y z nx ny nz planarity normalized_intensity time flags.
-inline constexpr int kKeypointColumns = 10;
+/// Keypoint columns: x y z nx ny nz planarity normalized_intensity time flags laser. Stores
+/// written before the laser column (10 columns) still read, with the laser unknown.
+inline constexpr int kKeypointColumns = 11;
 
 inline io::DatasetMeta keypoint_meta() {
   return {
-      "m|m|m|1|1|1|1|m^2|s|flags", "sensor",
-      std::string("columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(") + cloud::kKeypointFlagsDoc + ")"};
+      "m|m|m|1|1|1|1|m^2|s|flags|1", "sensor",
+      std::string("columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(") + cloud::kKeypointFlagsDoc +
+          ") laser(ring from the bottom, -1 unknown)"};
 }
 
 io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud);

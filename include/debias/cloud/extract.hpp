@@ -83,6 +83,7 @@ struct FrameGeometry {
       ground_samples;  ///< ascending indices of the sampled ground points (computed, with normal)
   std::size_t ground_points = 0;
   bool ring_ordered = false;
+  std::vector<std::uint16_t> laser;  ///< per point, its ring counted from the bottom when ring_ordered; else empty
 };
 
 /// Computes ground flags and I r^2 for every point, and the neighbourhood geometry for the

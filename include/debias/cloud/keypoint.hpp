@@ -29,6 +29,9 @@ enum KeypointFlags : std::uint8_t {
 /// The flags as the stores' `convention` attribute and schemas/store.md spell them.
 inline constexpr const char* kKeypointFlagsDoc = "1 planar, 2 intensity, 4 ground, 8 ground sample";
 
+/// Keypoint::laser when the scan's ring structure is unknown.
+inline constexpr std::uint16_t kUnknownLaser = 0xFFFF;
+
 /// A keypoint in the sensor frame of its scan.
 struct Keypoint {
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  ///< metres, sensor frame
@@ -39,6 +42,9 @@ struct Keypoint {
   float time = 0.0F;                  ///< seconds relative to the frame stamp (0 when the scan has none)
   std::uint8_t flags = 0;             ///< KeypointFlags
   std::uint32_t index = 0;            ///< index of the point in its io::Scan
+  /// The laser that measured it: its ring counted from the bottom (0 the lowest), from the scan's
+  /// point order (RangeImage::ring_ordered); kUnknownLaser when the order does not give rings.
+  std::uint16_t laser = kUnknownLaser;
 
   [[nodiscard]] bool planar() const { return (flags & kPlanar) != 0; }
   [[nodiscard]] bool ground() const { return (flags & kGround) != 0; }

@@ -89,6 +89,15 @@ struct OdometryConfig {
   /// stopping at once). 0 = never.
   double velocity_step_cost_ratio = 3.0;
 
+  // --- per-laser self-calibration (laser_calibration.hpp) ---
+  /// Learn each laser's elevation and range error from the residuals of the registered frames
+  /// and correct the keypoints of the later ones (needs keypoints that know their laser).
+  bool laser_calibration = false;
+  std::size_t laser_calibration_start = 20;          ///< frames added before the first correction
+  double laser_calibration_noise = 0.05;             ///< [m] sigma of one point-to-plane residual
+  double laser_calibration_elevation_sigma = 0.005;  ///< [rad] prior sigma of a laser's elevation error
+  double laser_calibration_range_sigma = 0.05;       ///< [m] prior sigma of a laser's range error
+
   // --- solver ---
   SolverKind solver = SolverKind::kGaussNewton;
   int max_iterations = 30;          ///< outer iterations (each re-matches)

@@ -21,6 +21,7 @@
 
 #include "debias/cloud/keypoint.hpp"
 #include "debias/odometry/config.hpp"
+#include "debias/odometry/laser_calibration.hpp"
 #include "debias/odometry/registration.hpp"
 #include "debias/odometry/voxel_map.hpp"
 
@@ -58,10 +59,15 @@ class LidarOdometry {
   [[nodiscard]] std::size_t fallbacks() const { return fallbacks_; }
   /// The adaptive threshold sigma (metres) that the next frame will use.
   [[nodiscard]] double sigma() const;
+  /// The per-laser errors learned so far (OdometryConfig::laser_calibration; empty when off).
+  [[nodiscard]] const std::vector<LaserError>& laser_errors() const { return calibration_.errors(); }
 
  private:
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;
   void update_map(const std::vector<Sample>& samples, const State& x, bool continuous);
+  /// Adds the registered frame's residuals to the self-calibration and re-solves it.
+  void learn_calibration(const std::vector<Sample>& samples, const State& x, const RegistrationOptions& opt,
+                         const OdometryConfig& config, const FrameResult& out);
   /// Frame 1 registered from each of OdometryConfig::initial_speeds; the best result, with
   /// window.current set to the guess it came from.
   RegistrationResult register_from_speeds(const std::vector<Sample>& samples, Window& window,
@@ -105,6 +111,7 @@ class LidarOdometry {
   std::vector<Sample> first_samples_;  // frame 0, re-deskewed once varpi_0 is known
   std::size_t fallbacks_ = 0;
   AdaptiveThreshold threshold_;
+  LaserCalibration calibration_;
   std::deque<double> recent_inlier_fractions_;  // of the last basin_retry_window registered frames
   std::deque<double> recent_costs_per_match_;   // likewise, their final cost over their matches
 };

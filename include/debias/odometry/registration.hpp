@@ -13,6 +13,7 @@
 //     about 10x faster than building a Ceres problem of thousands of residual blocks per frame.
 //   - Ceres: Levenberg-Marquardt on the same residuals with GemanMcClureLoss, per re-match.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "debias/odometry/config.hpp"
@@ -36,6 +37,7 @@ struct Sample {
   Vec3 n = Vec3::UnitZ();  ///< the keypoint's unit normal, sensor frame
   double t = 0.0;          ///< seconds relative to the frame stamp
   bool planar = false;
+  std::uint16_t laser = 0xFFFF;  ///< cloud::Keypoint::laser
 };
 
 /// A matched pair: keypoint p (sensor frame, time t) and map point q (world), with the normal
@@ -45,6 +47,7 @@ struct Correspondence {
   double t = 0.0;
   bool planar = false;
   double sigma_scale = 1.0;  ///< the point-to-plane sigma's factor (OdometryConfig::elevation_weight_range)
+  std::size_t sample = 0;    ///< index of the matched Sample
 };
 
 /// The sliding window of two states.

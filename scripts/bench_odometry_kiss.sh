@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The odometry beside KISS-ICP (issue #22): runs jobs/bench-odometry-kiss.yaml (KITTI 07 and 05
+# paths, 800 frames each, deskewed, every bias on) with the defaults and with the per-laser
+# self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
+# results/odometry/kiss-comparison.md. The scans are simulated and extracted once per sensor;
+# the runs differ in the odometry stage only.
+#   scripts/bench_odometry_kiss.sh [--set key=value ...]    # extra settings for every run
+#   DEBIAS_KISS_OUT=/tmp/k scripts/bench_odometry_kiss.sh   # another output root (table: /tmp/k.md)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+debias=${DEBIAS_BUILD:-build}/debias
+root=${DEBIAS_KISS_OUT:-results/odometry/bench-kiss}
+job=jobs/bench-odometry-kiss.yaml
+extra=("$@")
+declare -A settings=(
+  [all]=""
+  [all-calibrated]="stages.odometry.laser_calibration=true"
+  [ideal]="dataset.sim.biases.preset=none"
+  [ideal-calibrated]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=true"
+)
+# The calibrated runs start from the scans the plain ones extracted (hard links: the extract
+# stage's key does not depend on the odometry settings, so it is current there too).
+share_extract() {
+  local from=$1 to=$2
+  [ -d "$root/$from/store" ] || return 0
+  for f in "$root/$from"/store/*/extract.h5; do
+    local seq; seq=$(basename "$(dirname "$f")")
+    mkdir -p "$root/$to/store/$seq"
+    [ -e "$root/$to/store/$seq/extract.h5" ] || ln "$f" "$root/$to/store/$seq/extract.h5"
+  done
+}
+for name in all all-calibrated ideal ideal-calibrated; do
+  case $name in *-calibrated) share_extract "${name%-calibrated}" "$name" ;; esac
+  sets=(--set "output=$root/$name")
+  for s in ${settings[$name]}; do sets+=(--set "$s"); done
+  echo "== $name: ${settings[$name]} ${extra[*]}" >&2
+  "$debias" run "$job" "${sets[@]}" "${extra[@]}" --stages extract,odometry,errors,report
+done
+"${DEBIAS_PYTHON:-/usr/bin/python3}" - "$root" "${extra[*]}" > "$root.md" <<'PY'
+import json, sys
+root, extra = sys.argv[1], sys.argv[2]
+command = ("scripts/bench_odometry_kiss.sh " + extra).strip()
+print("# The odometry beside KISS-ICP (issue #22)\n")
+print(f"Written by `{command}` from `jobs/bench-odometry-kiss.yaml`: the first 800 frames of")
+print("the KITTI 07 and 05 paths, the simulated HDL-64E of seed 2026, deskewed scans. Devkit t_err (%)")
+print("and r_err (deg/100 m). KISS-ICP v1.2.3 (default config, the 0.205 degree fix off) on the same")
+print("scans with every bias on: 0.162 % (07) and 0.171 % (05); ideal sensor 0.062 % / 0.087 %.\n")
+print("| sensor | odometry | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
+print("|---|---|---|---|---|---|")
+rows = [("all", "every bias", "defaults"), ("all-calibrated", "every bias", "laser_calibration: true"),
+        ("ideal", "ideal", "defaults"), ("ideal-calibrated", "ideal", "laser_calibration: true")]
+for name, sensor, odometry in rows:
+    r = json.load(open(f"{root}/{name}/report.json"))
+    seqs = {s["name"]: s for s in r["sequences"]}
+    def m(q, k):
+        return seqs[q]["odometry"][k] if q in seqs else float("nan")
+    print(f"| {sensor} | {odometry} | {m('07','t_err_pct'):.4f} % | {m('05','t_err_pct'):.4f} % | "
+          f"{m('07','r_err_deg_per_100m'):.4f} | {m('05','r_err_deg_per_100m'):.4f} |")
+PY
+echo "table: $root.md" >&2
