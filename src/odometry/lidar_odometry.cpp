@@ -119,14 +119,12 @@ void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& 
   map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
 }
 
-void LidarOdometry::learn_calibration(const std::vector<Sample>& samples, const State& x,
-                                      const RegistrationOptions& opt, const OdometryConfig& config,
-                                      const FrameResult& out) {
+void LidarOdometry::learn_calibration(const std::vector<Sample>& samples, const RegistrationResult& reg,
+                                      const RegistrationOptions& opt, const FrameResult& out) {
   // A frame whose motion is not to be trusted would teach the calibration its own error. A
   // degenerate frame (a straight canyon: motion along it weakly held) still fits its planes.
-  if (out.fallback || out.suspect) return;
-  const std::vector<Correspondence> matches = match(samples, map_, x, opt.gate, opt.continuous, config);
-  calibration_.add_frame(samples, matches, x.T, x.w, opt.continuous, opt.gm_scale);
+  if (!reg.ok || out.fallback || out.suspect || reg.solution_matches.empty()) return;
+  calibration_.add_frame(samples, reg.solution_matches, reg.measured.T, reg.measured.w, opt.continuous, opt.gm_scale);
   if (calibration_.frames() >= config_.laser_calibration_start) calibration_.update();
 }
 
@@ -425,7 +423,7 @@ FrameResult LidarOdometry::register_frame(const cloud::KeypointCloud& keypoints,
   const State cur = accept(reg, window, predicted.current.T, samples.size(), k, out);
   last_ = cur;
   last_time_ = timestamp;
-  if (config_.laser_calibration) learn_calibration(samples, cur, opt, frame_config, out);
+  if (config_.laser_calibration) learn_calibration(samples, reg, opt, out);
   update_map(samples, cur, continuous);
   out.T_w_s = se3_inverse(cur.T);
   out.velocity = cur.w;

@@ -298,6 +298,10 @@ RegistrationResult register_frame_window(const std::vector<Sample>& samples, con
   res.previous = prev;
   res.current = cur;
   res.ok = std::isfinite(res.cost);
+  if (config.laser_calibration) {
+    res.measured = measured(cur);
+    res.solution_matches = std::move(matches);
+  }
   return res;
 }
 

@@ -569,7 +569,8 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
                 "inlier fraction under this x the recent median: solve again from the wide gate; 0 = off"),
       integer<O>("basin_retry_window", &O::basin_retry_window, {1, 100000}, "frames in that recent median"),
       flag<O>("laser_calibration", &O::laser_calibration,
-              "learn each laser's elevation and range error from the residuals and correct later frames"),
+              "learn each laser's elevation and range error from the residuals and correct later frames (needs "
+              "scans stored ring by ring)"),
       integer<O>("laser_calibration_start", &O::laser_calibration_start, {0, kUnbounded},
                  "frames learned from before the first correction"),
       number<O>("laser_calibration_noise", &O::laser_calibration_noise, {0.0, 10.0, true},

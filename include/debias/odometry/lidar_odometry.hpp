@@ -66,8 +66,8 @@ class LidarOdometry {
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;
   void update_map(const std::vector<Sample>& samples, const State& x, bool continuous);
   /// Adds the registered frame's residuals to the self-calibration and re-solves it.
-  void learn_calibration(const std::vector<Sample>& samples, const State& x, const RegistrationOptions& opt,
-                         const OdometryConfig& config, const FrameResult& out);
+  void learn_calibration(const std::vector<Sample>& samples, const RegistrationResult& reg,
+                         const RegistrationOptions& opt, const FrameResult& out);
   /// Frame 1 registered from each of OdometryConfig::initial_speeds; the best result, with
   /// window.current set to the guess it came from.
   RegistrationResult register_from_speeds(const std::vector<Sample>& samples, Window& window,

@@ -75,6 +75,10 @@ struct RegistrationResult {
   Mat24 information = Mat24::Zero();     ///< full window information at the solution
   bool converged = false;
   bool ok = false;  ///< false: too few matches or a non-finite step
+  /// With OdometryConfig::laser_calibration: the matches at the solution and the state their
+  /// points were placed with (the velocity the scan was deskewed by), for the self-calibration.
+  std::vector<Correspondence> solution_matches;
+  State measured;
 };
 
 /// Nearest-neighbour matches of the samples under state x (parallel over fixed blocks; output
