@@ -5,7 +5,7 @@
 # self-calibration and with the ideal sensor, and writes results/odometry/kiss-comparison.md.
 #   debias run jobs/bench-odometry-kiss.yaml --stages extract,odometry,errors,report
 name: bench-odometry-kiss
-output: results/odometry/bench-kiss/all
+output: results/odometry/kiss-comparison/all
 kappa: 10
 dataset:
   kind: sim

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The odometry beside KISS-ICP (issue #22): runs jobs/bench-odometry-kiss.yaml (KITTI 07 and 05
-# paths, 800 frames each, deskewed, every bias on) with the defaults (the per-laser
-# self-calibration on) and without the self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
+# paths, 800 frames each, deskewed, every bias on) with the defaults and with the per-laser
+# self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
 # results/odometry/kiss-comparison.md. The scans are simulated and extracted once per sensor;
 # the runs differ in the odometry stage only.
 #   scripts/bench_odometry_kiss.sh [--set key=value ...]    # extra settings for every run
@@ -9,14 +9,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 debias=${DEBIAS_BUILD:-build}/debias
-root=${DEBIAS_KISS_OUT:-results/odometry/bench-kiss}
+root=${DEBIAS_KISS_OUT:-results/odometry/kiss-comparison}
 job=jobs/bench-odometry-kiss.yaml
 extra=("$@")
 declare -A settings=(
-  [all]="stages.odometry.laser_calibration=false"
-  [all-calibrated]=""
-  [ideal]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=false"
-  [ideal-calibrated]="dataset.sim.biases.preset=none"
+  [all]=""
+  [all-calibrated]="stages.odometry.laser_calibration=true"
+  [ideal]="dataset.sim.biases.preset=none"
+  [ideal-calibrated]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=true"
 )
 # The calibrated runs start from the scans the plain ones extracted (hard links: the extract
 # stage's key does not depend on the odometry settings, so it is current there too).
@@ -47,8 +47,8 @@ print("and r_err (deg/100 m). KISS-ICP v1.2.3 (default config, the 0.205 degree 
 print("scans with every bias on: 0.162 % (07) and 0.171 % (05); ideal sensor 0.062 % / 0.087 %.\n")
 print("| sensor | odometry | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
 print("|---|---|---|---|---|---|")
-rows = [("all", "every bias", "laser_calibration: false"), ("all-calibrated", "every bias", "defaults (laser_calibration: true)"),
-        ("ideal", "ideal", "laser_calibration: false"), ("ideal-calibrated", "ideal", "defaults (laser_calibration: true)")]
+rows = [("all", "every bias", "defaults"), ("all-calibrated", "every bias", "laser_calibration: true"),
+        ("ideal", "ideal", "defaults"), ("ideal-calibrated", "ideal", "laser_calibration: true")]
 for name, sensor, odometry in rows:
     r = json.load(open(f"{root}/{name}/report.json"))
     seqs = {s["name"]: s for s in r["sequences"]}

@@ -26,10 +26,9 @@ inline std::string frame_path(const std::string& group, std::size_t frame) {
 inline constexpr int kKeypointColumns = 11;
 
 inline io::DatasetMeta keypoint_meta() {
-  return {
-      "m|m|m|1|1|1|1|m^2|s|flags|1", "sensor",
-      std::string("columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(") + cloud::kKeypointFlagsDoc +
-          ") laser(ring from the bottom, -1 unknown)"};
+  return {"m|m|m|1|1|1|1|m^2|s|flags|1", "sensor",
+          std::string("columns x y z nx ny nz planarity(l1+l2+l3)/l1 I*r^2 time flags(") + cloud::kKeypointFlagsDoc +
+              ") laser(ring from the bottom, -1 unknown)"};
 }
 
 io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud);

@@ -152,11 +152,11 @@ TEST(LaserCalibration, SimulatedDriveLearnsHowTheLasersLiftTheGround) {
   const CalibrationDrive& d = calibration_drive();
   ASSERT_FALSE(d.keypoints.empty());
   ASSERT_NE(d.keypoints.front().points.front().laser, cloud::kUnknownLaser);
-  OdometryConfig off;
-  off.laser_calibration = false;
-  const DriveResult plain = drive_with(off);
+  const DriveResult plain = drive_with(OdometryConfig{});
   EXPECT_TRUE(plain.learned.empty());
-  const DriveResult calibrated = drive_with(OdometryConfig{});  // on by default
+  OdometryConfig config;
+  config.laser_calibration = true;
+  const DriveResult calibrated = drive_with(config);
   ASSERT_EQ(calibrated.learned.size(), d.elevation.size());
   // On the ground a laser's elevation and range errors act together (its ring is lifted); what
   // the odometry can learn is how the rings' lifts differ (a shared one looks like a pose), so
