@@ -8,6 +8,13 @@
 
 namespace debias::pipeline {
 
+Inputs extract_inputs(const SequenceSource& seq) {
+  Inputs inputs;
+  inputs.add("data", seq.input_identity());
+  inputs.add("keypoint_columns", std::to_string(kKeypointColumns));
+  return inputs;
+}
+
 Inputs training_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& seqs) {
   Inputs inputs;
   for (const auto& s : seqs) {

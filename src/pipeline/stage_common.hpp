@@ -17,6 +17,11 @@ namespace debias::pipeline {
 inline fs::path cv_store_path(const Job& job) { return job.store_dir() / "cv.h5"; }
 inline fs::path default_model_path(const Job& job) { return job.output / "model.h5"; }
 
+/// What the extract stage's key covers besides its settings: the sequence's input data and the
+/// keypoint layout it writes (a store of another layout is extracted again). One function, so
+/// the stage and the status of its unit (unit_status.cpp) agree.
+Inputs extract_inputs(const SequenceSource& seq);
+
 /// What the cv and train stages read: the extract, odometry and errors files of each sequence.
 Inputs training_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& seqs);
 

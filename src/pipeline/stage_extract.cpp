@@ -16,6 +16,7 @@
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "debias/pipeline/stop.hpp"
+#include "stage_common.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"
 
@@ -247,11 +248,7 @@ void extract_sequence(const StageContext& ctx, const SequenceSource& seq) {
   const Job& job = ctx.job;
   const fs::path file = stage_file(job, seq.name(), kExtract);
   const std::string hash = job.hash("extract", seq.name());
-  Inputs inputs;
-  inputs.add("data", seq.input_identity());
-  // What the stage writes is part of what a reader relies on: a store of another keypoint
-  // layout is extracted again.
-  inputs.add("keypoint_columns", std::to_string(kKeypointColumns));
+  const Inputs inputs = extract_inputs(seq);
   const std::string key = stage_key(hash, inputs);
   if (!ctx.options.force && is_current(file, kExtract, key)) {
     spdlog::info("extract {}: complete for this job, skipped", seq.name());

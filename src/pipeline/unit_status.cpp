@@ -31,9 +31,7 @@ std::string sequence_stage_state(const Job& job, const SequenceSource& seq, cons
   const std::string& n = seq.name();
   const fs::path file = stage_file(job, n, stage);
   if (stage == kExtract) {
-    Inputs inputs;
-    inputs.add("data", seq.input_identity());
-    const std::string key = stage_key(job.hash(kExtract, n), inputs);
+    const std::string key = stage_key(job.hash(kExtract, n), extract_inputs(seq));
     const std::string state = file_state(file, kExtract, key);
     if (state != "complete" && fs::exists(file.parent_path() / "extract.partial" / "meta.h5")) return "partial";
     return state;
