@@ -62,7 +62,7 @@ def report_summary(report):
     return before, after, changes
 
 
-def choices(store_dir):
+def choices_from_store(store_dir):
     """Counter of (dof, correction) over the outer folds, or None without h5py or cv.h5."""
     path = os.path.join(store_dir, "cv.h5")
     try:
@@ -81,6 +81,21 @@ def choices(store_dir):
                 c = c.decode() if isinstance(c, bytes) else str(c)
                 out.setdefault(dof, Counter())[c] += 1
     return out
+
+
+def choices(out_dir):
+    """The folds' choices from the store, kept in <output>/choices.json beside the report so the
+    table can be rewritten where the stores (not committed) are absent, e.g. on a fresh clone."""
+    cache = os.path.join(out_dir, "choices.json")
+    found = choices_from_store(os.path.join(out_dir, "store"))
+    if found is not None:
+        with open(cache, "w") as f:
+            json.dump({dof: dict(c) for dof, c in sorted(found.items())}, f, indent=1, sort_keys=True)
+            f.write("\n")
+        return found
+    if os.path.exists(cache):
+        return {dof: Counter(c) for dof, c in load_json(cache).items()}
+    return None
 
 
 def pct(after, before):
@@ -124,7 +139,7 @@ def main():
         rows.append(dict(name=name, job=job, comment=comment_of(job), seqs=len(rep["sequences"]), frames=frames,
                          before=before, after=after, changes=changes, worse=worse, worst=worst, oracle=oracle,
                          constant=corr.get(CONSTANT), gp_all=corr.get(GP_ALL), capture=capture, variants=variants,
-                         choices=choices(os.path.join(out, "store")), wall=wall))
+                         choices=choices(out), wall=wall))
 
     if not rows:
         raise SystemExit("suite_table: no configuration has results on disk (run scripts/suite.sh)")
