@@ -22,6 +22,14 @@ constexpr std::uint8_t kComputedSample = 2;
 
 thread_local std::vector<std::uint8_t> t_sample_candidates;
 
+// At most a few of the top rings missing from a standard ring count.
+bool plausible_laser_count(int rings) {
+  for (const int lasers : {16, 32, 64, 128}) {
+    if (rings <= lasers && rings >= lasers - lasers / 8) return true;
+  }
+  return false;
+}
+
 // Ground flags, I r^2, the candidate mask and the ground samples: everything before the
 // neighbourhood loop. Writes into `g`, reusing its memory; entries of g.local that are not
 // computed are stale.
@@ -35,8 +43,11 @@ void prepare(const io::Scan& scan, const ExtractionConfig& config, RangeImage& i
   g.ring_ordered = image.ring_ordered;
   // Elevation-bin rows are not lasers: only scan-order rings name the laser. Counted from the
   // bottom: a ring without any return is one looking at the sky, so the top rings come and go
-  // from frame to frame while the lowest (on the road around the car) are always there.
-  if (image.ring_ordered) {
+  // from frame to frame while the lowest (on the road around the car) are always there. A scan
+  // with more rings than a multi-beam lidar has (16, 32, 64, 128) had a ring split in two, which
+  // shifts every laser above the split: its lasers are unknown (the simulated HDL-64E gives 65 in
+  // about one frame of ten in some worlds).
+  if (image.ring_ordered && plausible_laser_count(image.rows)) {
     g.laser.resize(n);
     for (std::size_t i = 0; i < n; ++i) g.laser[i] = static_cast<std::uint16_t>(image.rows - 1 - image.row[i]);
   } else {

@@ -255,3 +255,31 @@ TEST(Thresholds, HitTheTargetOnTheSyntheticScene) {
 }
 
 }  // namespace
+
+namespace {
+
+// The laser of each keypoint: its ring counted from the bottom, unless the ring count is not one
+// a multi-beam lidar has (a ring split in two shifts every laser above it).
+TEST(Keypoints, KnowTheirLaserOnlyWhenTheRingCountIsPlausible) {
+  for (const int rings : {64, 65}) {
+    test::SceneOptions o;
+    o.rings = rings;
+    const auto s = test::make_scene(o);
+    const auto image = cloud::build_range_image(s.scan);
+    ASSERT_EQ(image.rows, rings);
+    cloud::ExtractionConfig config;
+    config.eps_intensity = 1e9;  // planarity alone
+    config.eps_planarity = 30.0;
+    const auto kp = cloud::extract_keypoints(s.scan, config);
+    ASSERT_FALSE(kp.empty());
+    for (const auto& k : kp.points) {
+      if (rings == 64) {
+        ASSERT_EQ(k.laser, 63 - image.row[k.index]) << "point " << k.index;
+      } else {
+        ASSERT_EQ(k.laser, cloud::kUnknownLaser) << "point " << k.index;
+      }
+    }
+  }
+}
+
+}  // namespace
