@@ -12,6 +12,7 @@ Inputs extract_inputs(const SequenceSource& seq) {
   Inputs inputs;
   inputs.add("data", seq.input_identity());
   inputs.add("keypoint_columns", std::to_string(kKeypointColumns));
+  inputs.add("keypoint_revision", std::to_string(kKeypointRevision));
   return inputs;
 }
 

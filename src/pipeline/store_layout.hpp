@@ -24,6 +24,10 @@ inline std::string frame_path(const std::string& group, std::size_t frame) {
 /// Keypoint columns: x y z nx ny nz planarity normalized_intensity time flags laser. Stores
 /// written before the laser column (10 columns) still read, with the laser unknown.
 inline constexpr int kKeypointColumns = 11;
+/// Part of the extract stage's key: raised when the keypoints written for the same data and
+/// settings change, so older stores are extracted again. 1: a frame's lasers are known only when
+/// its ring count is plausible (a split ring had shifted every id above it).
+inline constexpr int kKeypointRevision = 1;
 
 inline io::DatasetMeta keypoint_meta() {
   return {"m|m|m|1|1|1|1|m^2|s|flags|1", "sensor",

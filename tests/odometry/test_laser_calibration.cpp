@@ -152,10 +152,12 @@ TEST(LaserCalibration, SimulatedDriveLearnsHowTheLasersLiftTheGround) {
   const CalibrationDrive& d = calibration_drive();
   ASSERT_FALSE(d.keypoints.empty());
   ASSERT_NE(d.keypoints.front().points.front().laser, cloud::kUnknownLaser);
-  const DriveResult plain = drive_with(OdometryConfig{});
+  OdometryConfig uncalibrated;
+  uncalibrated.laser_calibration = false;
+  const DriveResult plain = drive_with(uncalibrated);
   EXPECT_TRUE(plain.learned.empty());
   OdometryConfig config;
-  config.laser_calibration = true;
+  config.laser_calibration = true;  // the default, said here since the test is about it
   const DriveResult calibrated = drive_with(config);
   ASSERT_EQ(calibrated.learned.size(), d.elevation.size());
   // On the ground a laser's elevation and range errors act together (its ring is lifted); what
