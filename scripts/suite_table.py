@@ -144,6 +144,7 @@ def main():
     if not rows:
         raise SystemExit("suite_table: no configuration has results on disk (run scripts/suite.sh)")
 
+    variants_seen.sort(key=lambda v: (v != "paper", v))  # the paper's setting first
     md = ["# The correction's benchmark suite", "",
           "Written by `scripts/suite_table.py` from what `scripts/suite.sh` ran (`scripts/suite.sh` runs every",
           "job in `jobs/suite/`, `--full` adds `jobs/suite/full/`). Every configuration is simulated with its",

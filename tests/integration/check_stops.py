@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Per-frame motion error of the odometry against the ground truth (KITTI camera-frame pose files):
 prints the worst frames and exits 1 when any frame's translation or rotation error exceeds the bounds.
-Usage: check_stops.py OUTPUT SEQUENCE MAX_CM MAX_DEG [--expect-failure]"""
+Usage: check_stops.py OUTPUT SEQUENCE MAX_CM MAX_DEG [--expect-failure] [--frames FIRST-LAST]
+(--frames: only those frames' motions, e.g. a stop of a longer drive)"""
 import sys
 
 import numpy as np
@@ -16,10 +17,13 @@ def load(path):
 
 out, seq, max_cm, max_deg = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
 expect_failure = "--expect-failure" in sys.argv
+first, last = 1, None
+if "--frames" in sys.argv:
+    first, last = (int(v) for v in sys.argv[sys.argv.index("--frames") + 1].split("-"))
 gt, odo = load(f"{out}/poses/ground_truth/{seq}.txt"), load(f"{out}/poses/odometry/{seq}.txt")
 assert len(gt) == len(odo), f"{len(gt)} ground-truth poses, {len(odo)} odometry poses"
 rows = []
-for k in range(1, len(gt)):
+for k in range(max(first, 1), len(gt) if last is None else min(last + 1, len(gt))):
     e = np.linalg.inv(np.linalg.inv(gt[k - 1]) @ gt[k]) @ (np.linalg.inv(odo[k - 1]) @ odo[k])
     cm = 100 * np.linalg.norm(e[:3, 3])
     deg = np.degrees(np.arccos(np.clip((np.trace(e[:3, :3]) - 1) / 2, -1, 1)))
