@@ -280,8 +280,9 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
                  std::to_string(cv.selection_min_sequences) + ": left uncorrected";
     return out;
   }
-  const bool have_trajectories =
-      std::all_of(train.begin(), train.end(), [](const SequenceData* q) { return !q->odometry.empty(); });
+  const bool have_trajectories = std::all_of(train.begin(), train.end(), [](const SequenceData* q) {
+    return !q->odometry.empty() && !q->ground_truth.empty();
+  });
   std::vector<Candidate> state(inner.size());
   const JointDrift drift = [&](const std::vector<Candidate>& st) {
     return drift_after(train, rows_of(train, inner, st), kappa);

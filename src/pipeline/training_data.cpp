@@ -32,7 +32,8 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
     }
     d.inputs[f] = window_inputs(all, job.kappa, window, smoothing, slow_average);
   }
-  d.window_length = window_lengths(read_odometry(job, seq), job.kappa);
+  d.odometry = read_odometry(job, seq);
+  d.window_length = window_lengths(d.odometry, job.kappa);
   if (d.window_length.size() != static_cast<Eigen::Index>(d.frames) - job.kappa) {
     throw InputError("sequence " + seq + ": the odometry has " + std::to_string(d.window_length.size() + job.kappa) +
                      " poses but the extract stage " + std::to_string(d.frames) + " frames");
@@ -58,7 +59,7 @@ Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa) 
 }
 
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d) {
-  d.odometry = read_odometry(job, d.name);
+  if (d.odometry.empty()) d.odometry = read_odometry(job, d.name);
   d.ground_truth = source.ground_truth_velodyne();
   d.Tr = source.Tr();
 }

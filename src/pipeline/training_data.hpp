@@ -20,8 +20,9 @@ struct SequenceData {
   /// Per window tau = kappa..N-1: how far the odometry moved over it, |t| of T_odom(tau, tau-kappa)
   /// (m). Known without ground truth, so a correction may scale with it.
   Eigen::VectorXd window_length;
-  /// Odometry and ground truth (T_w_velo) and velodyne -> camera, for scoring a correction with
-  /// the KITTI metric (set by attach_trajectories; empty otherwise).
+  /// Odometry (read with the inputs) and ground truth (T_w_velo) and velodyne -> camera, for
+  /// scoring a correction with the KITTI metric (the ground truth and Tr set by
+  /// attach_trajectories; empty otherwise).
   geometry::Trajectory odometry, ground_truth;
   geometry::Mat4 Tr = geometry::Mat4::Identity();
 };
@@ -37,7 +38,7 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
 /// |t| of T_odom(tau, tau-kappa) for tau = kappa..N-1 (see SequenceData::window_length).
 Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa);
 
-/// Adds the odometry (from the store) and the ground truth and Tr of `source` to `d`.
+/// Adds the ground truth and Tr of `source` to `d` (and the odometry, when `d` was not loaded from the store).
 void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);
 
 /// Stacks the inputs of feature set `feature` and column `dof` of xi over several sequences.
