@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The odometry beside KISS-ICP (issue #22): runs jobs/bench-odometry-kiss.yaml (KITTI 07 and 05
-# paths, 800 frames each, deskewed, every bias on) with the defaults (the per-laser
-# self-calibration on) and without the self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
+# paths, 800 frames each, deskewed, every bias on) with the defaults and with the per-laser
+# self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
 # results/odometry/kiss-comparison.md. The scans are simulated and extracted once per sensor;
 # the runs differ in the odometry stage only.
 #   scripts/bench_odometry_kiss.sh [--set key=value ...]    # extra settings for every run
@@ -14,11 +14,11 @@ job=jobs/bench-odometry-kiss.yaml
 extra=("$@")
 declare -A settings=(
   [all]=""
-  [all-uncalibrated]="stages.odometry.laser_calibration=false"
+  [all-calibrated]="stages.odometry.laser_calibration=true"
   [ideal]="dataset.sim.biases.preset=none"
-  [ideal-uncalibrated]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=false"
+  [ideal-calibrated]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=true"
 )
-# The uncalibrated runs start from the scans the plain ones extracted (hard links: the extract
+# The calibrated runs start from the scans the plain ones extracted (hard links: the extract
 # stage's key does not depend on the odometry settings, so it is current there too).
 share_extract() {
   local from=$1 to=$2
@@ -29,8 +29,8 @@ share_extract() {
     [ -e "$root/$to/store/$seq/extract.h5" ] || ln "$f" "$root/$to/store/$seq/extract.h5"
   done
 }
-for name in all all-uncalibrated ideal ideal-uncalibrated; do
-  case $name in *-uncalibrated) share_extract "${name%-uncalibrated}" "$name" ;; esac
+for name in all all-calibrated ideal ideal-calibrated; do
+  case $name in *-calibrated) share_extract "${name%-calibrated}" "$name" ;; esac
   sets=(--set "output=$root/$name")
   for s in ${settings[$name]}; do sets+=(--set "$s"); done
   echo "== $name: ${settings[$name]} ${extra[*]}" >&2
@@ -47,10 +47,8 @@ print("and r_err (deg/100 m). KISS-ICP v1.2.3 (default config, the 0.205 degree 
 print("scans with every bias on: 0.162 % (07) and 0.171 % (05); ideal sensor 0.062 % / 0.087 %.\n")
 print("| sensor | odometry | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
 print("|---|---|---|---|---|---|")
-rows = [("all", "every bias", "defaults (laser_calibration: true)"),
-        ("all-uncalibrated", "every bias", "laser_calibration: false"),
-        ("ideal", "ideal", "defaults (laser_calibration: true)"),
-        ("ideal-uncalibrated", "ideal", "laser_calibration: false")]
+rows = [("all", "every bias", "defaults"), ("all-calibrated", "every bias", "laser_calibration: true"),
+        ("ideal", "ideal", "defaults"), ("ideal-calibrated", "ideal", "laser_calibration: true")]
 for name, sensor, odometry in rows:
     r = json.load(open(f"{root}/{name}/report.json"))
     seqs = {s["name"]: s for s in r["sequences"]}

@@ -92,10 +92,12 @@ struct OdometryConfig {
   // --- per-laser self-calibration (laser_calibration.hpp) ---
   /// Learn each laser's elevation and range error from the residuals of the registered frames
   /// and correct the keypoints of the later ones (needs keypoints that know their laser; a no-op
-  /// without). On by default since session 12: on the simulated HDL-64E of seed 2026 (800 frames
-  /// of the KITTI 07 / 05 paths, every bias on) 0.189 / 0.182 % -> 0.146 / 0.102 % (KISS-ICP
-  /// 0.162 / 0.171 %); across the correction's suite see results/odometry/self-calibration.md.
-  bool laser_calibration = true;
+  /// without). Off by default: on the simulated HDL-64E of seed 2026 (800 frames of the KITTI
+  /// 07 / 05 paths, every bias on) 0.189 / 0.182 % -> 0.146 / 0.102 % (KISS-ICP 0.162 / 0.171 %),
+  /// but over the correction's suite it doubles the drift of the highway (KITTI 01 path) in two
+  /// configurations and the correction then makes one sequence 25 % worse
+  /// (results/odometry/self-calibration.md, results/suite/laser-calibration.md).
+  bool laser_calibration = false;
   std::size_t laser_calibration_start = 20;          ///< frames added before the first correction
   double laser_calibration_noise = 0.05;             ///< [m] sigma of one point-to-plane residual
   double laser_calibration_elevation_sigma = 0.005;  ///< [rad] prior sigma of a laser's elevation error
