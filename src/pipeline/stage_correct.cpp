@@ -88,7 +88,7 @@ void run_train(const StageContext& ctx) {
   std::vector<SequenceData> data;
   for (const auto& s : gt) {
     data.push_back(load_sequence_data(job, s->name(), true));
-    if (job.cv.select_by_inner_cv) attach_trajectories(job, *s, data.back());
+    if (job.cv.select_by_inner_cv) attach_trajectories(*s, data.back());
   }
   std::vector<const SequenceData*> all;
   for (const auto& d : data) all.push_back(&d);

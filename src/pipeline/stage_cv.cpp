@@ -84,7 +84,7 @@ CvData cv_inputs(const StageContext& ctx) {
 void load_cv_data(const Job& job, CvData& d) {
   for (const auto& s : d.gt) {
     d.data.push_back(load_sequence_data(job, s->name(), true));
-    if (job.cv.select_by_inner_cv) attach_trajectories(job, *s, d.data.back());
+    if (job.cv.select_by_inner_cv) attach_trajectories(*s, d.data.back());
   }
 }
 

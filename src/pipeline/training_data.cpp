@@ -58,8 +58,7 @@ Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa) 
   return out;
 }
 
-void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d) {
-  if (d.odometry.empty()) d.odometry = read_odometry(job, d.name);
+void attach_trajectories(const SequenceSource& source, SequenceData& d) {
   d.ground_truth = source.ground_truth_velodyne();
   d.Tr = source.Tr();
 }

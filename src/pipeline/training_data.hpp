@@ -38,8 +38,8 @@ SequenceData load_sequence_data(const Job& job, const std::string& seq, bool wit
 /// |t| of T_odom(tau, tau-kappa) for tau = kappa..N-1 (see SequenceData::window_length).
 Eigen::VectorXd window_lengths(const geometry::Trajectory& odometry, int kappa);
 
-/// Adds the ground truth and Tr of `source` to `d` (and the odometry, when `d` was not loaded from the store).
-void attach_trajectories(const Job& job, const SequenceSource& source, SequenceData& d);
+/// Adds the ground truth and Tr of `source` to `d` (its odometry came with load_sequence_data).
+void attach_trajectories(const SequenceSource& source, SequenceData& d);
 
 /// Stacks the inputs of feature set `feature` and column `dof` of xi over several sequences.
 void stack(const std::vector<const SequenceData*>& parts, const std::string& feature, int dof, Eigen::MatrixXd& X,

@@ -254,10 +254,6 @@ TEST(Thresholds, HitTheTargetOnTheSyntheticScene) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // The laser of each keypoint: its ring counted from the bottom, unless the ring count is not one
 // a multi-beam lidar has (a ring split in two shifts every laser above it).
 TEST(Keypoints, KnowTheirLaserOnlyWhenTheRingCountIsPlausible) {

@@ -153,11 +153,11 @@ TEST(LaserCalibration, SimulatedDriveLearnsHowTheLasersLiftTheGround) {
   ASSERT_FALSE(d.keypoints.empty());
   ASSERT_NE(d.keypoints.front().points.front().laser, cloud::kUnknownLaser);
   OdometryConfig uncalibrated;
-  uncalibrated.laser_calibration = false;
+  uncalibrated.laser_calibration = false;  // said, whatever the default
   const DriveResult plain = drive_with(uncalibrated);
   EXPECT_TRUE(plain.learned.empty());
   OdometryConfig config;
-  config.laser_calibration = true;  // the default, said here since the test is about it
+  config.laser_calibration = true;
   const DriveResult calibrated = drive_with(config);
   ASSERT_EQ(calibrated.learned.size(), d.elevation.size());
   // On the ground a laser's elevation and range errors act together (its ring is lifted); what
