@@ -697,6 +697,11 @@ const FieldTable<CvStage>& cv_table() {
       numbers<C>("selection_scales", &C::selection_scales, {0.0, 2.0}, 1, "factors each candidate is tried at"),
       integer<C>("selection_min_sequences", &C::selection_min_sequences, {2, 100000},
                  "with fewer training sequences a DOF is left uncorrected"),
+      number<C>("selection_min_step", &C::selection_min_step, {0.0, 1.0},
+                "mean relative gain a step of the selection needs over the current state (with paired t > "
+                "selection_min_t)"),
+      number<C>("selection_effect_limit", &C::selection_effect_limit, {0.0, 1e6},
+                "a correction is scaled back to this times the largest effect the inner CV validated (0 = off)"),
   }};
   return t;
 }

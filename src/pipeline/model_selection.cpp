@@ -57,6 +57,18 @@ Eigen::VectorXd corrected_prediction(const Eigen::VectorXd& constant, Correction
   return gp_mean;
 }
 
+double correction_effect(const SequenceData& q, const std::vector<geometry::Vec6>& rows, int kappa) {
+  const auto corrected = correction::apply_correction(q.odometry, rows, kappa);
+  return eval::evaluate_sequence(q.name, io::velodyne_to_camera(q.odometry, q.Tr),
+                                 io::velodyne_to_camera(corrected, q.Tr))
+      .metrics.t_err_pct;
+}
+
+double validated_effect_factor(double effect, double validated, double limit) {
+  if (limit <= 0 || !std::isfinite(effect) || !std::isfinite(validated) || effect <= limit * validated) return 1.0;
+  return limit * validated / effect;
+}
+
 namespace {
 
 std::string fmt_number(double v) { return fmt::format("{:.3g}", v); }
@@ -73,6 +85,14 @@ std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs,
                                           io::velodyne_to_camera(corrected, q.Tr))
                       .metrics.t_err_pct);
   }
+  return out;
+}
+
+/// The effect of the joint correction `rows` on every sequence of `seqs` (correction_effect).
+std::vector<double> effects_of(const std::vector<const SequenceData*>& seqs,
+                               const std::vector<std::vector<geometry::Vec6>>& rows, int kappa) {
+  std::vector<double> out;
+  for (std::size_t j = 0; j < seqs.size(); ++j) out.push_back(correction_effect(*seqs[j], rows[j], kappa));
   return out;
 }
 
@@ -169,6 +189,17 @@ bool admissible(const RelativeGain& g, const CvStage& cv) {
   return -g.mean + q * g.sd * std::sqrt(1.0 + 1.0 / n) <= cv.selection_max_harm;
 }
 
+// A step of the ascent must earn its place on its own, not only keep the joint correction
+// admissible: its gain over the current state (1 - trial / current per inner sequence) needs a
+// mean of at least selection_min_step and a paired t above selection_min_t. Without it a DOF
+// whose correction does not move the inner sequences' drift at all (roll on straight drives: a
+// roll error tilts the translation only where the vehicle turns) is taken on a rounding
+// difference, and then applied, untested, to a held-out drive that turns.
+bool step_earned(const std::vector<double>& current, const std::vector<double>& trial, const CvStage& cv) {
+  const RelativeGain step = relative_gain(current, trial);
+  return step.sequences >= 2 && step.mean > 0 && step.mean >= cv.selection_min_step && step.t > cv.selection_min_t;
+}
+
 // DOF are coupled (a pitch error tilts the translation, so z alone may only help beside pitch),
 // hence coordinate ascent over the DOF on the joint drift, two passes. Returns the gain of the
 // final `state`.
@@ -178,6 +209,7 @@ RelativeGain coordinate_ascent(std::vector<Candidate>& state, const std::vector<
   for (Correction c : {Correction::kConstant, Correction::kGp})
     for (double scale : cv.selection_scales) options.push_back({c, scale});
   RelativeGain current;
+  std::vector<double> current_drift = none;
   for (int pass = 0; pass < 2; ++pass) {
     bool changed = false;
     for (std::size_t k = 0; k < inner.size(); ++k) {
@@ -194,7 +226,8 @@ RelativeGain coordinate_ascent(std::vector<Candidate>& state, const std::vector<
           spdlog::debug("selection: dof {} {} x{}: gain {:.3f} t {:.2f} worst {:+.3f}; inner changes (%){}",
                         inner[k].dof, to_string(option.choice), option.scale, g.mean, g.t, g.worst, per);
         }
-        if (admissible(g, cv) && g.mean > current.mean + 1e-9) state = trial, current = g, changed = true;
+        if (admissible(g, cv) && g.mean > current.mean && step_earned(current_drift, d, cv))
+          state = trial, current = g, current_drift = d, changed = true;
       }
     }
     if (!changed) break;
@@ -293,12 +326,18 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
     return out;
   }
   const RelativeGain current = coordinate_ascent(state, none, drift, inner, cv);
+  double validated = std::numeric_limits<double>::quiet_NaN();
+  if (std::ranges::any_of(state, [](const Candidate& c) { return c.choice != Correction::kNone; })) {
+    for (double e : effects_of(train, rows_of(train, inner, state), kappa))
+      if (std::isfinite(e)) validated = std::isfinite(validated) ? std::max(validated, e) : e;
+  }
   for (std::size_t k = 0; k < inner.size(); ++k) {
     Selection& s = out[k];
     s.scored_by_drift = true;
     s.choice = state[k].choice;
     s.scale = state[k].choice == Correction::kNone ? 1.0 : state[k].scale;
     s.joint_gain = current.mean, s.joint_t = current.t, s.joint_worst = current.worst;
+    s.validated_effect = validated;
     score_alternatives(s, k, state, none, drift, cv);
     s.reason = selection_reason(s, current, cv);
   }

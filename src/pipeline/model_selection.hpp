@@ -23,10 +23,12 @@
 // low-passed over 10 kappa + 1 windows stands in (Algorithm 1 integrates the correction, so the
 // slow part of the residual is what drifts), a more complex candidate winning by > 0.5 %.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "debias/base/enum_names.hpp"
+#include "debias/geometry/se3.hpp"
 #include "debias/gp/model.hpp"
 #include "training_data.hpp"
 
@@ -51,6 +53,12 @@ struct Selection {
   /// statistic and worst inner sequence's relative change.
   double joint_gain = 0, joint_t = 0, joint_worst = 0;
   bool scored_by_drift = false;
+  /// The largest correction effect (correction_effect) the joint correction had on an inner
+  /// held-out sequence: how far the inner CV has seen it move a trajectory and still help.
+  /// NaN where the effect was not measured (no correction, or no 100 m segment).
+  double validated_effect = std::numeric_limits<double>::quiet_NaN();
+  /// The same correction's effect on the sequence it is applied to (before validated_effect_factor).
+  double target_effect = std::numeric_limits<double>::quiet_NaN();
   std::string reason;  ///< why this choice, in a sentence (stored beside it)
 };
 
@@ -93,6 +101,20 @@ Eigen::VectorXd constant_prediction(double level, ConstantModel model, const Seq
 /// predictions for the same rows.
 Eigen::VectorXd corrected_prediction(const Eigen::VectorXd& constant, Correction choice, const Eigen::VectorXd& gp_mean,
                                      double scale = 1.0);
+
+/// How far a correction moves a trajectory: the KITTI t_err (%) of `q`'s odometry corrected by
+/// Algorithm 1 with `rows` (tau = kappa..), measured against the uncorrected odometry instead of
+/// the ground truth. Needs no ground truth, so it is known for a sequence to be corrected as well
+/// as for the training ones. NaN without a 100 m segment.
+double correction_effect(const SequenceData& q, const std::vector<geometry::Vec6>& rows, int kappa);
+
+/// Do no harm beyond what was tested: the factor (<= 1) that keeps a correction whose effect on
+/// the sequence to be corrected is `effect` within `limit` times the largest effect the inner CV
+/// validated (`validated`); 1 where either is unknown or limit is 0 (off). The inner CV vouches
+/// for a correction only on drives it moves about as far as it moved the inner held-out ones; a
+/// drive it moves further (a GP extrapolating, a roll correction on a drive that turns more than
+/// the training drives) gets the correction scaled back to that size.
+double validated_effect_factor(double effect, double validated, double limit);
 
 /// Centred moving average over `window` rows (shrinking at the ends).
 Eigen::VectorXd moving_average(const Eigen::VectorXd& v, Eigen::Index window);

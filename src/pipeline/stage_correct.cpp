@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <optional>
 
 #include "debias/base/error.hpp"
@@ -128,6 +130,8 @@ void run_train(const StageContext& ctx) {
     store.set_attribute("/", "input_smoothing", static_cast<std::int64_t>(job.cv.input_smoothing));
     store.set_attribute("/", "slow_inputs", static_cast<std::int64_t>(job.cv.slow_inputs));
     store.set_attribute("/", "constant_model", to_string(job.cv.constant));
+    if (!selections.empty() && std::isfinite(selections.front().validated_effect))
+      store.set_attribute("/", "validated_effect", selections.front().validated_effect);
     for (std::size_t k = 0; k < models.size(); ++k) {
       const std::string dof = to_string(job.cv.dofs[k]);
       store.set_attribute("/", "constant_" + dof, constants[k]);
@@ -165,6 +169,8 @@ struct TrainedModel {
   InputWindow window = InputWindow::kFrame;  // models written before windowed inputs existed
   int smoothing = 0;                         // ... or smoothed ones
   int slow_average = 0;                      // ... or slow copies
+  /// The largest effect the inner CV validated (Selection::validated_effect); NaN: no limit.
+  double validated_effect = std::numeric_limits<double>::quiet_NaN();
 };
 
 TrainedModel read_trained_model(const fs::path& path) {
@@ -178,6 +184,7 @@ TrainedModel read_trained_model(const fs::path& path) {
   if (meta.has_attribute("/", "input_smoothing"))
     m.smoothing = static_cast<int>(meta.int_attribute("/", "input_smoothing"));
   if (meta.has_attribute("/", "slow_inputs")) m.slow_average = static_cast<int>(meta.int_attribute("/", "slow_inputs"));
+  if (meta.has_attribute("/", "validated_effect")) m.validated_effect = meta.double_attribute("/", "validated_effect");
   if (meta.has_attribute("/", "constant_model"))
     m.constant_model = constant_model_from_string(meta.string_attribute("/", "constant_model"));
   for (Dof d : m.dofs) {
@@ -241,8 +248,18 @@ void run_apply(const StageContext& ctx) {
     const auto odom = read_odometry(job, seq->name());
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
-    const auto xi = assemble_xi_star(odom.size() - static_cast<std::size_t>(trained.kappa), trained.dofs, means, vars,
-                                     job.cv.variance_gate);
+    const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
+    const double effect =
+        correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0), trained.kappa);
+    if (const double f = validated_effect_factor(effect, trained.validated_effect, job.cv.selection_effect_limit);
+        f < 1.0) {
+      for (auto& m : means) m *= f;
+      spdlog::info(
+          "apply {}: correction scaled by {:.3g}: it would move the trajectory by {:.3g} %, training "
+          "validated at most {:.3g} %",
+          seq->name(), f, effect, trained.validated_effect);
+    }
+    const auto xi = assemble_xi_star(rows, trained.dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, trained.kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs);

@@ -4,6 +4,7 @@
 // own unit (`cv --fold SEQ` -> store/cv/<seq>.h5); the plain stage then copies it into cv.h5.
 // Both write a fold through write_fold(), and a fold's seeds depend only on its index in the
 // job's sequences with ground truth, so the two give the same bits.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
@@ -99,6 +100,28 @@ std::size_t fold_index(const CvData& d, const std::string& seq) {
 /// The settings hash of one fold's file: the cv stage's and the held-out sequence.
 std::string fold_hash(const Job& job, const std::string& seq) { return digest(job.hash("cv") + "|fold=" + seq); }
 
+/// Scales the held-out sequence's correction back to the largest effect the inner CV validated
+/// (validated_effect_factor), measured before the variance gate like the inner effects.
+void limit_to_validated_effect(const Job& job, const SequenceData& held_out, std::vector<DofResult>& of_fold) {
+  std::vector<Eigen::VectorXd> means;
+  for (const auto& r : of_fold) means.push_back(r.mean);
+  const auto rows =
+      assemble_xi_star(static_cast<std::size_t>(held_out.window_length.size()), job.cv.dofs, means, means, 0.0);
+  const double effect = correction_effect(held_out, rows, job.kappa);
+  const double factor =
+      validated_effect_factor(effect, of_fold.front().selection.validated_effect, job.cv.selection_effect_limit);
+  for (auto& r : of_fold) {
+    r.selection.target_effect = effect;
+    if (factor >= 1.0 || r.selection.choice == Correction::kNone) continue;
+    r.mean *= factor;
+    r.selection.scale *= factor;
+    r.selection.reason += fmt::format(
+        "; scaled by a further {:.3g}: it would move this sequence by {:.3g} %, the inner CV saw it move one by at "
+        "most {:.3g} %",
+        factor, effect, r.selection.validated_effect);
+  }
+}
+
 /// Fits, predicts and selects the corrections of `folds`; one vector of DOF results per fold.
 /// (fold, DOF) pairs run in parallel, then each fold's DOF are chosen together.
 std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& d,
@@ -165,6 +188,7 @@ std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& 
       for (std::size_t k = 0; k < of_fold.size(); ++k) of_fold[k].selection = chosen[k];
     }
     for (auto& r : of_fold) r.mean = corrected_prediction(r.constant, r.selection.choice, r.gp_mean, r.selection.scale);
+    if (job.cv.select_by_inner_cv) limit_to_validated_effect(job, d.data[fold], of_fold);
   });
   progress.finish();
   return results;
@@ -194,6 +218,8 @@ void write_fold(io::H5Store& store, const std::string& prefix, const Job& job, c
                                       {"inner_joint_gain", sel.joint_gain},
                                       {"inner_joint_t", sel.joint_t},
                                       {"inner_joint_worst", sel.joint_worst},
+                                      {"inner_validated_effect", sel.validated_effect},
+                                      {"target_effect", sel.target_effect},
                                       {"inner_score_gp", sel.score_gp},
                                       {"inner_score_constant", sel.score_constant},
                                       {"inner_score_none", sel.score_none},

@@ -2,9 +2,11 @@
 // do not; the low-pass it scores with is an exact moving average.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "debias/correction/correction.hpp"
+#include "debias/eval/kitti_metric.hpp"
 #include "debias/geometry/se3.hpp"
 #include "model_selection.hpp"
 
@@ -219,4 +221,78 @@ TEST(ConstantModel, WindowLengthsAreTheOdometrysDisplacementOverKappaFrames) {
     EXPECT_NEAR(L(static_cast<Eigen::Index>(i)), length, 1e-9);
   }
   EXPECT_GT(L(3), L(0));
+}
+
+namespace {
+
+// Inner predictions of DOF `dof` that are one fixed value on every window of every sequence.
+InnerPredictions fixed_predictions(const std::vector<const SequenceData*>& train, int dof, double value) {
+  InnerPredictions p;
+  p.dof = dof;
+  for (const auto* q : train) {
+    p.gp.push_back(Eigen::VectorXd::Constant(q->xi.rows(), value));
+    p.constant.push_back(p.gp.back());
+  }
+  return p;
+}
+
+// The rows of one correction: `dof` set to `per_window` on every window of `q`.
+std::vector<geometry::Vec6> uniform_rows(const SequenceData& q, int dof, double per_window) {
+  std::vector<geometry::Vec6> rows(static_cast<std::size_t>(q.xi.rows()), geometry::Vec6::Zero());
+  for (auto& r : rows) r(dof) = per_window;
+  return rows;
+}
+
+}  // namespace
+
+// A second DOF whose correction barely moves the inner sequences' drift must not ride along with
+// the DOF that does: here pitch removes most of a shared pitch bias and a z offset of 10 microns
+// a window takes another 0.1-0.2 % off every drive's drift, consistently but by a rounding
+// difference. Taken, it would be applied to a held-out drive it was never tested on (in the suite,
+// a roll correction chosen on straight drives and applied to a loop). With selection_min_step 0
+// (a step needs only a better joint gain) it is taken; by default it is not.
+TEST(ModelSelectionByDrift, ADofThatBarelyMovesTheInnerDriftIsNotTaken) {
+  const int kappa = 5;
+  const std::vector<SequenceData> seqs = {drive("a", 1e-4, 1, kappa), drive("b", 1.1e-4, 2, kappa),
+                                          drive("c", 0.9e-4, 3, kappa), drive("d", 1.05e-4, 4, kappa)};
+  std::vector<const SequenceData*> train;
+  for (const auto& s : seqs) train.push_back(&s);
+  const std::vector<InnerPredictions> inner = {fixed_predictions(train, 4, 0.8e-4 * kappa),
+                                               fixed_predictions(train, 2, -1e-5)};
+  const auto chosen = select_corrections(train, inner, kappa, CvStage{});
+  ASSERT_EQ(chosen.size(), 2u);
+  EXPECT_NE(chosen[0].choice, Correction::kNone) << chosen[0].reason;
+  EXPECT_EQ(chosen[1].choice, Correction::kNone) << chosen[1].reason;
+  EXPECT_GT(chosen[0].validated_effect, 0.0);  // how far the inner CV saw the correction move a drive
+  CvStage any_step;
+  any_step.selection_min_step = 0.0;
+  EXPECT_NE(select_corrections(train, inner, kappa, any_step)[1].choice, Correction::kNone);
+}
+
+// The effect of a correction is its drift measured against the uncorrected odometry: none moves
+// nothing, the true errors move the odometry onto the ground truth (so the effect is the drift),
+// half of a constant correction moves it half as far.
+TEST(CorrectionEffect, IsTheDriftACorrectionRemovesOrAdds) {
+  const int kappa = 5;
+  const SequenceData d = drive("a", 1e-4, 1, kappa);
+  std::vector<geometry::Vec6> oracle;
+  for (Eigen::Index i = 0; i < d.xi.rows(); ++i) oracle.push_back(d.xi.row(i).transpose());
+  EXPECT_NEAR(correction_effect(d, std::vector<geometry::Vec6>(oracle.size(), geometry::Vec6::Zero()), kappa), 0.0,
+              1e-9);
+  const double drift =
+      eval::evaluate_sequence(d.name, d.ground_truth, d.odometry).metrics.t_err_pct;  // Tr is the identity here
+  EXPECT_GT(drift, 0.1);
+  EXPECT_NEAR(correction_effect(d, oracle, kappa), drift, 0.1 * drift);
+  const double full = correction_effect(d, uniform_rows(d, 4, 1e-4 * kappa), kappa);
+  EXPECT_NEAR(correction_effect(d, uniform_rows(d, 4, 0.5e-4 * kappa), kappa), 0.5 * full, 0.05 * full);
+}
+
+TEST(CorrectionEffect, ALargerEffectThanValidatedIsScaledBackToIt) {
+  EXPECT_DOUBLE_EQ(validated_effect_factor(0.2, 0.1, 1.0), 0.5);
+  EXPECT_DOUBLE_EQ(validated_effect_factor(0.2, 0.1, 1.5), 0.75);
+  EXPECT_DOUBLE_EQ(validated_effect_factor(0.05, 0.1, 1.0), 1.0);  // within what was tested
+  EXPECT_DOUBLE_EQ(validated_effect_factor(0.2, 0.1, 0.0), 1.0);   // the limit off
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_DOUBLE_EQ(validated_effect_factor(nan, 0.1, 1.0), 1.0);  // no 100 m segment to measure on
+  EXPECT_DOUBLE_EQ(validated_effect_factor(0.2, nan, 1.0), 1.0);  // nothing was validated
 }
