@@ -698,8 +698,7 @@ const FieldTable<CvStage>& cv_table() {
       integer<C>("selection_min_sequences", &C::selection_min_sequences, {2, 100000},
                  "with fewer training sequences a DOF is left uncorrected"),
       number<C>("selection_min_step", &C::selection_min_step, {0.0, 1.0},
-                "mean relative gain a step of the selection needs over the current state (with paired t > "
-                "selection_min_t)"),
+                "mean relative change of the inner drift a step of the selection must make (its test)"),
       number<C>("selection_effect_limit", &C::selection_effect_limit, {0.0, 1e6},
                 "a correction is scaled back to this times the largest effect the inner CV validated (0 = off)"),
   }};

@@ -189,15 +189,21 @@ bool admissible(const RelativeGain& g, const CvStage& cv) {
   return -g.mean + q * g.sd * std::sqrt(1.0 + 1.0 / n) <= cv.selection_max_harm;
 }
 
-// A step of the ascent must earn its place on its own, not only keep the joint correction
-// admissible: its gain over the current state (1 - trial / current per inner sequence) needs a
-// mean of at least selection_min_step and a paired t above selection_min_t. Without it a DOF
-// whose correction does not move the inner sequences' drift at all (roll on straight drives: a
-// roll error tilts the translation only where the vehicle turns) is taken on a rounding
-// difference, and then applied, untested, to a held-out drive that turns.
-bool step_earned(const std::vector<double>& current, const std::vector<double>& trial, const CvStage& cv) {
-  const RelativeGain step = relative_gain(current, trial);
-  return step.sequences >= 2 && step.mean > 0 && step.mean >= cv.selection_min_step && step.t > cv.selection_min_t;
+// A step of the ascent (one DOF's candidate changed) must have been tested by the inner CV: it
+// has to move the inner held-out sequences' drift, by a mean |trial / current - 1| of at least
+// selection_min_step, besides raising the joint gain. Without it a DOF whose correction does not
+// move the inner drives at all (roll on straight drives: a roll error tilts the translation only
+// where the vehicle turns) is taken on a rounding difference, and then applied, untested, to a
+// held-out drive that turns (worlds-mixed-speed's loop, results/suite/README.md).
+bool step_tested(const std::vector<double>& current, const std::vector<double>& trial, const CvStage& cv) {
+  double moved = 0;
+  std::size_t n = 0;
+  for (std::size_t j = 0; j < current.size(); ++j) {
+    if (!std::isfinite(current[j]) || !std::isfinite(trial[j]) || current[j] <= 0) continue;
+    moved += std::abs(trial[j] / current[j] - 1.0);
+    ++n;
+  }
+  return n >= 2 && moved / static_cast<double>(n) >= cv.selection_min_step;
 }
 
 // DOF are coupled (a pitch error tilts the translation, so z alone may only help beside pitch),
@@ -226,7 +232,7 @@ RelativeGain coordinate_ascent(std::vector<Candidate>& state, const std::vector<
           spdlog::debug("selection: dof {} {} x{}: gain {:.3f} t {:.2f} worst {:+.3f}; inner changes (%){}",
                         inner[k].dof, to_string(option.choice), option.scale, g.mean, g.t, g.worst, per);
         }
-        if (admissible(g, cv) && g.mean > current.mean && step_earned(current_drift, d, cv))
+        if (admissible(g, cv) && g.mean > current.mean && step_tested(current_drift, d, cv))
           state = trial, current = g, current_drift = d, changed = true;
       }
     }

@@ -245,7 +245,7 @@ void run_apply(const StageContext& ctx) {
     const SequenceData data = load_sequence_data(
         job, seq->name(), false, std::set<std::string>(trained.features.begin(), trained.features.end()),
         trained.window, trained.smoothing, trained.slow_average);
-    const auto odom = read_odometry(job, seq->name());
+    const geometry::Trajectory& odom = data.odometry;  // read with the inputs
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
     const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);

@@ -247,10 +247,10 @@ std::vector<geometry::Vec6> uniform_rows(const SequenceData& q, int dof, double 
 
 // A second DOF whose correction barely moves the inner sequences' drift must not ride along with
 // the DOF that does: here pitch removes most of a shared pitch bias and a z offset of 10 microns
-// a window takes another 0.1-0.2 % off every drive's drift, consistently but by a rounding
-// difference. Taken, it would be applied to a held-out drive it was never tested on (in the suite,
-// a roll correction chosen on straight drives and applied to a loop). With selection_min_step 0
-// (a step needs only a better joint gain) it is taken; by default it is not.
+// a window takes another 0.1-0.2 % off every drive's drift, a change the inner CV cannot tell
+// from rounding. Taken, it would be applied to a held-out drive it was never tested on (in the
+// suite, a roll correction chosen on straight drives and applied to a loop). With
+// selection_min_step 0 (a step needs only a better joint gain) it is taken; by default it is not.
 TEST(ModelSelectionByDrift, ADofThatBarelyMovesTheInnerDriftIsNotTaken) {
   const int kappa = 5;
   const std::vector<SequenceData> seqs = {drive("a", 1e-4, 1, kappa), drive("b", 1.1e-4, 2, kappa),

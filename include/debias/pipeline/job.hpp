@@ -183,16 +183,19 @@ struct CvStage {
   /// Model selection: with fewer training sequences a DOF is left uncorrected (with its reason);
   /// an inner cross-validation over two sequences cannot show that a correction does no harm.
   int selection_min_sequences = 3;
-  /// Model selection: a step of the coordinate ascent (one DOF's candidate changed) needs a mean
-  /// relative inner-CV gain over the current state of at least this, with a paired t above
-  /// selection_min_t, not only a better joint gain. A DOF whose correction does not move the
-  /// inner sequences' drift (roll on straight drives) is then not taken on a rounding
-  /// difference (results/suite/README.md, worlds-mixed-speed).
+  /// Model selection: a step of the coordinate ascent (one DOF's candidate changed) must move the
+  /// inner held-out sequences' drift by a mean relative change of at least this, besides raising
+  /// the joint gain: a DOF whose correction does not move the inner drives (roll on straight
+  /// drives) is then not taken on a rounding difference and applied untested to a drive that
+  /// turns (results/suite/README.md, worlds-mixed-speed).
   double selection_min_step = 0.005;
   /// Do no harm beyond what was tested: where a correction would move the trajectory it corrects
   /// (correction_effect: its t_err against the uncorrected odometry) by more than this times the
   /// largest effect it had on an inner held-out sequence, it is scaled back to that. 0 = off.
-  double selection_effect_limit = 1.0;
+  /// At 2 it is a guard against gross extrapolation only: over the suite's folds the correction
+  /// moved the held-out drive by at most 1.73 times what it moved an inner one (KITTI 01's
+  /// straight highway), and at 1 it would cut sound corrections (results/suite/README.md).
+  double selection_effect_limit = 2.0;
 };
 
 struct MapStage {
