@@ -4,7 +4,7 @@
 # and lengths), each run with the default settings and with the paper's, then one table of what
 # each got against the uncorrected odometry and the oracle, written to results/suite/README.md.
 #
-#   scripts/suite.sh                    # every configuration in jobs/suite/ (about 30 min on 2 cores)
+#   scripts/suite.sh                    # every configuration in jobs/suite/ (about 35 min on 2 cores)
 #   scripts/suite.sh --full             # and the full-length jobs/suite/full/ (about an hour more)
 #   scripts/suite.sh --only worlds-default,worlds-ideal
 #   scripts/suite.sh --variant NAME 'stages.cv.selection=always_gp stages.cv.slow_inputs=0'
@@ -61,13 +61,19 @@ if [ "$table_only" = 0 ]; then
     out=$(output_of "$job")
     echo "== $job -> $out" >&2
     start=$(date +%s)
+    stamp=$(mktemp)
     if [ ${#force_cv[@]} -gt 0 ]; then
       "$debias" run "$job" --stages extract,odometry,errors
       "$debias" run "$job" --stages cv,correct,report,diagnose --force
     else
       "$debias" run "$job"
     fi
-    echo "$(( $(date +%s) - start ))" > "$out/wall_seconds.txt"
+    # The table quotes one whole run: a rerun that only redid cv and what follows keeps the time
+    # of the last run that extracted every sequence.
+    if [ -z "$(find "$out/store" -name extract.h5 ! -newer "$stamp" 2>/dev/null)" ]; then
+      echo "$(( $(date +%s) - start ))" > "$out/wall_seconds.txt"
+    fi
+    rm -f "$stamp"
     for v in "${variant_names[@]+"${variant_names[@]}"}"; do
       vout="$out/variants/$v"
       mkdir -p "$vout/store"

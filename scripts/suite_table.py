@@ -109,6 +109,7 @@ def main():
     a = ap.parse_args()
 
     rows, checks, variants_seen = [], [], []
+    variant_settings = {}  # name -> the --set overrides it ran with (its settings.txt)
     for job in a.jobs:
         out = job_output(job)
         rep_path = os.path.join(out, "report.json")
@@ -127,6 +128,9 @@ def main():
                 variants[os.path.basename(vdir)] = (va, vch)
                 if os.path.basename(vdir) not in variants_seen:
                     variants_seen.append(os.path.basename(vdir))
+                settings_file = os.path.join(vdir, "settings.txt")
+                if os.path.exists(settings_file):
+                    variant_settings.setdefault(os.path.basename(vdir), open(settings_file).read().strip())
         frames = sum(s["frames"] for s in rep["sequences"])
         wall = None
         if os.path.exists(os.path.join(out, "wall_seconds.txt")):
@@ -174,6 +178,10 @@ def main():
         cells.append(f"{100 * r['capture']:.0f} %" if r["capture"] == r["capture"] else "")
         md.append("| " + " | ".join(cells) + " |")
 
+    md += ["", "What each variant column ran (`scripts/suite.sh --variant NAME 'key=value ...'`: cv and what",
+           "follows on the default run's stores, the default settings with these overrides):", ""]
+    for v in variants_seen:
+        md.append(f"- `{v}`: `{variant_settings.get(v, '?')}`")
     md += ["", "What each configuration is:", ""]
     for r in rows:
         wall = f" One `debias run` {r['wall'] // 60} min {r['wall'] % 60} s." if r["wall"] else ""
