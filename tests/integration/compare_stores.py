@@ -52,8 +52,10 @@ def main():
             problems.append(f"{name}: attributes {sorted(ka ^ kb)} in only one file")
         for k in sorted(ka & kb):
             va, vb = x.attrs[k], y.attrs[k]
-            if isinstance(va, np.ndarray) or isinstance(vb, np.ndarray):
-                same = np.array_equal(np.asarray(va), np.asarray(vb))
+            if isinstance(va, (np.ndarray, np.floating, float)) or isinstance(vb, (np.ndarray, np.floating, float)):
+                # Bits, like the datasets: a NaN attribute (a quantity not measured) equals itself.
+                same = np.asarray(va).tobytes() == np.asarray(vb).tobytes() if np.asarray(va).dtype.kind == "f" \
+                    else np.array_equal(np.asarray(va), np.asarray(vb))
             else:
                 same = va == vb
             if not same:
