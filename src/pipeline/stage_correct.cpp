@@ -242,9 +242,10 @@ void run_apply(const StageContext& ctx) {
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const SequenceData data = load_sequence_data(
-        job, seq->name(), false, std::set<std::string>(trained.features.begin(), trained.features.end()),
-        trained.window, trained.smoothing, trained.slow_average);
+    SequenceData data = load_sequence_data(job, seq->name(), false,
+                                           std::set<std::string>(trained.features.begin(), trained.features.end()),
+                                           trained.window, trained.smoothing, trained.slow_average);
+    data.Tr = seq->Tr();  // the effect is measured in the camera frame, as train measured it
     const geometry::Trajectory& odom = data.odometry;  // read with the inputs
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
