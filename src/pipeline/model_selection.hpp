@@ -17,8 +17,12 @@
 // than cv.selection_max_harm and the mean relative gain has a paired t statistic above
 // cv.selection_min_t. Starting from no correction, each DOF in turn takes the candidate that gives
 // the admissible joint correction with the largest mean gain (two passes over the DOF); a DOF no
-// admissible candidate improves stays uncorrected. Fewer than cv.selection_min_sequences training
-// sequences: uncorrected, with that reason.
+// admissible candidate improves stays uncorrected. A step must also move the inner sequences'
+// drift (mean relative change >= cv.selection_min_step): a candidate the inner drives cannot
+// test is not taken. Fewer than cv.selection_min_sequences training sequences: uncorrected, with
+// that reason. The largest effect the chosen correction had on an inner held-out drive
+// (correction_effect) is kept, so that the stage applying it can scale it back on a drive it
+// would move further (validated_effect_factor).
 // Where the sequences are too short for any 100 m segment, the squared norm of the residual
 // low-passed over 10 kappa + 1 windows stands in (Algorithm 1 integrates the correction, so the
 // slow part of the residual is what drifts), a more complex candidate winning by > 0.5 %.
