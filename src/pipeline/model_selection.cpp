@@ -88,12 +88,16 @@ std::vector<double> drift_after(const std::vector<const SequenceData*>& seqs,
   return out;
 }
 
-/// The effect of the joint correction `rows` on every sequence of `seqs` (correction_effect).
-std::vector<double> effects_of(const std::vector<const SequenceData*>& seqs,
-                               const std::vector<std::vector<geometry::Vec6>>& rows, int kappa) {
-  std::vector<double> out;
-  for (std::size_t j = 0; j < seqs.size(); ++j) out.push_back(correction_effect(*seqs[j], rows[j], kappa));
-  return out;
+/// The largest effect (correction_effect) the joint correction `rows` has on a sequence of
+/// `seqs`; NaN where none has a 100 m segment.
+double largest_effect(const std::vector<const SequenceData*>& seqs,
+                      const std::vector<std::vector<geometry::Vec6>>& rows, int kappa) {
+  double largest = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t j = 0; j < seqs.size(); ++j) {
+    const double e = correction_effect(*seqs[j], rows[j], kappa);
+    if (std::isfinite(e) && !(e <= largest)) largest = e;
+  }
+  return largest;
 }
 
 /// Mean and paired t statistic of the relative drift gain `1 - candidate / none` over the
@@ -332,11 +336,9 @@ std::vector<Selection> select_corrections(const std::vector<const SequenceData*>
     return out;
   }
   const RelativeGain current = coordinate_ascent(state, none, drift, inner, cv);
-  double validated = std::numeric_limits<double>::quiet_NaN();
-  if (std::ranges::any_of(state, [](const Candidate& c) { return c.choice != Correction::kNone; })) {
-    for (double e : effects_of(train, rows_of(train, inner, state), kappa))
-      if (std::isfinite(e)) validated = std::isfinite(validated) ? std::max(validated, e) : e;
-  }
+  const bool corrects = std::ranges::any_of(state, [](const Candidate& c) { return c.choice != Correction::kNone; });
+  const double validated =
+      corrects ? largest_effect(train, rows_of(train, inner, state), kappa) : std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k < inner.size(); ++k) {
     Selection& s = out[k];
     s.scored_by_drift = true;

@@ -250,8 +250,10 @@ void run_apply(const StageContext& ctx) {
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
     const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
-    const double effect =
-        correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0), trained.kappa);
+    const double effect = job.cv.selection_effect_limit > 0 && std::isfinite(trained.validated_effect)
+                              ? correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0),
+                                                  trained.kappa)
+                              : std::numeric_limits<double>::quiet_NaN();  // no limit: nothing to measure
     if (const double f = validated_effect_factor(effect, trained.validated_effect, job.cv.selection_effect_limit);
         f < 1.0) {
       for (auto& m : means) m *= f;

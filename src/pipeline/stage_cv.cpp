@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "debias/base/error.hpp"
@@ -103,6 +104,8 @@ std::string fold_hash(const Job& job, const std::string& seq) { return digest(jo
 /// Scales the held-out sequence's correction back to the largest effect the inner CV validated
 /// (validated_effect_factor), measured before the variance gate like the inner effects.
 void limit_to_validated_effect(const Job& job, const SequenceData& held_out, std::vector<DofResult>& of_fold) {
+  // Nothing corrected (no effect was validated) or the limit off: there is nothing to measure.
+  if (job.cv.selection_effect_limit <= 0 || !std::isfinite(of_fold.front().selection.validated_effect)) return;
   std::vector<Eigen::VectorXd> means;
   for (const auto& r : of_fold) means.push_back(r.mean);
   const auto rows =
