@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The odometry beside KISS-ICP (issue #22): runs jobs/bench-odometry-kiss.yaml (KITTI 07 and 05
-# paths, 800 frames each, deskewed, every bias on) with the defaults and with the per-laser
-# self-calibration, and the ideal sensor with both, then tabulates the devkit drift into
+# paths, 800 frames each, deskewed, every bias on) with the defaults, with the per-laser
+# self-calibration and with map normals, and the ideal sensor with all three, then tabulates the devkit drift into
 # results/odometry/kiss-comparison.md. The scans are simulated and extracted once per sensor;
 # the runs differ in the odometry stage only.
 #   scripts/bench_odometry_kiss.sh [--set key=value ...]    # extra settings for every run
@@ -17,6 +17,8 @@ declare -A settings=(
   [all-calibrated]="stages.odometry.laser_calibration=true"
   [ideal]="dataset.sim.biases.preset=none"
   [ideal-calibrated]="dataset.sim.biases.preset=none stages.odometry.laser_calibration=true"
+  [all-map-normals]="stages.odometry.normal_source=map"
+  [ideal-map-normals]="dataset.sim.biases.preset=none stages.odometry.normal_source=map"
 )
 # The calibrated runs start from the scans the plain ones extracted (hard links: the extract
 # stage's key does not depend on the odometry settings, so it is current there too).
@@ -29,8 +31,11 @@ share_extract() {
     [ -e "$root/$to/store/$seq/extract.h5" ] || ln "$f" "$root/$to/store/$seq/extract.h5"
   done
 }
-for name in all all-calibrated ideal ideal-calibrated; do
-  case $name in *-calibrated) share_extract "${name%-calibrated}" "$name" ;; esac
+for name in all all-calibrated all-map-normals ideal ideal-calibrated ideal-map-normals; do
+  case $name in
+    *-calibrated) share_extract "${name%-calibrated}" "$name" ;;
+    *-map-normals) share_extract "${name%-map-normals}" "$name" ;;
+  esac
   sets=(--set "output=$root/$name")
   for s in ${settings[$name]}; do sets+=(--set "$s"); done
   echo "== $name: ${settings[$name]} ${extra[*]}" >&2
@@ -48,7 +53,9 @@ print("scans with every bias on: 0.162 % (07) and 0.171 % (05); ideal sensor 0.0
 print("| sensor | odometry | 07 t_err | 05 t_err | 07 r_err | 05 r_err |")
 print("|---|---|---|---|---|---|")
 rows = [("all", "every bias", "defaults"), ("all-calibrated", "every bias", "laser_calibration: true"),
-        ("ideal", "ideal", "defaults"), ("ideal-calibrated", "ideal", "laser_calibration: true")]
+        ("all-map-normals", "every bias", "normal_source: map"),
+        ("ideal", "ideal", "defaults"), ("ideal-calibrated", "ideal", "laser_calibration: true"),
+        ("ideal-map-normals", "ideal", "normal_source: map")]
 for name, sensor, odometry in rows:
     r = json.load(open(f"{root}/{name}/report.json"))
     seqs = {s["name"]: s for s in r["sequences"]}

@@ -89,8 +89,12 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
         c.planar = s.planar;
         c.n = Ti.topLeftCorner<3, 3>() * s.n;
       } else {
-        c.planar = s.planar && nb.point->planar;
-        c.n = nb.point->normal;
+        // The plane an earlier scan saw there (the map point's stored keypoint normal), where it
+        // has one; a planar keypoint matched to a non-planar map point keeps its own plane
+        // rather than losing the term (results/odometry/map-normals.md).
+        c.planar = s.planar;
+        c.n = Ti.topLeftCorner<3, 3>() * s.n;
+        if (c.planar && nb.point->planar) c.n = nb.point->normal;
       }
       if (c.planar && config.elevation_weight_range > 0.0) c.sigma_scale = elevation_sigma_scale(s.p, Ti, c.n, config);
       out.push_back(c);

@@ -257,6 +257,29 @@ TEST(Registration, ElevationWeightWidensFarGroundTermsOnly) {
   for (const auto& c : match(samples, map, x, 1.0, false, config)) EXPECT_EQ(c.sigma_scale, 1.0);
 }
 
+TEST(Registration, MapNormalsTakeTheStoredPlaneAndKeepTheTermWithoutOne) {
+  // normal_source: map uses the plane stored with a planar map point; a planar keypoint matched
+  // to a non-planar map point keeps a point-to-plane term with its own normal (an earlier
+  // version dropped it to a point-to-point term, which cost the ideal sensor accuracy).
+  OdometryConfig config;
+  config.normal_source = NormalSource::kMap;
+  VoxelMap map(config.voxel_size, config.max_points_per_voxel, config.min_point_distance);
+  const Vec3 tilted = Vec3(0.1, 0.0, 1.0).normalized();
+  const Vec3 ground(10.0, 0.0, -1.7), post(0.0, 10.0, 0.0);
+  map.add({{ground, tilted, true}, {post, Vec3::UnitZ(), false}});
+  const std::vector<Sample> samples = {{ground, Vec3::UnitZ(), 0.0, true}, {post, Vec3::UnitX(), 0.0, true}};
+  State x;
+  const auto matches = match(samples, map, x, 1.0, false, config);
+  ASSERT_EQ(matches.size(), 2U);
+  EXPECT_TRUE(matches[0].planar);
+  EXPECT_LT((matches[0].n - tilted).norm(), 1e-12);
+  EXPECT_TRUE(matches[1].planar);
+  EXPECT_LT((matches[1].n - Vec3::UnitX()).norm(), 1e-12);
+  config.normal_source = NormalSource::kKeypoint;
+  const auto own = match(samples, map, x, 1.0, false, config);
+  EXPECT_LT((own[0].n - Vec3::UnitZ()).norm(), 1e-12);
+}
+
 TEST(Odometry, InvalidConfigThrows) {
   OdometryConfig c;
   c.voxel_size = -1.0;

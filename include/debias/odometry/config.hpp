@@ -12,7 +12,7 @@ namespace debias::odometry {
 /// Which normal the point-to-plane term uses.
 enum class NormalSource {
   kKeypoint,  ///< the keypoint's own plane normal, rotated into the world (the paper's choice)
-  kMap,       ///< the normal stored with the matched map point
+  kMap,       ///< the normal stored with the matched map point (the keypoint's where that point has none)
 };
 
 /// Which solver minimizes the (identical) cost.
