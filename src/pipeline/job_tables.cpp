@@ -702,6 +702,8 @@ const FieldTable<CvStage>& cv_table() {
                 "mean relative change of the inner drift a step of the selection must make (its test)"),
       number<C>("selection_effect_limit", &C::selection_effect_limit, {0.0, 1e6},
                 "a correction is scaled back to this times the largest effect the inner CV validated (0 = off)"),
+      flag<C>("selection_gated", &C::selection_gated,
+              "the inner CV scores its candidates after the variance gate, as they are applied"),
   }};
   return t;
 }

@@ -71,6 +71,11 @@ struct Selection {
 struct InnerPredictions {
   int dof = 0;
   std::vector<Eigen::VectorXd> gp, constant;
+  /// With cv.selection_gated: each inner GP's latent predictive variance for the same rows, and
+  /// the gate (cv.variance_gate) the rows are shrunk by as assemble_xi_star shrinks the applied
+  /// correction. Empty / 0: ungated.
+  std::vector<Eigen::VectorXd> gp_var;
+  double gate = 0.0;
 };
 InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                                    const std::string& feature, int dof, const CvStage& cv);

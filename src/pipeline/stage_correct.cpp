@@ -249,6 +249,9 @@ void run_apply(const StageContext& ctx) {
     const geometry::Trajectory& odom = data.odometry;  // read with the inputs
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
+    // As the cv stage applies it: with cv.selection_gated the gate shrinks GP predictions only.
+    for (std::size_t k = 0; k < means.size() && job.cv.selection_gated; ++k)
+      if (trained.choices[k] != Correction::kGp) vars[k].setZero();
     const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
     const double effect = job.cv.selection_effect_limit > 0 && std::isfinite(trained.validated_effect)
                               ? correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0),

@@ -269,6 +269,30 @@ TEST(ModelSelectionByDrift, ADofThatBarelyMovesTheInnerDriftIsNotTaken) {
   EXPECT_NE(select_corrections(train, inner, kappa, any_step)[1].choice, Correction::kNone);
 }
 
+// With selection_gated the inner CV scores what will be applied: a GP's rows shrunk by the variance
+// gate (here a GP so unsure that its correction all but vanishes), a constant's rows as they are.
+// Here the GP predicts each drive's own pitch bias and the constant their mean: ungated the GP
+// wins; gated, its rows all but vanish and the constant corrects the bias instead.
+TEST(ModelSelectionByDrift, GatedInnerPredictionsScoreTheGpAsItWillBeApplied) {
+  const int kappa = 5;
+  const std::vector<double> bias = {1e-4, 1.3e-4, 0.7e-4, 1.05e-4};
+  std::vector<SequenceData> seqs;
+  for (std::size_t j = 0; j < bias.size(); ++j)
+    seqs.push_back(
+        drive(std::string(1, static_cast<char>('a' + j)), bias[j], static_cast<std::uint32_t>(j + 1), kappa));
+  std::vector<const SequenceData*> train;
+  for (const auto& s : seqs) train.push_back(&s);
+  InnerPredictions pitch = fixed_predictions(train, 4, 1e-4 * kappa);
+  for (std::size_t j = 0; j < bias.size(); ++j) pitch.gp[j].setConstant(bias[j] * kappa);
+  const auto ungated = select_corrections(train, {pitch}, kappa, CvStage{});
+  ASSERT_EQ(ungated[0].choice, Correction::kGp) << ungated[0].reason;
+  pitch.gate = 2.0;
+  for (const auto* q : train) pitch.gp_var.push_back(Eigen::VectorXd::Constant(q->xi.rows(), 1.0));
+  const auto gated = select_corrections(train, {pitch}, kappa, CvStage{});
+  EXPECT_EQ(gated[0].choice, Correction::kConstant) << gated[0].reason;
+  EXPECT_GT(gated[0].joint_gain, 0.5);
+}
+
 // The effect of a correction is its drift measured against the uncorrected odometry: none moves
 // nothing, the true errors move the odometry onto the ground truth (so the effect is the drift),
 // half of a constant correction moves it half as far.

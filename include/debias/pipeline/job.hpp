@@ -196,6 +196,14 @@ struct CvStage {
   /// moved the held-out drive by at most 1.73 times what it moved an inner one (KITTI 01's
   /// straight highway), and at 1 it would cut sound corrections (results/suite/README.md).
   double selection_effect_limit = 2.0;
+  /// Model selection: the inner CV scores its candidates as the variance gate will apply them (a
+  /// GP's rows shrunk by each inner GP's own predictive variance), and the gate then shrinks GP
+  /// choices only, not constants. Off by default (the inner CV scores ungated candidates, and the
+  /// gate shrinks every choice: more cautious than what was validated). On the suite it raises
+  /// the mean capture of the oracle from 22 to 31 % but fails the do-no-harm check on three of
+  /// seventeen configurations (worlds-six +80 %, worlds-ideal +58 %, shared-six-small +15 % on
+  /// one sequence; results/suite/exploration.md).
+  bool selection_gated = false;
 };
 
 struct MapStage {
