@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "dataset_sources.hpp"
 #include "debias/io/kitti.hpp"
@@ -20,6 +22,15 @@ std::string file_identity(const fs::path& file, const fs::path& root) {
   if (ec) return name + " missing";
   const auto mtime = fs::last_write_time(file, ec).time_since_epoch().count();
   return name + " " + std::to_string(size) + " " + std::to_string(mtime);
+}
+
+std::string content_identity(const fs::path& file, const fs::path& root) {
+  const std::string name = file.lexically_relative(root).string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return name + " missing";
+  std::ostringstream text;
+  text << in.rdbuf();
+  return name + " " + std::to_string(text.str().size()) + " " + digest(text.str());
 }
 
 namespace {
@@ -53,8 +64,8 @@ class KittiSource final : public SequenceSource {
     std::string text;
     for (std::size_t f = 0; f < n_; ++f) text += file_identity(seq_.scan_path(f), root) + "\n";
     const fs::path dir = root / "sequences" / name;
-    text += file_identity(dir / "calib.txt", root) + "\n" + file_identity(dir / "times.txt", root) + "\n";
-    if (use_ground_truth) text += file_identity(root / "poses" / (name + ".txt"), root) + "\n";
+    text += content_identity(dir / "calib.txt", root) + "\n" + content_identity(dir / "times.txt", root) + "\n";
+    if (use_ground_truth) text += content_identity(root / "poses" / (name + ".txt"), root) + "\n";
     return digest(text);
   }
 
@@ -85,8 +96,8 @@ class SimSource final : public SequenceSource {
     config_.world = seq.world;
     config_.world_seed = seq.world_seed;
     poses_ = std::move(traj.T_w_s);
-    if (seq.poses) identity_ = digest(file_identity(*seq.poses, seq.poses->parent_path()));
-    if (seq.calib) identity_ += digest(file_identity(*seq.calib, seq.calib->parent_path()));
+    if (seq.poses) identity_ = digest(content_identity(*seq.poses, seq.poses->parent_path()));
+    if (seq.calib) identity_ += digest(content_identity(*seq.calib, seq.calib->parent_path()));
   }
   const std::string& name() const override { return name_; }
   std::size_t size() const override { return poses_.size(); }

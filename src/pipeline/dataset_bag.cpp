@@ -22,7 +22,7 @@ class BagSource final : public SequenceSource {
     const std::string where = "sequence " + seq.name;
     if (seq.poses) {
       const fs::path poses = spec.resolve(*seq.poses);
-      text += "poses " + file_identity(poses, poses.parent_path()) + "\n";
+      text += "poses " + content_identity(poses, poses.parent_path()) + "\n";
       gt_ = read_ground_truth(poses, times_, bag_.size(), Tr_, where);
     } else if (!seq.pose_topic.empty()) {
       text += "pose_topic " + seq.pose_topic + "\n";

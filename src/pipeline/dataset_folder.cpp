@@ -58,10 +58,10 @@ class FolderSource final : public SequenceSource {
     std::string text;
     const fs::path root = spec.resolve(seq.scans);
     for (std::size_t f = 0; f < n_; ++f) text += file_identity(folder_.scan_path(f), root) + "\n";
-    if (seq.times) text += "times " + file_identity(spec.resolve(*seq.times), root) + "\n";
+    if (seq.times) text += "times " + content_identity(spec.resolve(*seq.times), root) + "\n";
     if (seq.poses) {
       const fs::path poses = spec.resolve(*seq.poses);
-      text += "poses " + file_identity(poses, root) + "\n";
+      text += "poses " + content_identity(poses, root) + "\n";
       gt_ = read_ground_truth(poses, times_, folder_.size(), Tr_, "sequence " + seq.name);
       gt_.resize(n_);
     }

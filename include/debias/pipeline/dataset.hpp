@@ -34,8 +34,14 @@ class SequenceSource {
 /// <dir>/<seq>.tum (TUM: the same camera-frame poses stamped with the frame times).
 void write_trajectory_files(const fs::path& dir, const SequenceSource& seq, const geometry::Trajectory& T_w_velo);
 
-/// "name size mtime" of a file (name relative to `root`), or "name missing".
+/// "name size mtime" of a file (name relative to `root`), or "name missing": for scans, too many
+/// and too large to read for a skip test.
 std::string file_identity(const fs::path& file, const fs::path& root);
+
+/// "name size digest-of-the-content" of a small text file (poses, calib, times), or "name
+/// missing": a copy, a fresh checkout or a restored archive (new mtimes, same content) keeps the
+/// stages that read it current.
+std::string content_identity(const fs::path& file, const fs::path& root);
 
 /// Opens every sequence of the job (training sequences first, then test sequences). Validation
 /// errors (missing folders, pose counts) are raised here, before any stage starts.
