@@ -145,14 +145,14 @@ std::vector<std::vector<geometry::Vec6>> rows_of(const std::vector<const Sequenc
     rows.emplace_back(static_cast<std::size_t>(train[j]->xi.rows()), geometry::Vec6::Zero());
     for (std::size_t k = 0; k < inner.size(); ++k) {
       if (state[k].choice == Correction::kNone) continue;
-      const Eigen::VectorXd& p = state[k].choice == Correction::kGp ? inner[k].gp[j] : inner[k].constant[j];
-      const bool gated = inner[k].gate > 0.0 && j < inner[k].gp_var.size();
+      const bool gp = state[k].choice == Correction::kGp;
+      const Eigen::VectorXd& p = gp ? inner[k].gp[j] : inner[k].constant[j];
+      // As assemble_xi_star shrinks the applied rows: a GP's by its variance, a constant not at all.
+      const bool gated = gp && !inner[k].gp_var.empty();
       for (std::size_t i = 0; i < rows[j].size(); ++i) {
         const auto at = static_cast<Eigen::Index>(i);
         const double m = state[k].scale * p(at);
-        // As assemble_xi_star shrinks the applied rows: a GP's by its variance, a constant not at all.
-        const bool gp = state[k].choice == Correction::kGp;
-        const double w = gated && gp ? m * m / (m * m + inner[k].gate * inner[k].gp_var[j](at) + 1e-300) : 1.0;
+        const double w = gated ? m * m / (m * m + inner[k].gate * inner[k].gp_var[j](at) + 1e-300) : 1.0;
         rows[j][i](inner[k].dof) += w * m;
       }
     }
@@ -288,7 +288,7 @@ InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<c
                                    const std::string& feature, int dof, const CvStage& cv) {
   InnerPredictions out;
   out.dof = dof;
-  if (cv.selection_gated) out.gate = cv.variance_gate;
+  out.gate = cv.selection_gated ? cv.variance_gate : 0.0;
   // The inducing inputs the inner posteriors use: the model's own for VFE; for exact and subset
   // fits a k-means++ selection of their basis (the inner folds need a cheap posterior).
   const Eigen::MatrixXd Z = model.method == gp::Method::Vfe || model.basis.rows() <= 256
@@ -308,7 +308,6 @@ InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<c
     held_out.y_mean = y.mean();
     const Eigen::MatrixXd Xs = (X.rowwise() - model.x_mean).array().rowwise() / model.x_scale.array();
     const Eigen::VectorXd ys = (y.array() - held_out.y_mean) / model.y_scale;
-    const bool gated = cv.selection_gated && cv.variance_gate > 0.0;
     if (const auto post = gp::vfe_posterior(Xs, ys, Z, model.hyper_std)) {
       held_out.basis = Z;
       held_out.weights = post->weights;
@@ -316,7 +315,7 @@ InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<c
     } else {
       held_out = model;  // a failed inner factorisation falls back to the full fit
     }
-    if (gated) {
+    if (out.gate > 0.0) {
       Eigen::VectorXd mean, var;
       held_out.predict(Xj, mean, var);
       out.gp.push_back(mean);

@@ -71,14 +71,21 @@ struct Selection {
 struct InnerPredictions {
   int dof = 0;
   std::vector<Eigen::VectorXd> gp, constant;
-  /// With cv.selection_gated: each inner GP's latent predictive variance for the same rows, and
-  /// the gate (cv.variance_gate) the rows are shrunk by as assemble_xi_star shrinks the applied
-  /// correction. Empty / 0: ungated.
+  /// With cv.selection_gated (and a gate > 0): the gate (cv.variance_gate) and each inner GP's
+  /// latent predictive variance for the same rows, by which rows_of shrinks a GP candidate as
+  /// assemble_xi_star shrinks the applied correction. 0 / empty: ungated.
   std::vector<Eigen::VectorXd> gp_var;
   double gate = 0.0;
 };
 InnerPredictions inner_predictions(const gp::GpModel& model, const std::vector<const SequenceData*>& train,
                                    const std::string& feature, int dof, const CvStage& cv);
+
+/// Whether the variance gate shrinks a DOF's correction of this choice: every choice by default;
+/// with cv.selection_gated a GP's only (a constant is not the GP's prediction, and the selection
+/// validated it ungated).
+inline bool gate_shrinks(Correction choice, const CvStage& cv) {
+  return !cv.selection_gated || choice == Correction::kGp;
+}
 
 /// Chooses every DOF's correction of one fold jointly (coordinate ascent over the DOF, scored by
 /// the drift of the inner held-out sequences under all DOF's corrections at once), see above.

@@ -68,6 +68,8 @@ void run_correct(const StageContext& ctx) {
       const auto m = cv.read_vector(g + "/mean"), v = cv.read_vector(g + "/var");
       means.emplace_back(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
       vars.emplace_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      if (job.cv.selection_gated && !gate_shrinks(correction_from_string(cv.string_attribute(g, "correction")), job.cv))
+        vars.back().setZero();
     }
     const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
     const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
@@ -249,9 +251,8 @@ void run_apply(const StageContext& ctx) {
     const geometry::Trajectory& odom = data.odometry;  // read with the inputs
     std::vector<Eigen::VectorXd> means, vars;
     predict_corrections(trained, data, means, vars);
-    // As the cv stage applies it: with cv.selection_gated the gate shrinks GP predictions only.
-    for (std::size_t k = 0; k < means.size() && job.cv.selection_gated; ++k)
-      if (trained.choices[k] != Correction::kGp) vars[k].setZero();
+    for (std::size_t k = 0; k < means.size(); ++k)
+      if (!gate_shrinks(trained.choices[k], job.cv)) vars[k].setZero();
     const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
     const double effect = job.cv.selection_effect_limit > 0 && std::isfinite(trained.validated_effect)
                               ? correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0),

@@ -190,12 +190,7 @@ std::vector<std::vector<DofResult>> compute_folds(const Job& job, const CvData& 
       const auto chosen = select_corrections(train, inner, job.kappa, job.cv);
       for (std::size_t k = 0; k < of_fold.size(); ++k) of_fold[k].selection = chosen[k];
     }
-    for (auto& r : of_fold) {
-      r.mean = corrected_prediction(r.constant, r.selection.choice, r.gp_mean, r.selection.scale);
-      // The gate shrinks a GP's prediction by the GP's doubt; a constant is not the GP's, and the
-      // selection validated it ungated (model_selection.hpp, cv.selection_gated).
-      if (job.cv.selection_gated && r.selection.choice != Correction::kGp) r.var.setZero();
-    }
+    for (auto& r : of_fold) r.mean = corrected_prediction(r.constant, r.selection.choice, r.gp_mean, r.selection.scale);
     if (job.cv.select_by_inner_cv) limit_to_validated_effect(job, d.data[fold], of_fold);
   });
   progress.finish();
