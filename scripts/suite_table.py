@@ -218,6 +218,16 @@ def main():
               f"(ratio of summed gains: {100 * gains / oracle_gains:.0f} %; "
               f"{'ok' if mean_capture >= MIN_MEAN_CAPTURE else 'FAILS'}: at least {100 * MIN_MEAN_CAPTURE:.0f} %)")
     ok_all &= mean_capture >= MIN_MEAN_CAPTURE
+    # The same two measures for each variant column, so that comparing settings needs no hand count.
+    for v in variants_seen:
+        ran = [r for r in rows if v in r["variants"]]
+        caps = [(r["before"] - r["variants"][v][0]) / (r["before"] - r["oracle"]) for r in ran
+                if r["oracle"] is not None and r["before"] - r["oracle"] > 0]
+        fails = [r["name"] for r in ran if pct(r["variants"][v][0], r["before"]) > MAX_TOTAL_INCREASE
+                 or any(c > MAX_SEQUENCE_INCREASE for _, c in r["variants"][v][1])]
+        md.append(f"- variant `{v}`: captured {100 * sum(caps) / len(caps):.0f} % of the oracle's gain (mean over "
+                  f"{len(caps)} configurations); failing a check: {len(fails)}"
+                  + (f" ({', '.join(fails)})" if fails else ""))
     md += ["", f"All checks: {'pass' if ok_all else 'not all pass'}.", "",
            "**The constant is a rate per metre (session 10).** A sensor's bias drifts the odometry per metre",
            "driven, not per frame: over the suite's sequences the window errors' rate per metre varies far less",

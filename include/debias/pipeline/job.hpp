@@ -200,9 +200,9 @@ struct CvStage {
   /// GP's rows shrunk by each inner GP's own predictive variance), and the gate then shrinks GP
   /// choices only, not constants. Off by default (the inner CV scores ungated candidates, and the
   /// gate shrinks every choice: more cautious than what was validated). On the suite it raises
-  /// the mean capture of the oracle from 22 to 31 % but fails the do-no-harm check on three of
-  /// seventeen configurations (worlds-six +80 %, worlds-ideal +58 %, shared-six-small +15 % on
-  /// one sequence; results/suite/exploration.md).
+  /// the mean capture of the oracle from 22 to 31 % but fails the do-no-harm checks on four of
+  /// seventeen configurations (a sequence of worlds-six +80 %, worlds-ideal +58 %,
+  /// shared-six-small +15 %; worlds-default's total +1.3 %; results/suite/exploration.md).
   bool selection_gated = false;
 };
 
