@@ -87,6 +87,9 @@ void add_pipeline_commands(CLI::App& app) {
       {"odometry",
        "lidar odometry per sequence (sequences in parallel) -> store/<seq>/odometry.h5, poses/odometry/<seq>.txt"},
       {"errors", "kappa-window odometry errors against ground truth -> store/<seq>/errors.h5"},
+      {"calibrate",
+       "per-laser errors learned on the training drives at their truth, each held-out drive's odometry rerun "
+       "with them -> store/<seq>/lasers.h5, store/<seq>/calibrated.h5"},
       {"correct",
        "Algorithm 1 with the cross-validated predictions -> store/<seq>/corrected.h5, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},

@@ -66,6 +66,22 @@ void LaserCalibration::add_frame(const std::vector<Sample>& samples, const std::
   ++frames_;
 }
 
+void LaserCalibration::add_equations(const std::vector<Equations>& other) {
+  if (other.size() > equations_.size()) {
+    equations_.resize(other.size());
+    errors_.resize(other.size());
+  }
+  for (std::size_t l = 0; l < other.size(); ++l) {
+    equations_[l].A += other[l].A;
+    equations_[l].b += other[l].b;
+  }
+}
+
+void LaserCalibration::set_errors(const std::vector<LaserError>& errors) {
+  errors_ = errors;
+  if (equations_.size() < errors_.size()) equations_.resize(errors_.size());
+}
+
 void LaserCalibration::update() {
   const double info = 1.0 / (config_.laser_calibration_noise * config_.laser_calibration_noise);
   Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();

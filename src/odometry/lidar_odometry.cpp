@@ -91,7 +91,7 @@ std::vector<Sample> LidarOdometry::prepare(const cloud::KeypointCloud& keypoints
     if (r2 < r2min || r2 > r2max) continue;
     Sample s;
     s.laser = k.laser;
-    s.p = config_.laser_calibration ? calibration_.corrected(p, k.laser) : p;
+    s.p = calibration_.corrected(p, k.laser);  // unchanged while no estimate exists
     const Vec3 n = k.normal.cast<double>();
     const double nn = n.norm();
     // A keypoint without a usable normal can only be a point-to-point term.
@@ -117,6 +117,19 @@ void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& 
   }
   map_.add(points);
   map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
+}
+
+void LidarOdometry::observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate) {
+  const std::vector<Sample> samples = prepare(keypoints);
+  State x;
+  x.T = se3_inverse(T_w_s);
+  if (!poses_.empty()) {
+    // A known pose leaves only the sensor's error in the residuals: a gate and kernel of its size.
+    const std::vector<Correspondence> matches = match(samples, map_, x, gate, false, config_);
+    calibration_.add_frame(samples, matches, x.T, Vec6::Zero(), false, gate / (3.0 * config_.plane_sigma));
+  }
+  update_map(samples, x, false);
+  poses_.push_back(T_w_s);
 }
 
 void LidarOdometry::learn_calibration(const std::vector<Sample>& samples, const RegistrationResult& reg,

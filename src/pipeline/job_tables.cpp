@@ -708,6 +708,21 @@ const FieldTable<CvStage>& cv_table() {
   return t;
 }
 
+const FieldTable<CalibrateStage>& calibrate_table() {
+  using C = CalibrateStage;
+  static const FieldTable<C> t{{
+      flag<C>("enabled", &C::enabled,
+              "learn the per-laser errors on the training drives at their truth and rerun each held-out drive with "
+              "them"),
+      number<C>("gate", &C::gate, {0.0, 10.0, true}, "match distance at a ground-truth pose [m]"),
+      number<C>("max_harm", &C::max_harm, {0.0, 1e6}, "no training drive's drift may grow by more than this fraction"),
+      number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain"),
+      integer<C>("min_sequences", &C::min_sequences, {3, 100000},
+                 "training sequences needed, the held-out one included"),
+  }};
+  return t;
+}
+
 const FieldTable<MapStage>& map_table() {
   using M = MapStage;
   static const FieldTable<M> t{{
@@ -752,6 +767,8 @@ const FieldTable<Job>& stages_table() {
           "errors", [](auto& j) -> auto& { return j; }, errors, "kappa-window errors")
           .in_stage("errors"),
       nested<Job>("cv", &Job::cv, cv_table(), "the GP cross-validation").in_stage("cv"),
+      nested<Job>("calibrate", &Job::calibrate, calibrate_table(), "per-laser calibration from the training drives")
+          .in_stage("calibrate"),
       nested<Job>("map", &Job::map, map_table(), "OctoMaps before and after").in_stage("map"),
   }};
   return t;

@@ -35,8 +35,8 @@ std::vector<std::shared_ptr<SequenceSource>> StageContext::with_ground_truth() c
 }
 
 const std::vector<std::string>& stage_order() {
-  static const std::vector<std::string> order = {"extract", "odometry", "errors", "cv",      "correct",
-                                                 "train",   "apply",    "report", "diagnose"};
+  static const std::vector<std::string> order = {"extract", "odometry", "errors", "calibrate", "cv",
+                                                 "correct", "train",    "apply",  "report",    "diagnose"};
   return order;
 }
 
@@ -44,10 +44,9 @@ namespace {
 
 const std::map<std::string, std::function<void(const StageContext&)>>& stage_table() {
   static const std::map<std::string, std::function<void(const StageContext&)>> stages = {
-      {"extract", run_extract}, {"odometry", run_odometry}, {"errors", run_errors},
-      {"cv", run_cv},           {"correct", run_correct},   {"train", run_train},
-      {"apply", run_apply},     {"report", run_report},     {"diagnose", run_diagnose},
-      {"map", run_map}};
+      {"extract", run_extract},     {"odometry", run_odometry}, {"errors", run_errors}, {"cv", run_cv},
+      {"calibrate", run_calibrate}, {"correct", run_correct},   {"train", run_train},   {"apply", run_apply},
+      {"report", run_report},       {"diagnose", run_diagnose}, {"map", run_map}};
   return stages;
 }
 
@@ -127,7 +126,7 @@ void run_job(const Job& job, const StageOptions& options, const std::vector<std:
       std::any_of(ctx.sequences.begin(), ctx.sequences.end(), [](const auto& s) { return !s->has_ground_truth(); });
   for (const auto& name : stages.empty() ? stage_order() : stages) {
     if (stages.empty() && (name == "train" || name == "apply") && !any_test) continue;  // nothing to apply to
-    if (stages.empty() && (name == "cv" || name == "correct" || name == "diagnose") &&
+    if (stages.empty() && (name == "cv" || name == "calibrate" || name == "correct" || name == "diagnose") &&
         ctx.with_ground_truth().size() < 2)
       continue;
     run_stage(name, ctx);

@@ -29,10 +29,14 @@ struct CorrectedOutput {
 };
 
 void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedOutput& out, const Inputs& inputs,
-                     const geometry::Trajectory& corrected, double seconds = -1.0) {
+                     const geometry::Trajectory& corrected, double seconds = -1.0, bool calibrated = false) {
   const std::string& g = out.group;
   io::H5Store store = begin_stage_file(stage_file(job, seq.name(), g), g, out.stage, job.hash("cv"), inputs);
-  store.write(g + "/poses", corrected, {"m", "world<-velodyne", "T_w_s after the correction of Algorithm 1"});
+  store.write(g + "/poses", corrected,
+              {"m", "world<-velodyne",
+               calibrated ? "T_w_s of the odometry with the other drives' per-laser calibration (calibrate stage)"
+                          : "T_w_s after the correction of Algorithm 1"});
+  store.set_attribute(g, "source", std::string(calibrated ? "calibration" : "gp"));
   store.set_attribute(g, "kappa", static_cast<std::int64_t>(job.kappa));
   if (seconds >= 0.0) store.set_attribute(g, "seconds", seconds);
   publish_stage_file(store, g, job, seq.name());
@@ -43,6 +47,39 @@ void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedO
 std::string model_identity(const fs::path& model) {
   const std::string id = identity_or_none(model, "");
   return id != "none" ? id : file_identity(model, model.parent_path());
+}
+
+/// The GP correction's mean relative drift gain on the inner held-out drives of the fold holding
+/// out `seq` (0 where the cv stage did not score by drift).
+double gp_inner_gain(const Job& job, const io::H5Store& cv, const std::string& seq) {
+  double gain = 0.0;
+  for (Dof d : job.cv.dofs) {
+    const std::string g = "cv/" + seq + "/" + to_string(d);
+    if (cv.has_attribute(g, "inner_joint_gain") && cv.string_attribute(g, "inner_score") == "mean relative t_err gain")
+      gain = std::max(gain, cv.double_attribute(g, "inner_joint_gain"));
+  }
+  return gain;
+}
+
+/// The odometry of `seq` run with the other drives' per-laser calibration (calibrate stage), when
+/// the training drives supported it and gained more with it than with the GP correction.
+std::optional<geometry::Trajectory> calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq) {
+  if (!job.calibrate.enabled) return std::nullopt;
+  const io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
+  if (!store.is_complete(kCalibrated, job.hash("calibrate")))
+    throw InputError("correct " + seq + ": no complete calibrate stage in " + store.path().string() +
+                     "; run `debias calibrate` first");
+  if (store.int_attribute(kCalibrated, "accepted") != 1) return std::nullopt;
+  const double calibration_gain = store.double_attribute(kCalibrated, "inner_mean_gain");
+  const double gp_gain = gp_inner_gain(job, cv, seq);
+  if (calibration_gain <= gp_gain) {
+    spdlog::info("correct {}: the GP correction (inner gain {:.1f} %) over the calibration ({:.1f} %)", seq,
+                 100 * gp_gain, 100 * calibration_gain);
+    return std::nullopt;
+  }
+  spdlog::info("correct {}: the odometry with the other drives' calibration (inner gain {:.1f} %, the GP's {:.1f} %)",
+               seq, 100 * calibration_gain, 100 * gp_gain);
+  return store.read_poses(kCalibrated + "/poses");
 }
 
 }  // namespace
@@ -56,9 +93,15 @@ void run_correct(const StageContext& ctx) {
     Inputs inputs;
     inputs.add("cv", cv_identity);
     inputs.add_file("odometry", stage_file(job, seq->name(), kOdometry), kOdometry, "run `debias odometry` first");
+    if (job.calibrate.enabled)
+      inputs.add("calibrated", identity_or_none(stage_file(job, seq->name(), kCalibrated), kCalibrated));
     if (!ctx.options.force &&
         is_current(stage_file(job, seq->name(), kCorrected), kCorrected, stage_key(job.hash("cv"), inputs))) {
       spdlog::info("correct {}: complete for this job, skipped", seq->name());
+      continue;
+    }
+    if (auto calibrated = calibrated_choice(job, cv, seq->name())) {
+      write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, *calibrated, -1.0, true);
       continue;
     }
     const auto odom = read_odometry(job, seq->name());

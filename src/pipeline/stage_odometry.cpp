@@ -51,10 +51,7 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
   Progress progress("odometry " + seq.name(), n);
   for (std::size_t f = 0; f < n; ++f) {
     stop_point("odometry " + seq.name() + " frame " + std::to_string(f) + " (the odometry restarts from frame 0)");
-    const std::string kp_path = frame_path(kExtract + "/keypoints", f);
-    cloud::KeypointCloud kp = keypoints_from_matrix(store.read_matrix_f(kp_path));
-    kp.has_times = store.has_attribute(kp_path, "has_times") && store.int_attribute(kp_path, "has_times") == 1;
-    const odometry::FrameResult r = odom.register_frame(kp, seq.times()[f]);
+    const odometry::FrameResult r = odom.register_frame(read_keypoints(store, f), seq.times()[f]);
     if (!r.warning.empty()) spdlog::warn("odometry {} frame {}: {}", seq.name(), f, r.warning);
     poses.push_back(r.T_w_s);
     const auto row = static_cast<Eigen::Index>(f);

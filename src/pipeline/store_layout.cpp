@@ -30,4 +30,11 @@ cloud::KeypointCloud keypoints_from_matrix(const io::RowMatrixXf& m) {
   return cloud;
 }
 
+cloud::KeypointCloud read_keypoints(const io::H5Store& extract, std::size_t frame) {
+  const std::string path = frame_path(kExtract + "/keypoints", frame);
+  cloud::KeypointCloud kp = keypoints_from_matrix(extract.read_matrix_f(path));
+  kp.has_times = extract.has_attribute(path, "has_times") && extract.int_attribute(path, "has_times") == 1;
+  return kp;
+}
+
 }  // namespace debias::pipeline

@@ -13,6 +13,8 @@ inline const std::string kOdometry = "odometry";
 inline const std::string kErrors = "errors";
 inline const std::string kCorrected = "corrected";
 inline const std::string kApplied = "applied";
+inline const std::string kLasers = "lasers";          ///< calibrate: a drive's per-laser equations at its truth
+inline const std::string kCalibrated = "calibrated";  ///< calibrate: the odometry with the other drives' calibration
 
 /// "<group>/000123": the dataset of one frame.
 inline std::string frame_path(const std::string& group, std::size_t frame) {
@@ -37,5 +39,7 @@ inline io::DatasetMeta keypoint_meta() {
 
 io::RowMatrixXf keypoints_to_matrix(const cloud::KeypointCloud& cloud);
 cloud::KeypointCloud keypoints_from_matrix(const io::RowMatrixXf& m);
+/// Frame `frame`'s keypoints from an extract stage file (with the has_times flag it was stored with).
+cloud::KeypointCloud read_keypoints(const io::H5Store& extract, std::size_t frame);
 
 }  // namespace debias::pipeline

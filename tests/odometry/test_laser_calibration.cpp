@@ -189,5 +189,56 @@ TEST(LaserCalibration, SimulatedDriveLearnsHowTheLasersLiftTheGround) {
       << " m without";
 }
 
+// The correlation of the learned ground lifts with the simulator's over the lasers that see the
+// road between 6 and 40 m; with their means removed or kept.
+double lift_correlation(const std::vector<LaserError>& learned, bool remove_means) {
+  const CalibrationDrive& d = calibration_drive();
+  std::vector<std::pair<double, double>> lifts;
+  for (std::size_t l = 0; l < d.elevation.size() && l < learned.size(); ++l) {
+    if (d.elevation[l] >= 0.0) continue;
+    const double road = 1.73 / std::sin(-d.elevation[l]);
+    if (road < 6.0 || road > 40.0) continue;
+    const LaserError truth{d.errors.d_elevation_rad[l], d.errors.d_range[l]};
+    lifts.emplace_back(ground_lift(d.elevation[l], truth), ground_lift(d.elevation[l], learned[l]));
+  }
+  double mx = 0.0, my = 0.0;
+  if (remove_means) {
+    for (const auto& [x, y] : lifts)
+      mx += x / static_cast<double>(lifts.size()), my += y / static_cast<double>(lifts.size());
+  }
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (const auto& [x, y] : lifts) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx), syy += (y - my) * (y - my);
+  return sxy / std::sqrt(sxx * syy);
+}
+
+TEST(LaserCalibration, AtTheTruePosesTheSharedLiftIsLearnedTooAndTheOdometryDriftsLess) {
+  const CalibrationDrive& d = calibration_drive();
+  OdometryConfig config;
+  LidarOdometry observer(config);
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k) observer.observe_at_pose(d.keypoints[k], d.truth[k], 0.5);
+  LaserCalibration learned(config);
+  learned.add_equations(observer.laser_calibration().equations());
+  learned.update();
+  ASSERT_EQ(learned.errors().size(), d.elevation.size());
+  // At a known pose nothing absorbs what the lasers share: the lifts themselves are learned, not
+  // only how they differ (the self-calibration above cannot). Measured: 0.75 kept, 0.80 removed;
+  // an estimator that learned nothing gives about 0 +- 0.2.
+  EXPECT_GT(lift_correlation(learned.errors(), false), 0.65) << "learned ground lifts (means kept)";
+  EXPECT_GT(lift_correlation(learned.errors(), true), 0.7) << "learned ground lifts (means removed)";
+  // The odometry of the drive with that calibration: the end point's height error falls far more
+  // than with the self-calibration (measured 1.41 -> 0.54 m; self-calibration 1.21 m). A known answer of the mechanism
+  // on one drive; the calibrate stage learns on other drives than the one it corrects.
+  const DriveResult plain = drive_with(config);
+  LidarOdometry corrected(config);
+  corrected.set_laser_errors(learned.errors());
+  Mat4 last = Mat4::Identity();
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    last = corrected.register_frame(d.keypoints[k], d.times[k]).T_w_s;
+  const Mat4 truth = se3_inverse(d.truth.front()) * d.truth.back();
+  const double height_error = std::abs(truth(2, 3) - last(2, 3));
+  EXPECT_LT(height_error, 0.5 * plain.end_height_error)
+      << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
+}
+
 }  // namespace
 }  // namespace debias::odometry

@@ -57,11 +57,18 @@ class LaserCalibration {
   [[nodiscard]] const std::vector<LaserError>& errors() const { return errors_; }
   [[nodiscard]] std::size_t frames() const { return frames_; }
 
- private:
+  /// One laser's normal equations, written for the uncorrected points (so they add over drives).
   struct Equations {
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
     Eigen::Vector2d b = Eigen::Vector2d::Zero();
   };
+  [[nodiscard]] const std::vector<Equations>& equations() const { return equations_; }
+  /// Adds another drive's equations (the same sensor): update() then solves from both.
+  void add_equations(const std::vector<Equations>& other);
+  /// The estimate the points are corrected with from now on (e.g. learned on other drives).
+  void set_errors(const std::vector<LaserError>& errors);
+
+ private:
   OdometryConfig config_;
   std::vector<Equations> equations_;  // per laser
   std::vector<LaserError> errors_;    // per laser, the estimate the points are corrected with

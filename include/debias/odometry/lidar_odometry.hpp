@@ -61,6 +61,15 @@ class LidarOdometry {
   [[nodiscard]] double sigma() const;
   /// The per-laser errors learned so far (OdometryConfig::laser_calibration; empty when off).
   [[nodiscard]] const std::vector<LaserError>& laser_errors() const { return calibration_.errors(); }
+  [[nodiscard]] const LaserCalibration& laser_calibration() const { return calibration_; }
+  /// Corrects every later frame's keypoints with these per-laser errors (learned elsewhere).
+  void set_laser_errors(const std::vector<LaserError>& errors) { calibration_.set_errors(errors); }
+
+  /// Instead of registering: places the frame at a known pose T_w_s (ground truth), adds its
+  /// planar keypoints' residuals against the map to the per-laser equations, and maps it. A
+  /// drive observed this way (matches within `gate` metres, a Geman-McClure scale of gate / 3) teaches the sensor's
+  /// calibration without the pose absorbing any of it.
+  void observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate);
 
  private:
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;

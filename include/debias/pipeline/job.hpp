@@ -206,6 +206,16 @@ struct CvStage {
   bool selection_gated = false;
 };
 
+/// Beyond the paper: the sensor's per-laser errors learned on the training drives at their
+/// ground truth, and each held-out drive's odometry run again with them (stage_calibrate.cpp).
+struct CalibrateStage {
+  bool enabled = true;
+  double gate = 0.5;       ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
+  double max_harm = 0.05;  ///< no training drive's drift may grow by more than this fraction with it
+  double min_t = 1.0;      ///< paired t of the training drives' mean relative drift gain
+  int min_sequences = 3;   ///< training sequences needed (the held-out one included)
+};
+
 struct MapStage {
   double resolution = 0.2;
   double max_range = 40.0;
@@ -241,6 +251,7 @@ struct Job {
   odometry::OdometryConfig odometry;
   int kappa = 10;
   CvStage cv;
+  CalibrateStage calibrate;
   MapStage map;
   ClusterSpec cluster;
 

@@ -40,6 +40,9 @@ void run_extract(const StageContext& ctx);
 void run_odometry(const StageContext& ctx);
 void run_errors(const StageContext& ctx);
 void run_cv(const StageContext& ctx);
+/// Per-laser calibration from the training drives at their truth; each held-out drive's odometry
+/// with it and whether the training drives support applying it -> store/<seq>/calibrated.h5.
+void run_calibrate(const StageContext& ctx);
 void run_correct(const StageContext& ctx);
 void run_train(const StageContext& ctx);
 void run_apply(const StageContext& ctx);

@@ -1,0 +1,275 @@
+// calibrate: the sensor's per-laser errors learned on the training drives at their ground truth,
+// and each held-out drive's odometry run again with them (beyond the paper).
+//
+// Why: the bias the correction learns is mostly the sensor's (the per-laser calibration error
+// moves the simulated HDL-64E's odometry most, results/odometry/bias-sources.md), and the sensor
+// is the same on every drive while the world is not. A trajectory correction must learn how that
+// error turns into drift in each world, from five to eleven drives (results/suite/input-probe.md:
+// it cannot); the calibration itself is one set of numbers per laser, observed on every drive.
+// The odometry's own self-calibration cannot separate a laser's errors from the pose on open
+// roads (results/odometry/self-calibration.md); at a known pose nothing absorbs them.
+//
+// Per sequence with ground truth, store/<seq>/lasers.h5: the drive placed at its true poses,
+// each frame's planar keypoints matched against the map of the earlier frames, every match's
+// residual added to its laser's 2x2 normal equations (LaserCalibration). Equations add over
+// drives, so a set of training drives' calibration is the solve of their sum.
+// Per held-out sequence s, store/<s>/calibrated.h5: s's odometry with the calibration of the
+// other drives, and the test whether it may be applied, decided on the training drives alone:
+// each training drive t is run again with the calibration of the drives other than s and t, and
+// its drift against its plain odometry's is the evidence (no drive's drift may grow by more than
+// calibrate.max_harm, the mean relative gain needs a paired t of calibrate.min_t). The correct
+// stage applies the calibrated odometry where the test accepts it and its inner gain is larger
+// than the GP correction's.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "debias/base/error.hpp"
+#include "debias/eval/kitti_metric.hpp"
+#include "debias/io/kitti.hpp"
+#include "debias/io/store.hpp"
+#include "debias/odometry/lidar_odometry.hpp"
+#include "debias/pipeline/progress.hpp"
+#include "debias/pipeline/stages.hpp"
+#include "debias/pipeline/stop.hpp"
+#include "stage_common.hpp"
+#include "store_layout.hpp"
+
+namespace debias::pipeline {
+namespace {
+
+using odometry::LaserCalibration;
+using odometry::LaserError;
+using Equations = std::vector<LaserCalibration::Equations>;
+
+// The drive at its true poses: its lasers' equations (written for the uncorrected points).
+Equations equations_at_truth(const Job& job, const SequenceSource& seq) {
+  const io::H5Store store(stage_file(job, seq.name(), kExtract), io::H5Store::Mode::kRead);
+  odometry::LidarOdometry odom(job.odometry);
+  const auto& truth = seq.ground_truth_velodyne();
+  for (std::size_t f = 0; f < seq.size(); ++f) {
+    stop_point("calibrate " + seq.name() + " frame " + std::to_string(f));
+    odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate);
+  }
+  return odom.laser_calibration().equations();
+}
+
+void write_equations(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::string& hash,
+                     const Equations& eq) {
+  io::RowMatrixXd m(static_cast<Eigen::Index>(eq.size()), 5);
+  for (std::size_t l = 0; l < eq.size(); ++l)
+    m.row(static_cast<Eigen::Index>(l)) << eq[l].A(0, 0), eq[l].A(0, 1), eq[l].A(1, 1), eq[l].b(0), eq[l].b(1);
+  io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kLasers), kLasers, "calibrate", hash, inputs);
+  out.write(kLasers + "/equations", m,
+            {"m^2|m|1|m^2|m", "sensor",
+             "per laser (ring from the bottom): the normal equations A00 A01 A11 b0 b1 of its (elevation, range) "
+             "error from the drive's planar keypoints at their ground-truth poses (LaserCalibration)"});
+  publish_stage_file(out, kLasers, job, seq.name());
+}
+
+Equations read_equations(const Job& job, const std::string& seq) {
+  const io::H5Store in(stage_file(job, seq, kLasers), io::H5Store::Mode::kRead);
+  const io::RowMatrixXd m = in.read_matrix(kLasers + "/equations");
+  Equations eq(static_cast<std::size_t>(m.rows()));
+  for (Eigen::Index l = 0; l < m.rows(); ++l) {
+    auto& e = eq[static_cast<std::size_t>(l)];
+    e.A << m(l, 0), m(l, 1), m(l, 1), m(l, 2);
+    e.b << m(l, 3), m(l, 4);
+  }
+  return eq;
+}
+
+// The calibration the drives `from` teach (their equations summed in job order).
+std::vector<LaserError> solve(const Job& job, const std::vector<const Equations*>& from) {
+  LaserCalibration sum(job.odometry);
+  for (const Equations* eq : from) sum.add_equations(*eq);
+  sum.update();
+  return sum.errors();
+}
+
+// The odometry of `seq` with its keypoints corrected by `errors`.
+geometry::Trajectory odometry_with(const Job& job, const SequenceSource& seq, const std::vector<LaserError>& errors) {
+  const io::H5Store store(stage_file(job, seq.name(), kExtract), io::H5Store::Mode::kRead);
+  odometry::LidarOdometry odom(job.odometry);
+  odom.set_laser_errors(errors);
+  for (std::size_t f = 0; f < seq.size(); ++f) {
+    stop_point("calibrate " + seq.name() + " odometry frame " + std::to_string(f));
+    odom.register_frame(read_keypoints(store, f), seq.times()[f]);
+  }
+  return odom.poses();
+}
+
+double drift(const SequenceSource& seq, const geometry::Trajectory& poses) {
+  return eval::evaluate_sequence(seq.name(), io::velodyne_to_camera(seq.ground_truth_velodyne(), seq.Tr()),
+                                 io::velodyne_to_camera(poses, seq.Tr()))
+      .metrics.t_err_pct;
+}
+
+// One odometry run of the stage: `seq` with the calibration of every training drive but `without`.
+struct Run {
+  std::size_t fold = 0, seq = 0;  // indices into the training sequences
+  double drift = NAN;
+  geometry::Trajectory poses;
+};
+
+// Whether the training drives' evidence supports applying the calibration to the held-out one.
+struct Decision {
+  bool accepted = false;
+  double mean_gain = 0, t = 0, worst = 0;
+  std::string reason;
+};
+
+Decision decide(const std::vector<double>& plain, const std::vector<double>& calibrated, const CalibrateStage& c) {
+  Decision d;
+  std::vector<double> gains;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    if (!(plain[i] > 0) || !std::isfinite(calibrated[i])) continue;
+    gains.push_back(1.0 - calibrated[i] / plain[i]);
+  }
+  if (static_cast<int>(gains.size()) + 1 < c.min_sequences) {
+    d.reason = fmt::format("{} training drives with a 100 m segment, {} needed", gains.size(), c.min_sequences - 1);
+    return d;
+  }
+  const double n = static_cast<double>(gains.size());
+  d.mean_gain = std::accumulate(gains.begin(), gains.end(), 0.0) / n;
+  double ss = 0;
+  for (double g : gains) ss += (g - d.mean_gain) * (g - d.mean_gain);
+  const double se = std::sqrt(ss / (n - 1.0) / n);
+  d.t = se > 0 ? d.mean_gain / se : (d.mean_gain > 0 ? INFINITY : 0.0);
+  d.worst = -*std::min_element(gains.begin(), gains.end());
+  if (d.worst > c.max_harm) {
+    d.reason = fmt::format("a training drive's drift grew by {:.1f} % with it (at most {:.1f} %)", 100 * d.worst,
+                           100 * c.max_harm);
+  } else if (d.t < c.min_t) {
+    d.reason = fmt::format("the training drives' mean gain {:.1f} % has t {:.2f} (at least {:.2f})", 100 * d.mean_gain,
+                           d.t, c.min_t);
+  } else {
+    d.accepted = true;
+    d.reason = fmt::format("the training drives' drift fell by {:.1f} % on average (t {:.2f}, worst {:+.1f} %)",
+                           100 * d.mean_gain, d.t, -100 * d.worst);
+  }
+  return d;
+}
+
+// Fold `s` of the training sequences: its calibrated odometry and the decision, from the runs.
+void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::vector<LaserError>& errors,
+                const Run& outer, const std::vector<std::string>& names, const std::vector<double>& plain,
+                const std::vector<double>& calibrated) {
+  const Decision d = decide(plain, calibrated, job.calibrate);
+  io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
+                                     job.hash("calibrate"), inputs);
+  out.write(kCalibrated + "/poses", outer.poses,
+            {"m", "world<-velodyne", "T_w_s of the odometry with the other drives' per-laser calibration"});
+  io::RowMatrixXd m(static_cast<Eigen::Index>(errors.size()), 2);
+  for (std::size_t l = 0; l < errors.size(); ++l)
+    m.row(static_cast<Eigen::Index>(l)) << errors[l].elevation, errors[l].range;
+  out.write(
+      kCalibrated + "/laser_errors", m,
+      {"rad|m", "sensor", "per laser (ring from the bottom): elevation error, range error, from the other drives"});
+  io::RowMatrixXd inner(static_cast<Eigen::Index>(plain.size()), 2);
+  for (std::size_t i = 0; i < plain.size(); ++i) inner.row(static_cast<Eigen::Index>(i)) << plain[i], calibrated[i];
+  out.write(kCalibrated + "/inner_drift", inner,
+            {"%|%", "none",
+             "per training drive (attribute inner_sequences): t_err of its odometry, and with the calibration of "
+             "the drives other than it and the held-out one"});
+  std::string list;
+  for (const auto& nm : names) list += (list.empty() ? "" : " ") + nm;
+  out.set_attribute(kCalibrated, "inner_sequences", list);
+  out.set_attribute(kCalibrated, "accepted", static_cast<std::int64_t>(d.accepted ? 1 : 0));
+  out.set_attribute(kCalibrated, "reason", d.reason);
+  out.set_attribute(kCalibrated, "inner_mean_gain", d.mean_gain);
+  out.set_attribute(kCalibrated, "inner_t", d.t);
+  out.set_attribute(kCalibrated, "inner_worst", d.worst);
+  publish_stage_file(out, kCalibrated, job, seq.name());
+  spdlog::info("calibrate {}: {} ({})", seq.name(), d.accepted ? "applicable" : "not applied", d.reason);
+}
+
+// Every fold not yet current: one outer run and an inner run per other training drive, all in
+// parallel (each run's frames in order), then each fold's file.
+void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<SequenceSource>>& train,
+               const std::vector<Equations>& eq, const Inputs& inputs) {
+  const Job& job = ctx.job;
+  const std::size_t n = train.size();
+  const std::string key = stage_key(job.hash("calibrate"), inputs);
+  std::vector<std::size_t> folds;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (ctx.options.sequence && *ctx.options.sequence != train[s]->name()) continue;
+    if (ctx.options.force || !is_current(stage_file(job, train[s]->name(), kCalibrated), kCalibrated, key))
+      folds.push_back(s);
+  }
+  if (folds.empty()) {
+    spdlog::info("calibrate: every fold complete for this job, skipped");
+    return;
+  }
+  std::vector<Run> runs;
+  for (std::size_t s : folds)
+    for (std::size_t t = 0; t < n; ++t) runs.push_back({s, t, NAN, {}});  // t == s: the outer run
+  Progress progress("calibrate", runs.size(), "odometry runs");
+  tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
+    Run& run = runs[r];
+    std::vector<const Equations*> from;
+    for (std::size_t u = 0; u < n; ++u)
+      if (u != run.fold && u != run.seq) from.push_back(&eq[u]);
+    run.poses = odometry_with(job, *train[run.seq], solve(job, from));
+    if (run.seq != run.fold) run.drift = drift(*train[run.seq], run.poses);
+    progress.advance();
+  });
+  progress.finish();
+  std::vector<double> plain(n);
+  for (std::size_t t = 0; t < n; ++t) plain[t] = drift(*train[t], read_odometry(job, train[t]->name()));
+  for (std::size_t k = 0; k < folds.size(); ++k) {
+    const std::size_t s = folds[k];
+    std::vector<std::string> names;
+    std::vector<double> p, c;
+    const Run* outer = nullptr;
+    for (std::size_t r = k * n; r < (k + 1) * n; ++r) {
+      if (runs[r].seq == s) {
+        outer = &runs[r];
+        continue;
+      }
+      names.push_back(train[runs[r].seq]->name());
+      p.push_back(plain[runs[r].seq]);
+      c.push_back(runs[r].drift);
+    }
+    std::vector<const Equations*> from;
+    for (std::size_t u = 0; u < n; ++u)
+      if (u != s) from.push_back(&eq[u]);
+    write_fold(job, *train[s], inputs, solve(job, from), *outer, names, p, c);
+  }
+}
+
+}  // namespace
+
+void run_calibrate(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  if (!job.calibrate.enabled) return;
+  const auto train = ctx.with_ground_truth();
+  const std::size_t n = train.size();
+  const std::string hash = job.hash("calibrate");
+  // Each drive at its truth: its equations (cheap next to an odometry run; no optimisation).
+  std::vector<Inputs> lasers_inputs(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    const SequenceSource& seq = *train[i];
+    lasers_inputs[i].add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
+    lasers_inputs[i].add("truth", seq.input_identity());
+    const fs::path file = stage_file(job, seq.name(), kLasers);
+    if (!ctx.options.force && is_current(file, kLasers, stage_key(hash, lasers_inputs[i]))) return;
+    write_equations(job, seq, lasers_inputs[i], hash, equations_at_truth(job, seq));
+  });
+  std::vector<Equations> eq(n);
+  Inputs fold_inputs;
+  for (std::size_t i = 0; i < n; ++i) {
+    eq[i] = read_equations(job, train[i]->name());
+    fold_inputs.add_file(train[i]->name() + "/lasers", stage_file(job, train[i]->name(), kLasers), kLasers,
+                         "run `debias calibrate` first");
+    fold_inputs.add_file(train[i]->name() + "/odometry", stage_file(job, train[i]->name(), kOdometry), kOdometry,
+                         "run `debias odometry` first");
+  }
+  run_folds(ctx, train, eq, fold_inputs);
+}
+
+}  // namespace debias::pipeline
