@@ -14,8 +14,9 @@
 #                                       # the GP fits are reused from store/cv_fits.h5 when valid)
 #   scripts/suite.sh --table-only       # rewrite the table from what is on disk
 #
-# A variant runs cv, correct, report and diagnose only, in <output>/variants/NAME/ with the
-# sequence stores hard-linked from the default run (a writing stage replaces a store by rename, so
+# A variant runs cv, calibrate, correct, report and diagnose only, in <output>/variants/NAME/ with the
+# sequence stores hard-linked from the default run (calibrate's files too: they stay current
+# unless the variant changes its settings) (a writing stage replaces a store by rename, so
 # the default run's files are never touched).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +28,7 @@ table_only=0
 force_cv=()
 declare -a variant_names=("paper")
 declare -A variant_sets=(
-  ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0 stages.cv.variance_gate=0"
+  ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0 stages.cv.variance_gate=0 stages.calibrate.enabled=false"
 )
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -64,7 +65,7 @@ if [ "$table_only" = 0 ]; then
     stamp=$(mktemp)
     if [ ${#force_cv[@]} -gt 0 ]; then
       "$debias" run "$job" --stages extract,odometry,errors
-      "$debias" run "$job" --stages cv,correct,report,diagnose --force
+      "$debias" run "$job" --stages cv,calibrate,correct,report,diagnose --force
     else
       "$debias" run "$job"
     fi
@@ -83,7 +84,7 @@ if [ "$table_only" = 0 ]; then
         seq=$(basename "$d")
         [ "$seq" = "*" ] && continue
         mkdir -p "$vout/store/$seq"
-        for g in extract odometry errors; do
+        for g in extract odometry errors lasers calibrated; do
           [ -e "$d/$g.h5" ] && ln -f "$d/$g.h5" "$vout/store/$seq/$g.h5"
         done
       done
@@ -92,7 +93,7 @@ if [ "$table_only" = 0 ]; then
       sets=(--set "output=$vout")
       for s in ${variant_sets[$v]}; do sets+=(--set "$s"); done
       echo "== $job variant $v: ${variant_sets[$v]}" >&2
-      "$debias" run "$job" "${sets[@]}" --stages cv,correct,report,diagnose "${force_cv[@]+"${force_cv[@]}"}"
+      "$debias" run "$job" "${sets[@]}" --stages cv,calibrate,correct,report,diagnose "${force_cv[@]+"${force_cv[@]}"}"
       echo "${variant_sets[$v]}" > "$vout/settings.txt"
     done
   done

@@ -719,6 +719,9 @@ const FieldTable<CalibrateStage>& calibrate_table() {
       number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain"),
       integer<C>("min_sequences", &C::min_sequences, {3, 100000},
                  "training sequences needed, the held-out one included"),
+      flag<C>("compare_with_gp", &C::compare_with_gp,
+              "apply the calibration only where its inner gain beats the GP correction's (false: wherever accepted)")
+          .in_stage("correct"),
   }};
   return t;
 }

@@ -36,6 +36,7 @@
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "debias/pipeline/stop.hpp"
+#include "stage_calibrate.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 
@@ -116,15 +117,11 @@ struct Run {
   geometry::Trajectory poses;
 };
 
-// Whether the training drives' evidence supports applying the calibration to the held-out one.
-struct Decision {
-  bool accepted = false;
-  double mean_gain = 0, t = 0, worst = 0;
-  std::string reason;
-};
+}  // namespace
 
-Decision decide(const std::vector<double>& plain, const std::vector<double>& calibrated, const CalibrateStage& c) {
-  Decision d;
+CalibrationDecision decide_calibration(const std::vector<double>& plain, const std::vector<double>& calibrated,
+                                       const CalibrateStage& c) {
+  CalibrationDecision d;
   std::vector<double> gains;
   for (std::size_t i = 0; i < plain.size(); ++i) {
     if (!(plain[i] > 0) || !std::isfinite(calibrated[i])) continue;
@@ -150,16 +147,18 @@ Decision decide(const std::vector<double>& plain, const std::vector<double>& cal
   } else {
     d.accepted = true;
     d.reason = fmt::format("the training drives' drift fell by {:.1f} % on average (t {:.2f}, worst {:+.1f} %)",
-                           100 * d.mean_gain, d.t, -100 * d.worst);
+                           100 * d.mean_gain, d.t, 100 * d.worst);
   }
   return d;
 }
+
+namespace {
 
 // Fold `s` of the training sequences: its calibrated odometry and the decision, from the runs.
 void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::vector<LaserError>& errors,
                 const Run& outer, const std::vector<std::string>& names, const std::vector<double>& plain,
                 const std::vector<double>& calibrated) {
-  const Decision d = decide(plain, calibrated, job.calibrate);
+  const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
   io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
                                      job.hash("calibrate"), inputs);
   out.write(kCalibrated + "/poses", outer.poses,
@@ -257,7 +256,10 @@ void run_calibrate(const StageContext& ctx) {
     lasers_inputs[i].add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
     lasers_inputs[i].add("truth", seq.input_identity());
     const fs::path file = stage_file(job, seq.name(), kLasers);
-    if (!ctx.options.force && is_current(file, kLasers, stage_key(hash, lasers_inputs[i]))) return;
+    if (!ctx.options.force && is_current(file, kLasers, stage_key(hash, lasers_inputs[i]))) {
+      spdlog::info("calibrate {}: its equations are complete for this job, skipped", seq.name());
+      return;
+    }
     write_equations(job, seq, lasers_inputs[i], hash, equations_at_truth(job, seq));
   });
   std::vector<Equations> eq(n);

@@ -31,7 +31,9 @@ struct CorrectedOutput {
 void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedOutput& out, const Inputs& inputs,
                      const geometry::Trajectory& corrected, double seconds = -1.0, bool calibrated = false) {
   const std::string& g = out.group;
-  io::H5Store store = begin_stage_file(stage_file(job, seq.name(), g), g, out.stage, job.hash("cv"), inputs);
+  // The correct stage's own settings (calibrate.compare_with_gp) enter its hash beside the cv's.
+  const std::string settings = job.hash(out.stage == "correct" ? "correct" : "cv");
+  io::H5Store store = begin_stage_file(stage_file(job, seq.name(), g), g, out.stage, settings, inputs);
   store.write(g + "/poses", corrected,
               {"m", "world<-velodyne",
                calibrated ? "T_w_s of the odometry with the other drives' per-laser calibration (calibrate stage)"
@@ -71,7 +73,7 @@ std::optional<geometry::Trajectory> calibrated_choice(const Job& job, const io::
                      "; run `debias calibrate` first");
   if (store.int_attribute(kCalibrated, "accepted") != 1) return std::nullopt;
   const double calibration_gain = store.double_attribute(kCalibrated, "inner_mean_gain");
-  const double gp_gain = gp_inner_gain(job, cv, seq);
+  const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
   if (calibration_gain <= gp_gain) {
     spdlog::info("correct {}: the GP correction (inner gain {:.1f} %) over the calibration ({:.1f} %)", seq,
                  100 * gp_gain, 100 * calibration_gain);
@@ -96,7 +98,7 @@ void run_correct(const StageContext& ctx) {
     if (job.calibrate.enabled)
       inputs.add("calibrated", identity_or_none(stage_file(job, seq->name(), kCalibrated), kCalibrated));
     if (!ctx.options.force &&
-        is_current(stage_file(job, seq->name(), kCorrected), kCorrected, stage_key(job.hash("cv"), inputs))) {
+        is_current(stage_file(job, seq->name(), kCorrected), kCorrected, stage_key(job.hash("correct"), inputs))) {
       spdlog::info("correct {}: complete for this job, skipped", seq->name());
       continue;
     }

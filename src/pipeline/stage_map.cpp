@@ -70,7 +70,7 @@ std::vector<Source> sources(const StageContext& ctx, const SequenceSource& seq) 
   for (const auto& name : wanted) {
     std::optional<Source> found;
     if (name == "odometry") found = stored(job, seq, name, kOdometry, job.hash("odometry", seq.name()));
-    if (name == "corrected") found = stored(job, seq, name, kCorrected, job.hash("cv"));
+    if (name == "corrected") found = stored(job, seq, name, kCorrected, job.hash("correct"));
     if (name == "corrected" && !found) found = stored(job, seq, name, kApplied, job.hash("cv"));
     if (found) {
       out.push_back(std::move(*found));

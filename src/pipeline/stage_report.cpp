@@ -48,6 +48,7 @@ struct ReportData {
   std::vector<std::size_t> frames;
   double extract_s = 0, odometry_s = 0, total_frames = 0;
   std::string fills;  // measured ground truth only: a simulator's is exact wherever its path came from
+  std::string calibrated, gp_corrected;  // the sequences each kind of correction was applied to
 };
 
 // Names the stretches where a measured ground truth repeats one motion, and warns about them.
@@ -77,10 +78,14 @@ ReportData gather(const StageContext& ctx) {
     const auto odom_cam = io::velodyne_to_camera(store.read_poses(kOdometry + "/poses"), seq->Tr());
     d.odo.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, odom_cam));
     std::vector<eval::LabelledTrajectory> traj = {{"ground truth", gt_cam}, {"odometry", odom_cam}};
-    if (store.is_complete(kCorrected, job.hash("cv"))) {
+    if (store.is_complete(kCorrected, job.hash("correct"))) {
       const auto cor_cam = io::velodyne_to_camera(store.read_poses(kCorrected + "/poses"), seq->Tr());
       d.cor.sequences.push_back(eval::evaluate_sequence(seq->name(), gt_cam, cor_cam));
       traj.push_back({"corrected", cor_cam});
+      const bool calibrated =
+          store.has_attribute(kCorrected, "source") && store.string_attribute(kCorrected, "source") == "calibration";
+      std::string& list = calibrated ? d.calibrated : d.gp_corrected;
+      list += (list.empty() ? "" : ", ") + seq->name();
     }
     eval::write_trajectory_svg(job.output / "plots" / ("trajectory_" + seq->name() + ".svg"), traj,
                                "sequence " + seq->name());
@@ -259,6 +264,13 @@ void run_report(const StageContext& ctx) {
   md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
         "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
   write_table(md, d);
+  if (d.corrected && job.calibrate.enabled) {
+    md << "Corrected by the odometry rerun with the other drives' per-laser calibration (calibrate stage, beyond "
+          "the paper): "
+       << (d.calibrated.empty() ? "none" : d.calibrated)
+       << "; by Algorithm 1 with the cross-validated correction: " << (d.gp_corrected.empty() ? "none" : d.gp_corrected)
+       << ".\n\n";
+  }
   md << "Totals are the devkit's: the mean over all segments of all sequences (segment-weighted). "
         "Sequences shorter than 100 m have no segments (n/a); the one-frame RPE still scores them.\n\n";
   if (!d.fills.empty()) {

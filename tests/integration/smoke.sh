@@ -21,6 +21,26 @@ for stage in extract odometry; do
   grep -q "$stage s00: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed $stage"; cat "$out/rerun.log"; exit 1; }
 done
 grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed cv"; exit 1; }
+grep -q "calibrate: every fold complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed calibrate"; exit 1; }
+# calibrate: each training drive's per-laser equations at its truth, and per held-out drive the
+# calibration of the others, its odometry, the nested runs' drift and the decision with its reason.
+/usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
+import sys, h5py, numpy as np
+store, seqs = sys.argv[1], sys.argv[2:]
+for s in seqs:
+    eq = h5py.File(f"{store}/{s}/lasers.h5", "r")["lasers/equations"][:]
+    assert eq.shape[1] == 5 and np.isfinite(eq).all() and (eq[:, 0] > 0).sum() >= 32, f"{s}: equations {eq.shape}"
+    g = h5py.File(f"{store}/{s}/calibrated.h5", "r")["calibrated"]
+    assert g["poses"].shape[0] == h5py.File(f"{store}/{s}/odometry.h5", "r")["odometry/poses"].shape[0], s
+    inner = g["inner_drift"][:]
+    assert inner.shape == (len(seqs) - 1, 2) and np.isfinite(inner).all(), f"{s}: inner drift {inner}"
+    names = g.attrs["inner_sequences"]
+    names = names.decode() if isinstance(names, bytes) else names
+    assert sorted(names.split() + [s]) == sorted(seqs), f"{s}: inner sequences {names}"
+    reason = g.attrs["reason"]
+    assert int(g.attrs["accepted"]) in (0, 1) and len(reason) > 10, f"{s}: decision"
+    print(f"calibrate {s}: accepted {int(g.attrs['accepted'])}: {reason.decode() if isinstance(reason, bytes) else reason}")
+PY
 # schemas/store.md promises software_version on every file's root, model.h5 included.
 /usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
   "$out/model.h5" || { echo "model.h5 has no software_version"; exit 1; }

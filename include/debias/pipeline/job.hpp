@@ -214,6 +214,10 @@ struct CalibrateStage {
   double max_harm = 0.05;  ///< no training drive's drift may grow by more than this fraction with it
   double min_t = 1.0;      ///< paired t of the training drives' mean relative drift gain
   int min_sequences = 3;   ///< training sequences needed (the held-out one included)
+  /// The correct stage: where both are applicable, the one with the larger inner gain (the
+  /// calibration's over its nested runs, the GP correction's over the cv stage's inner folds);
+  /// false: the calibration wherever it is accepted.
+  bool compare_with_gp = true;
 };
 
 struct MapStage {

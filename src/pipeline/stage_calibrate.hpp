@@ -1,0 +1,26 @@
+#pragma once
+// The calibrate stage's test (stage_calibrate.cpp): whether the training drives' nested runs
+// support applying the other drives' per-laser calibration to a held-out drive.
+#include <string>
+#include <vector>
+
+#include "debias/pipeline/job.hpp"
+
+namespace debias::pipeline {
+
+struct CalibrationDecision {
+  bool accepted = false;
+  double mean_gain = 0;  ///< mean over the training drives of 1 - calibrated / plain drift
+  double t = 0;          ///< its paired t statistic
+  double worst = 0;      ///< the largest relative drift change of a training drive (> 0: made worse)
+  std::string reason;    ///< why, in a sentence
+};
+
+/// `plain[i]`, `calibrated[i]`: training drive i's t_err without and with the calibration of
+/// the drives other than it and the held-out one. Drives without a defined drift (no 100 m
+/// segment) are left out. Accepted when at least min_sequences - 1 drives count, none got worse
+/// by more than max_harm and the mean gain has a t of at least min_t.
+CalibrationDecision decide_calibration(const std::vector<double>& plain, const std::vector<double>& calibrated,
+                                       const CalibrateStage& c);
+
+}  // namespace debias::pipeline

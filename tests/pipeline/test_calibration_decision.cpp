@@ -1,0 +1,47 @@
+// The calibrate stage's test on the training drives' nested runs: applied only where every drive
+// stays within the harm budget and the mean gain is clearly positive.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stage_calibrate.hpp"
+
+using namespace debias::pipeline;
+
+namespace {
+
+TEST(CalibrationDecision, EveryDriveBetterIsAccepted) {
+  const CalibrationDecision d = decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.8, 0.45, 0.6, 0.3}, CalibrateStage{});
+  EXPECT_TRUE(d.accepted) << d.reason;
+  EXPECT_NEAR(d.mean_gain, (0.2 + 0.1 + 0.25 + 0.25) / 4.0, 1e-12);
+  EXPECT_NEAR(d.worst, -0.1, 1e-12) << "the least improved drive changed by -10 %";
+  EXPECT_NE(d.reason.find("worst -10.0 %"), std::string::npos) << d.reason;
+}
+
+TEST(CalibrationDecision, OneDriveMadeWorseBeyondTheBudgetRefusesIt) {
+  // Three drives far better, one 6 % worse: the mean is strong, the harm is not allowed.
+  const CalibrationDecision d = decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, CalibrateStage{});
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NEAR(d.worst, 0.06, 1e-12);
+  EXPECT_NE(d.reason.find("grew by 6.0 %"), std::string::npos) << d.reason;
+  CalibrateStage lenient;
+  lenient.max_harm = 0.1;
+  EXPECT_TRUE(decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, lenient).accepted);
+}
+
+TEST(CalibrationDecision, AWeakOrMixedGainIsRefused) {
+  // Gains +4 %, -3 %, +1 %: within the budget, but the mean's t is below 1.
+  const CalibrationDecision d = decide_calibration({1.0, 1.0, 1.0}, {0.96, 1.03, 0.99}, CalibrateStage{});
+  EXPECT_FALSE(d.accepted);
+  EXPECT_LT(d.t, 1.0);
+  EXPECT_NE(d.reason.find("t "), std::string::npos) << d.reason;
+}
+
+TEST(CalibrationDecision, DrivesWithoutADefinedDriftDoNotCount) {
+  // A drive too short for a 100 m segment has no t_err: two of three left, fewer than needed.
+  const CalibrationDecision d = decide_calibration({NAN, 0.5}, {0.2, 0.4}, CalibrateStage{});
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.reason.find("1 training drives"), std::string::npos) << d.reason;
+}
+
+}  // namespace
