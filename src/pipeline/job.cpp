@@ -87,7 +87,8 @@ const std::vector<StageInfo>& stage_defs() {
       {"map", true, {"odometry"}, ""},
       {"cv_fit", false, {"errors"}, "training"},
       {"cv", false, {"cv_fit"}, ""},
-      {"calibrate", false, {"odometry"}, "training"},
+      // Reads the training drives' odometry and ground truth (which the errors stage stands for).
+      {"calibrate", false, {"errors"}, "training"},
       {"correct", false, {"cv", "calibrate"}, ""},
       {"train", false, {"cv"}, ""},
       {"apply", false, {"train", "odometry"}, "test"},

@@ -715,10 +715,13 @@ const FieldTable<CalibrateStage>& calibrate_table() {
               "learn the per-laser errors on the training drives at their truth and rerun each held-out drive with "
               "them"),
       number<C>("gate", &C::gate, {0.0, 10.0, true}, "match distance at a ground-truth pose [m]"),
-      number<C>("max_harm", &C::max_harm, {0.0, 1e6}, "no training drive's drift may grow by more than this fraction"),
-      number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain"),
+      number<C>("max_harm", &C::max_harm, {0.0, 1e6}, "no training drive's drift may grow by more than this fraction")
+          .in_stage("correct"),
+      number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain")
+          .in_stage("correct"),
       integer<C>("min_sequences", &C::min_sequences, {3, 100000},
-                 "training sequences needed, the held-out one included"),
+                 "training sequences needed, the held-out one included")
+          .in_stage("correct"),
       flag<C>("compare_with_gp", &C::compare_with_gp,
               "apply the calibration only where its inner gain beats the GP correction's (false: wherever accepted)")
           .in_stage("correct"),

@@ -14,12 +14,12 @@
 // residual added to its laser's 2x2 normal equations (LaserCalibration). Equations add over
 // drives, so a set of training drives' calibration is the solve of their sum.
 // Per held-out sequence s, store/<s>/calibrated.h5: s's odometry with the calibration of the
-// other drives, and the test whether it may be applied, decided on the training drives alone:
-// each training drive t is run again with the calibration of the drives other than s and t, and
-// its drift against its plain odometry's is the evidence (no drive's drift may grow by more than
-// calibrate.max_harm, the mean relative gain needs a paired t of calibrate.min_t). The correct
-// stage applies the calibrated odometry where the test accepts it and its inner gain is larger
-// than the GP correction's.
+// other drives, and the evidence whether it may be applied, from the training drives alone: each
+// training drive t is run again with the calibration of the drives other than s and t, and its
+// drift against its plain odometry's is stored. The correct stage tests it (decide_calibration:
+// no drive's drift may grow by more than calibrate.max_harm, the mean relative gain needs a paired
+// t of calibrate.min_t) and applies the calibrated odometry where the test accepts it and its
+// inner gain is larger than the GP correction's.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
@@ -154,11 +154,11 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
 
 namespace {
 
-// Fold `s` of the training sequences: its calibrated odometry and the decision, from the runs.
+// Fold `s` of the training sequences: its calibrated odometry and the nested runs' evidence (the
+// correct stage decides from it, so the test's settings do not cost these runs again).
 void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::vector<LaserError>& errors,
                 const Run& outer, const std::vector<std::string>& names, const std::vector<double>& plain,
                 const std::vector<double>& calibrated) {
-  const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
   io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
                                      job.hash("calibrate"), inputs);
   out.write(kCalibrated + "/poses", outer.poses,
@@ -178,13 +178,9 @@ void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs,
   std::string list;
   for (const auto& nm : names) list += (list.empty() ? "" : " ") + nm;
   out.set_attribute(kCalibrated, "inner_sequences", list);
-  out.set_attribute(kCalibrated, "accepted", static_cast<std::int64_t>(d.accepted ? 1 : 0));
-  out.set_attribute(kCalibrated, "reason", d.reason);
-  out.set_attribute(kCalibrated, "inner_mean_gain", d.mean_gain);
-  out.set_attribute(kCalibrated, "inner_t", d.t);
-  out.set_attribute(kCalibrated, "inner_worst", d.worst);
   publish_stage_file(out, kCalibrated, job, seq.name());
-  spdlog::info("calibrate {}: {} ({})", seq.name(), d.accepted ? "applicable" : "not applied", d.reason);
+  const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
+  spdlog::info("calibrate {}: {} (with the default test; the correct stage decides)", seq.name(), d.reason);
 }
 
 // Every fold not yet current: one outer run and an inner run per other training drive, all in

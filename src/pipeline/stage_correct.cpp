@@ -1,5 +1,6 @@
 // correct: Algorithm 1 with the cross-validated predictions; train / apply: one model fitted on
 // every sequence with ground truth, applied to sequences without (the paper's KITTI 11..21 flow).
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
@@ -16,6 +17,7 @@
 #include "debias/pipeline/stages.hpp"
 #include "debias/pipeline/stop.hpp"
 #include "model_selection.hpp"
+#include "stage_calibrate.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 #include "training_data.hpp"
@@ -29,7 +31,8 @@ struct CorrectedOutput {
 };
 
 void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedOutput& out, const Inputs& inputs,
-                     const geometry::Trajectory& corrected, double seconds = -1.0, bool calibrated = false) {
+                     const geometry::Trajectory& corrected, double seconds = -1.0, bool calibrated = false,
+                     const std::string& calibration_note = "") {
   const std::string& g = out.group;
   // The correct stage's own settings (calibrate.compare_with_gp) enter its hash beside the cv's.
   const std::string settings = job.hash(out.stage == "correct" ? "correct" : "cv");
@@ -39,6 +42,7 @@ void write_corrected(const Job& job, const SequenceSource& seq, const CorrectedO
                calibrated ? "T_w_s of the odometry with the other drives' per-laser calibration (calibrate stage)"
                           : "T_w_s after the correction of Algorithm 1"});
   store.set_attribute(g, "source", std::string(calibrated ? "calibration" : "gp"));
+  if (!calibration_note.empty()) store.set_attribute(g, "calibration", calibration_note);
   store.set_attribute(g, "kappa", static_cast<std::int64_t>(job.kappa));
   if (seconds >= 0.0) store.set_attribute(g, "seconds", seconds);
   publish_stage_file(store, g, job, seq.name());
@@ -63,25 +67,39 @@ double gp_inner_gain(const Job& job, const io::H5Store& cv, const std::string& s
   return gain;
 }
 
-/// The odometry of `seq` run with the other drives' per-laser calibration (calibrate stage), when
-/// the training drives supported it and gained more with it than with the GP correction.
-std::optional<geometry::Trajectory> calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq) {
-  if (!job.calibrate.enabled) return std::nullopt;
+/// Whether the held-out drive `seq` is corrected by its odometry rerun with the other drives'
+/// per-laser calibration (calibrate stage): where the training drives' nested runs pass the test
+/// and gained more with it than with the GP correction. `why` says which and why.
+struct CalibratedChoice {
+  std::optional<geometry::Trajectory> poses;
+  std::string why;
+};
+CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq) {
+  if (!job.calibrate.enabled) return {};
   const io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
   if (!store.is_complete(kCalibrated, job.hash("calibrate")))
     throw InputError("correct " + seq + ": no complete calibrate stage in " + store.path().string() +
                      "; run `debias calibrate` first");
-  if (store.int_attribute(kCalibrated, "accepted") != 1) return std::nullopt;
-  const double calibration_gain = store.double_attribute(kCalibrated, "inner_mean_gain");
-  const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
-  if (calibration_gain <= gp_gain) {
-    spdlog::info("correct {}: the GP correction (inner gain {:.1f} %) over the calibration ({:.1f} %)", seq,
-                 100 * gp_gain, 100 * calibration_gain);
-    return std::nullopt;
+  const io::RowMatrixXd inner = store.read_matrix(kCalibrated + "/inner_drift");
+  std::vector<double> plain, calibrated;
+  for (Eigen::Index i = 0; i < inner.rows(); ++i) {
+    plain.push_back(inner(i, 0));
+    calibrated.push_back(inner(i, 1));
   }
-  spdlog::info("correct {}: the odometry with the other drives' calibration (inner gain {:.1f} %, the GP's {:.1f} %)",
-               seq, 100 * calibration_gain, 100 * gp_gain);
-  return store.read_poses(kCalibrated + "/poses");
+  const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
+  CalibratedChoice out;
+  if (!d.accepted) {
+    out.why = "calibration not applied: " + d.reason;
+  } else if (const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
+             d.mean_gain <= gp_gain) {
+    out.why =
+        fmt::format("the GP correction, its inner gain {:.1f} % over the calibration's: {}", 100 * gp_gain, d.reason);
+  } else {
+    out.why = "calibration applied: " + d.reason;
+    out.poses = store.read_poses(kCalibrated + "/poses");
+  }
+  spdlog::info("correct {}: {}", seq, out.why);
+  return out;
 }
 
 }  // namespace
@@ -102,8 +120,10 @@ void run_correct(const StageContext& ctx) {
       spdlog::info("correct {}: complete for this job, skipped", seq->name());
       continue;
     }
-    if (auto calibrated = calibrated_choice(job, cv, seq->name())) {
-      write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, *calibrated, -1.0, true);
+    const CalibratedChoice calibrated = calibrated_choice(job, cv, seq->name());
+    if (calibrated.poses) {
+      write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, *calibrated.poses, -1.0, true,
+                      calibrated.why);
       continue;
     }
     const auto odom = read_odometry(job, seq->name());
@@ -119,7 +139,7 @@ void run_correct(const StageContext& ctx) {
     const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
     const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, job.kappa);
-    write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, corrected);
+    write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, corrected, -1.0, false, calibrated.why);
     spdlog::info("correct {}: {} frames corrected with kappa {}", seq->name(), odom.size(), job.kappa);
   }
 }

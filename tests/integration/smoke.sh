@@ -23,7 +23,7 @@ done
 grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed cv"; exit 1; }
 grep -q "calibrate: every fold complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed calibrate"; exit 1; }
 # calibrate: each training drive's per-laser equations at its truth, and per held-out drive the
-# calibration of the others, its odometry, the nested runs' drift and the decision with its reason.
+# calibration of the others, its odometry and the nested runs' drift; correct states its decision.
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
 import sys, h5py, numpy as np
 store, seqs = sys.argv[1], sys.argv[2:]
@@ -37,9 +37,11 @@ for s in seqs:
     names = g.attrs["inner_sequences"]
     names = names.decode() if isinstance(names, bytes) else names
     assert sorted(names.split() + [s]) == sorted(seqs), f"{s}: inner sequences {names}"
-    reason = g.attrs["reason"]
-    assert int(g.attrs["accepted"]) in (0, 1) and len(reason) > 10, f"{s}: decision"
-    print(f"calibrate {s}: accepted {int(g.attrs['accepted'])}: {reason.decode() if isinstance(reason, bytes) else reason}")
+    c = h5py.File(f"{store}/{s}/corrected.h5", "r")["corrected"]
+    source, why = (v.decode() if isinstance(v, bytes) else v for v in (c.attrs["source"], c.attrs["calibration"]))
+    assert source in ("gp", "calibration") and len(why) > 10, f"{s}: decision {source} {why}"
+    assert (source == "calibration") == why.startswith("calibration applied"), f"{s}: {source} but {why}"
+    print(f"correct {s}: {source}: {why}")
 PY
 # schemas/store.md promises software_version on every file's root, model.h5 included.
 /usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
