@@ -47,16 +47,29 @@ using odometry::LaserCalibration;
 using odometry::LaserError;
 using Equations = std::vector<LaserCalibration::Equations>;
 
-// The drive at its true poses: its lasers' equations (written for the uncorrected points).
+// The drive at its true poses: its lasers' equations (written for the uncorrected points). The
+// map the keypoints are matched against carries the same errors; each pass after the first
+// corrects keypoints and map with the drive's own estimate from the pass before, so the equations
+// are not attenuated by the map's error (the drive's data alone: no other drive enters them).
 Equations equations_at_truth(const Job& job, const SequenceSource& seq) {
   const io::H5Store store(stage_file(job, seq.name(), kExtract), io::H5Store::Mode::kRead);
-  odometry::LidarOdometry odom(job.odometry);
   const auto& truth = seq.ground_truth_velodyne();
-  for (std::size_t f = 0; f < seq.size(); ++f) {
-    stop_point("calibrate " + seq.name() + " frame " + std::to_string(f));
-    odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate);
+  std::vector<LaserError> estimate;
+  Equations eq;
+  for (int pass = 0; pass < job.calibrate.passes; ++pass) {
+    odometry::LidarOdometry odom(job.odometry);
+    odom.set_laser_errors(estimate);
+    for (std::size_t f = 0; f < seq.size(); ++f) {
+      stop_point("calibrate " + seq.name() + " frame " + std::to_string(f));
+      odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate);
+    }
+    eq = odom.laser_calibration().equations();
+    LaserCalibration own(job.odometry);
+    own.add_equations(eq);
+    own.update();
+    estimate = own.errors();
   }
-  return odom.laser_calibration().equations();
+  return eq;
 }
 
 void write_equations(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::string& hash,

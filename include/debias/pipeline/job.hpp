@@ -211,6 +211,7 @@ struct CvStage {
 struct CalibrateStage {
   bool enabled = true;
   double gate = 0.5;       ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
+  int passes = 2;          ///< over each drive at its truth, each corrected by the drive's estimate from the last
   double max_harm = 0.05;  ///< no training drive's drift may grow by more than this fraction with it
   double min_t = 1.0;      ///< paired t of the training drives' mean relative drift gain
   int min_sequences = 3;   ///< training sequences needed (the held-out one included)
