@@ -720,6 +720,9 @@ const FieldTable<CalibrateStage>& calibrate_table() {
           .in_stage("correct"),
       number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain")
           .in_stage("correct"),
+      number<C>("harm_level", &C::harm_level, {0.5, 0.999},
+                "level of the predictive bound on a new drive's drift change (within max_harm)")
+          .in_stage("correct"),
       integer<C>("min_sequences", &C::min_sequences, {3, 100000},
                  "training sequences needed, the held-out one included")
           .in_stage("correct"),

@@ -24,6 +24,8 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -148,15 +150,25 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
   d.mean_gain = std::accumulate(gains.begin(), gains.end(), 0.0) / n;
   double ss = 0;
   for (double g : gains) ss += (g - d.mean_gain) * (g - d.mean_gain);
-  const double se = std::sqrt(ss / (n - 1.0) / n);
-  d.t = se > 0 ? d.mean_gain / se : (d.mean_gain > 0 ? INFINITY : 0.0);
+  const double sd = std::sqrt(ss / (n - 1.0));
+  d.t = sd > 0 ? d.mean_gain / (sd / std::sqrt(n)) : (d.mean_gain > 0 ? INFINITY : 0.0);
   d.worst = -*std::min_element(gains.begin(), gains.end());
+  // The held-out drive is one more draw from the population the training drives sample: its
+  // relative change is predicted as -mean + q sd sqrt(1 + 1/n), q the Student-t quantile at
+  // harm_level (as the cv stage's selection bounds a new sequence's change).
+  const double q = boost::math::quantile(boost::math::students_t(n - 1.0), c.harm_level);
+  d.bound = -d.mean_gain + q * sd * std::sqrt(1.0 + 1.0 / n);
   if (d.worst > c.max_harm) {
     d.reason = fmt::format("a training drive's drift grew by {:.1f} % with it (at most {:.1f} %)", 100 * d.worst,
                            100 * c.max_harm);
   } else if (d.t < c.min_t) {
     d.reason = fmt::format("the training drives' mean gain {:.1f} % has t {:.2f} (at least {:.2f})", 100 * d.mean_gain,
                            d.t, c.min_t);
+  } else if (d.bound > c.max_harm) {
+    d.reason = fmt::format(
+        "the training drives' changes (mean gain {:.1f} %, t {:.2f}) bound a new drive's at "
+        "{:+.1f} % ({:.0f} % predictive), above {:.1f} %",
+        100 * d.mean_gain, d.t, 100 * d.bound, 100 * c.harm_level, 100 * c.max_harm);
   } else {
     d.accepted = true;
     d.reason = fmt::format("the training drives' drift fell by {:.1f} % on average (t {:.2f}, worst {:+.1f} %)",

@@ -13,13 +13,15 @@ struct CalibrationDecision {
   double mean_gain = 0;  ///< mean over the training drives of 1 - calibrated / plain drift
   double t = 0;          ///< its paired t statistic
   double worst = 0;      ///< the largest relative drift change of a training drive (> 0: made worse)
+  double bound = 0;      ///< the predictive upper bound of a new drive's relative change (harm_level)
   std::string reason;    ///< why, in a sentence
 };
 
 /// `plain[i]`, `calibrated[i]`: training drive i's t_err without and with the calibration of
 /// the drives other than it and the held-out one. Drives without a defined drift (no 100 m
 /// segment) are left out. Accepted when at least min_sequences - 1 drives count, none got worse
-/// by more than max_harm and the mean gain has a t of at least min_t.
+/// by more than max_harm, the mean gain has a t of at least min_t and the Student-t predictive
+/// bound of a new drive's change (at harm_level) stays within max_harm too.
 CalibrationDecision decide_calibration(const std::vector<double>& plain, const std::vector<double>& calibrated,
                                        const CalibrateStage& c);
 

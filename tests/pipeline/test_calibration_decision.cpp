@@ -24,8 +24,8 @@ TEST(CalibrationDecision, OneDriveMadeWorseBeyondTheBudgetRefusesIt) {
   EXPECT_FALSE(d.accepted);
   EXPECT_NEAR(d.worst, 0.06, 1e-12);
   EXPECT_NE(d.reason.find("grew by 6.0 %"), std::string::npos) << d.reason;
-  CalibrateStage lenient;
-  lenient.max_harm = 0.1;
+  CalibrateStage lenient;  // a budget that both the drive and the predictive bound (+15 %) fit in
+  lenient.max_harm = 0.2;
   EXPECT_TRUE(decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, lenient).accepted);
 }
 
@@ -35,6 +35,16 @@ TEST(CalibrationDecision, AWeakOrMixedGainIsRefused) {
   EXPECT_FALSE(d.accepted);
   EXPECT_LT(d.t, 1.0);
   EXPECT_NE(d.reason.find("t "), std::string::npos) << d.reason;
+}
+
+TEST(CalibrationDecision, ADriveLikeNoneOfTheTrainingOnesIsNotRiskedOnSpreadEvidence) {
+  // Gains +35, +30, +2, -2 %: none beyond the budget and t 1.71, but so spread that a new drive's
+  // change is bounded only at +18 % (90 %, Student-t, 3 degrees of freedom).
+  const CalibrationDecision d = decide_calibration({1.0, 1.0, 1.0, 1.0}, {0.65, 0.70, 0.98, 1.02}, CalibrateStage{});
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NEAR(d.t, 1.715, 1e-3);
+  EXPECT_NEAR(d.bound, 0.1844, 1e-3);
+  EXPECT_NE(d.reason.find("bound a new drive's at +18.4 %"), std::string::npos) << d.reason;
 }
 
 TEST(CalibrationDecision, DrivesWithoutADefinedDriftDoNotCount) {

@@ -210,11 +210,12 @@ struct CvStage {
 /// ground truth, and each held-out drive's odometry run again with them (stage_calibrate.cpp).
 struct CalibrateStage {
   bool enabled = true;
-  double gate = 0.5;       ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
-  int passes = 2;          ///< over each drive at its truth, each corrected by the drive's estimate from the last
-  double max_harm = 0.05;  ///< no training drive's drift may grow by more than this fraction with it
-  double min_t = 1.0;      ///< paired t of the training drives' mean relative drift gain
-  int min_sequences = 3;   ///< training sequences needed (the held-out one included)
+  double gate = 0.5;        ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
+  int passes = 2;           ///< over each drive at its truth, each corrected by the drive's estimate from the last
+  double max_harm = 0.05;   ///< no training drive's drift may grow by more than this fraction with it
+  double min_t = 1.0;       ///< paired t of the training drives' mean relative drift gain
+  double harm_level = 0.9;  ///< level of the predictive bound on a new drive's change (within max_harm)
+  int min_sequences = 3;    ///< training sequences needed (the held-out one included)
   /// The correct stage: where both are applicable, the one with the larger inner gain (the
   /// calibration's over its nested runs, the GP correction's over the cv stage's inner folds);
   /// false: the calibration wherever it is accepted.
