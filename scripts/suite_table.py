@@ -80,6 +80,15 @@ def choices_from_store(store_dir):
                 c = f["cv"][seq][dof].attrs.get("correction", b"gp")
                 c = c.decode() if isinstance(c, bytes) else str(c)
                 out.setdefault(dof, Counter())[c] += 1
+    # Which correction the correct stage applied to each held-out sequence (calibrate stage).
+    for seq in os.listdir(store_dir):
+        path = os.path.join(store_dir, seq, "corrected.h5")
+        if not os.path.exists(path):
+            continue
+        with h5py.File(path, "r") as f:
+            s = f["corrected"].attrs.get("source", b"gp") if "corrected" in f else b"gp"
+            s = s.decode() if isinstance(s, bytes) else str(s)
+            out.setdefault("source", Counter())[s] += 1
     return out
 
 
@@ -191,14 +200,17 @@ def main():
            "Per DOF, how many of the leave-one-sequence-out folds applied the GP, a constant (the training",
            "sequences' error per metre times the window's length, `stages.cv.constant: per_metre`, possibly",
            "shrunk) or nothing: chosen by the inner cross-validation on that",
-           "fold's training sequences alone (`stages.cv.selection: inner_cv`), never on the held-out one.", "",
-           "| configuration | z | roll | pitch | other DOF |", "|---|---|---|---|---|"]
+           "fold's training sequences alone (`stages.cv.selection: inner_cv`), never on the held-out one.",
+           "`corrected by`: how many held-out sequences the correct stage gave the odometry rerun with the",
+           "other drives' per-laser calibration (`calibration`, the calibrate stage) or the cv stage's",
+           "correction (`gp`, whose choices the DOF columns count).", "",
+           "| configuration | corrected by | z | roll | pitch | other DOF |", "|---|---|---|---|---|---|"]
     for r in rows:
         ch = r["choices"] or {}
         def fmt(d):
             return ", ".join(f"{k} {v}" for k, v in sorted(ch.get(d, {}).items())) if d in ch else ""
-        other = "; ".join(f"{d}: {fmt(d)}" for d in ch if d not in ("z", "roll", "pitch"))
-        md.append(f"| `{r['name']}` | {fmt('z')} | {fmt('roll')} | {fmt('pitch')} | {other} |")
+        other = "; ".join(f"{d}: {fmt(d)}" for d in ch if d not in ("z", "roll", "pitch", "source"))
+        md.append(f"| `{r['name']}` | {fmt('source')} | {fmt('z')} | {fmt('roll')} | {fmt('pitch')} | {other} |")
 
     md += ["", "## Do no harm: the acceptance checks (issue #16)", ""]
     ok_all = True
