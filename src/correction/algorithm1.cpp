@@ -32,4 +32,22 @@ Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6
   return corrected;
 }
 
+Trajectory blend_motions(const Trajectory& a, const Trajectory& b, double alpha) {
+  if (a.size() != b.size()) {
+    throw InputError("blend_motions: trajectories of " + std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+                     " poses");
+  }
+  Trajectory out;
+  out.reserve(a.size());
+  if (a.empty()) return out;
+  out.push_back(a.front());
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    const geometry::Mat4 step_a = geometry::se3_inverse(a[k - 1]) * a[k];
+    const geometry::Mat4 step_b = geometry::se3_inverse(b[k - 1]) * b[k];
+    const Vec6 toward = geometry::se3_log(geometry::se3_inverse(step_a) * step_b);
+    out.push_back(out.back() * step_a * geometry::se3_exp(alpha * toward));
+  }
+  return out;
+}
+
 }  // namespace debias::correction

@@ -729,6 +729,8 @@ const FieldTable<CalibrateStage>& calibrate_table() {
       flag<C>("compare_with_gp", &C::compare_with_gp,
               "apply the calibration only where its inner gain beats the GP correction's (false: wherever accepted)")
           .in_stage("correct"),
+      number<C>("scale", &C::scale, {0.0, 1.0, true}, "fraction of the calibrated odometry's change that is applied")
+          .in_stage("correct"),
   }};
   return t;
 }

@@ -266,7 +266,10 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
 
 void run_calibrate(const StageContext& ctx) {
   const Job& job = ctx.job;
-  if (!job.calibrate.enabled) return;
+  if (!job.calibrate.enabled) {
+    spdlog::info("calibrate: off (stages.calibrate.enabled: false)");
+    return;
+  }
   const auto train = ctx.with_ground_truth();
   const std::size_t n = train.size();
   const std::string hash = job.hash("calibrate");

@@ -91,12 +91,13 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
   if (!d.accepted) {
     out.why = "calibration not applied: " + d.reason;
   } else if (const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
-             d.mean_gain <= gp_gain) {
-    out.why =
-        fmt::format("the GP correction, its inner gain {:.1f} % over the calibration's: {}", 100 * gp_gain, d.reason);
+             job.calibrate.scale * d.mean_gain <= gp_gain) {
+    out.why = fmt::format("the GP correction, its inner gain {:.1f} % over the calibration's at scale {}: {}",
+                          100 * gp_gain, job.calibrate.scale, d.reason);
   } else {
-    out.why = "calibration applied: " + d.reason;
-    out.poses = store.read_poses(kCalibrated + "/poses");
+    out.why = fmt::format("calibration applied at scale {}: {}", job.calibrate.scale, d.reason);
+    out.poses = correction::blend_motions(read_odometry(job, seq), store.read_poses(kCalibrated + "/poses"),
+                                          job.calibrate.scale);
   }
   spdlog::info("correct {}: {}", seq, out.why);
   return out;

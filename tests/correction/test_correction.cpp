@@ -201,3 +201,28 @@ TEST(Algorithm1, SizeMismatchIsInputError) {
 }
 
 }  // namespace
+
+namespace {
+
+// blend_motions: the two ends are the trajectories themselves, and halfway along a constant
+// per-step difference (a pure forward translation and a small yaw rate) each step carries half
+// of it, so the end point's difference from `a` is half of `b`'s.
+TEST(BlendMotions, EndsAreTheTrajectoriesAndHalfwayHalvesAConstantStepDifference) {
+  const Fixture& f = fixture();
+  Vec6 step_bias;
+  step_bias << 0.0, 0.0, 0.002, 0.0, 1e-4, 0.0;  // what a calibration would take out, per step
+  Trajectory b{f.odom.front()};
+  for (std::size_t k = 1; k < f.odom.size(); ++k)
+    b.push_back(b.back() * se3_inverse(f.odom[k - 1]) * f.odom[k] * se3_exp(step_bias));
+  EXPECT_LT(max_pose_difference(debias::correction::blend_motions(f.odom, b, 0.0), f.odom),
+            1e-7);  // rounding over the drive
+  EXPECT_LT(max_pose_difference(debias::correction::blend_motions(f.odom, b, 1.0), b), 1e-6);
+  Trajectory half{f.odom.front()};
+  for (std::size_t k = 1; k < f.odom.size(); ++k)
+    half.push_back(half.back() * se3_inverse(f.odom[k - 1]) * f.odom[k] * se3_exp(0.5 * step_bias));
+  EXPECT_LT(max_pose_difference(debias::correction::blend_motions(f.odom, b, 0.5), half), 1e-6);
+  EXPECT_THROW((void)debias::correction::blend_motions(f.odom, Trajectory(f.odom.begin(), f.odom.end() - 1), 0.5),
+               debias::InputError);
+}
+
+}  // namespace

@@ -21,12 +21,23 @@ for stage in extract odometry; do
   grep -q "$stage s00: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed $stage"; cat "$out/rerun.log"; exit 1; }
 done
 grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed cv"; exit 1; }
-grep -q "calibrate: every fold complete for this job, skipped" "$out/rerun.log" || { echo "rerun recomputed calibrate"; exit 1; }
-# calibrate: each training drive's per-laser equations at its truth, and per held-out drive the
-# calibration of the others, its odometry and the nested runs' drift; correct states its decision.
+# schemas/store.md promises software_version on every file's root, model.h5 included.
+/usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
+  "$out/model.h5" || { echo "model.h5 has no software_version"; exit 1; }
+# calibrate (opt-in): on the same stores only calibrate, correct and report run; each training
+# drive's per-laser equations at its truth, and per held-out drive the calibration of the others,
+# its odometry and the nested runs' drift; correct states its decision; a rerun skips it.
+# compare_with_gp off, so that the calibrated path (blended at calibrate.scale) is taken where accepted.
+cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibrate.compare_with_gp=false
+     --stages calibrate,correct,report)
+"$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate.log" || { tail -20 "$out/calibrate.log"; exit 1; }
+"$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate-rerun.log"
+grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-rerun.log" ||
+  { echo "rerun recomputed calibrate"; cat "$out/calibrate-rerun.log"; exit 1; }
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
 import sys, h5py, numpy as np
 store, seqs = sys.argv[1], sys.argv[2:]
+applied_any = False
 for s in seqs:
     eq = h5py.File(f"{store}/{s}/lasers.h5", "r")["lasers/equations"][:]
     assert eq.shape[1] == 5 and np.isfinite(eq).all() and (eq[:, 0] > 0).sum() >= 32, f"{s}: equations {eq.shape}"
@@ -40,12 +51,16 @@ for s in seqs:
     c = h5py.File(f"{store}/{s}/corrected.h5", "r")["corrected"]
     source, why = (v.decode() if isinstance(v, bytes) else v for v in (c.attrs["source"], c.attrs["calibration"]))
     assert source in ("gp", "calibration") and len(why) > 10, f"{s}: decision {source} {why}"
-    assert (source == "calibration") == why.startswith("calibration applied"), f"{s}: {source} but {why}"
+    assert (source == "calibration") == why.startswith("calibration applied at scale"), f"{s}: {source} but {why}"
     print(f"correct {s}: {source}: {why}")
+    if source == "calibration":  # applied at scale 0.5: its end point halfway between the two runs
+        end = lambda path, group: h5py.File(f"{store}/{s}/{path}.h5", "r")[f"{group}/poses"][-1][:3, 3]
+        plain, full, applied = end("odometry", "odometry"), end("calibrated", "calibrated"), end("corrected", "corrected")
+        half = np.linalg.norm(full - plain) / 2
+        assert half > 1e-3 and abs(np.linalg.norm(applied - plain) - half) < 0.3 * half, f"{s}: not halfway"
+        applied_any = True
+assert applied_any, "no held-out drive took the calibration"
 PY
-# schemas/store.md promises software_version on every file's root, model.h5 included.
-/usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
-  "$out/model.h5" || { echo "model.h5 has no software_version"; exit 1; }
 # The report's Time section does not wait for a cv: without store/cv.h5 it still shows extract and
 # odometry, only the cv row is left out.
 rm "$out/store/cv.h5"

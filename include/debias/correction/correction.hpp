@@ -33,6 +33,13 @@ std::vector<Vec6> kappa_window_errors(const Trajectory& gt_T_w_s, const Trajecto
 /// Returns the corrected trajectory as T_w_s. Throws InputError on a size mismatch.
 Trajectory apply_correction(const Trajectory& odom_T_w_s, const std::vector<Vec6>& xi_star, int kappa);
 
+/// Moves a trajectory the fraction `alpha` of the way toward another of the same drive, step by
+/// step: each frame-to-frame motion M_a(k) = T_a(k-1)^-1 T_a(k) becomes
+/// M_a(k) exp(alpha ln(M_a(k)^-1 M_b(k))), chained from T_a(0). alpha 0 gives `a`, 1 gives `b`
+/// (both T_w_s, same length). Used to apply a correction that was computed whole (the
+/// calibrate stage's rerun odometry) at a fraction of its size. InputError on a size mismatch.
+Trajectory blend_motions(const Trajectory& a, const Trajectory& b, double alpha);
+
 /// Degrees of freedom of xi = [rho; phi] by index: x, y, z, roll, pitch, yaw.
 enum class Dof { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
 const base::EnumNames<Dof>& dof_names();

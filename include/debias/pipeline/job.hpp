@@ -224,6 +224,11 @@ struct CalibrateStage {
   /// calibration's over its nested runs, the GP correction's over the cv stage's inner folds);
   /// false: the calibration wherever it is accepted.
   bool compare_with_gp = true;
+  /// The calibrated odometry is applied at this fraction of its change of each frame-to-frame
+  /// motion (correction::blend_motions): over the suite 0.5 keeps every configuration within
+  /// the do-no-harm checks, 0.75 and 1 do not (worlds-turns' 08 +9 % / +13 %,
+  /// results/suite/calibration.md). The inner gain it is compared with the GP's by is scaled alike.
+  double scale = 0.5;
 };
 
 struct MapStage {
