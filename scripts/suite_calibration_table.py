@@ -2,8 +2,9 @@
 """The calibrate stage over the correction's suite: per configuration the uncorrected drift, the
 default correction's, and the two calibrate variants' (scripts/suite.sh --variant calibrated
 'stages.calibrate.enabled=true' --variant calibrated-always 'stages.calibrate.enabled=true
-stages.calibrate.compare_with_gp=false'), with how many held-out sequences each variant gave the
-calibrated odometry. Markdown on stdout.
+stages.calibrate.compare_with_gp=false' --variant calibrated-scale-1 'stages.calibrate.enabled=true
+stages.calibrate.scale=1'), with which held-out sequences each variant gave the calibrated
+odometry. Markdown on stdout.
 
 Usage: scripts/suite_calibration_table.py jobs/suite/*.yaml > results/suite/calibration-table.md
 """
@@ -49,9 +50,10 @@ def cell(out):
 
 
 def main():
-    print("| configuration | uncorrected | default (GP) | `calibrated` | `calibrated-always` |")
-    print("|---|---|---|---|---|")
-    fails = {"default": [], "calibrated": [], "calibrated-always": []}
+    variants = ["calibrated", "calibrated-always", "calibrated-scale-1"]
+    print("| configuration | uncorrected | default (GP) | " + " | ".join(f"`{v}`" for v in variants) + " |")
+    print("|---|---|---|" + "---|" * len(variants))
+    fails = {v: [] for v in ["default"] + variants}
     for job in sys.argv[1:]:
         name = os.path.basename(job)[:-5]
         out = next(line.split(":", 1)[1].strip() for line in open(job) if line.startswith("output:"))
@@ -59,8 +61,7 @@ def main():
             continue
         _, (before, after) = read(os.path.join(out, "report.md"))
         cells = []
-        for label, path in (("default", out), ("calibrated", os.path.join(out, "variants", "calibrated")),
-                            ("calibrated-always", os.path.join(out, "variants", "calibrated-always"))):
+        for label, path in [("default", out)] + [(v, os.path.join(out, "variants", v)) for v in variants]:
             text, change, worst = cell(path)
             if label == "default":
                 text = text.split("; calibrated")[0]

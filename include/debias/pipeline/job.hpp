@@ -208,10 +208,11 @@ struct CvStage {
 
 /// Beyond the paper: the sensor's per-laser errors learned on the training drives at their
 /// ground truth, and each held-out drive's odometry run again with them (stage_calibrate.cpp).
-/// Off by default: over the suite it raises the mean capture of the oracle from 22 to 30 % and
-/// lowers the drift of eight configurations by 8 to 34 %, but on worlds-turns a held-out drive
-/// whose four training drives all gained at least 43 % (t 11) got 13 % worse, which no test on
-/// the training drives can see (results/suite/calibration.md).
+/// Off by default: over the suite (at scale 0.5) it raises the mean capture of the oracle from 22
+/// to 26 % within every do-no-harm check, but with little margin (worlds-turns: a held-out drive
+/// whose four training drives all gained at least 43 %, t 11, gets 6 % worse, 13 % at scale 1,
+/// which no test on the training drives can see), at n(n-1) extra odometry runs a job
+/// (results/suite/calibration.md).
 struct CalibrateStage {
   bool enabled = false;
   double gate = 0.5;        ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
