@@ -18,6 +18,7 @@
 #include "debias/base/text_file.hpp"
 #include "debias/pipeline/cluster.hpp"
 #include "debias/pipeline/stages.hpp"
+#include "stage_calibrate.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
 #include "unit_status.hpp"
@@ -376,8 +377,8 @@ void print_status(const Job& job, bool scheduler, std::ostream& out) {
     }
     out << line << sc << "\n";
   }
-  out << "run: cv " << run_stage_state(ctx, "cv") << ", report " << run_stage_state(ctx, "report") << ", diagnose "
-      << run_stage_state(ctx, "diagnose") << "\n";
+  out << "run: cv " << run_stage_state(ctx, "cv") << ", calibrate " << calibrate_state(ctx) << ", report "
+      << run_stage_state(ctx, "report") << ", diagnose " << run_stage_state(ctx, "diagnose") << "\n";
   out << "units: " << std::count(units.sequence_complete.begin(), units.sequence_complete.end(), true) << " of "
       << units.sequences.size() << " sequence, "
       << std::count(units.fold_complete.begin(), units.fold_complete.end(), true) << " of " << units.folds.size()

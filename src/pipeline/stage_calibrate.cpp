@@ -179,6 +179,18 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
 
 namespace {
 
+// What every fold's file depends on: each training drive's equations and odometry.
+Inputs fold_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& train) {
+  Inputs inputs;
+  for (const auto& s : train) {
+    inputs.add_file(s->name() + "/lasers", stage_file(job, s->name(), kLasers), kLasers,
+                    "run `debias calibrate` first");
+    inputs.add_file(s->name() + "/odometry", stage_file(job, s->name(), kOdometry), kOdometry,
+                    "run `debias odometry` first");
+  }
+  return inputs;
+}
+
 // Fold `s` of the training sequences: its calibrated odometry and the nested runs' evidence (the
 // correct stage decides from it, so the test's settings do not cost these runs again).
 void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::vector<LaserError>& errors,
@@ -287,15 +299,25 @@ void run_calibrate(const StageContext& ctx) {
     write_equations(job, seq, lasers_inputs[i], hash, equations_at_truth(job, seq));
   });
   std::vector<Equations> eq(n);
-  Inputs fold_inputs;
-  for (std::size_t i = 0; i < n; ++i) {
-    eq[i] = read_equations(job, train[i]->name());
-    fold_inputs.add_file(train[i]->name() + "/lasers", stage_file(job, train[i]->name(), kLasers), kLasers,
-                         "run `debias calibrate` first");
-    fold_inputs.add_file(train[i]->name() + "/odometry", stage_file(job, train[i]->name(), kOdometry), kOdometry,
-                         "run `debias odometry` first");
+  for (std::size_t i = 0; i < n; ++i) eq[i] = read_equations(job, train[i]->name());
+  run_folds(ctx, train, eq, fold_inputs(job, train));
+}
+
+std::string calibrate_state(const StageContext& ctx) {
+  const Job& job = ctx.job;
+  if (!job.calibrate.enabled) return "off";
+  const auto train = ctx.with_ground_truth();
+  bool any = false, all = true;
+  for (const auto& s : train) {
+    const fs::path file = stage_file(job, s->name(), kCalibrated);
+    any = any || fs::exists(file);
+    try {
+      all = all && is_current(file, kCalibrated, stage_key(job.hash("calibrate"), fold_inputs(job, train)));
+    } catch (const InputError&) {
+      all = false;  // an input (lasers, odometry) is missing: what is there is of older inputs
+    }
   }
-  run_folds(ctx, train, eq, fold_inputs);
+  return all && !train.empty() ? "complete" : any ? "stale" : "missing";
 }
 
 }  // namespace debias::pipeline

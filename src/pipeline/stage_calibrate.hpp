@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "debias/pipeline/job.hpp"
+#include "debias/pipeline/stages.hpp"
 
 namespace debias::pipeline {
 
@@ -16,6 +17,9 @@ struct CalibrationDecision {
   double bound = 0;      ///< the predictive upper bound of a new drive's relative change (harm_level)
   std::string reason;    ///< why, in a sentence
 };
+
+/// complete, stale or missing for the calibrate stage's fold files of this job; off when disabled.
+std::string calibrate_state(const StageContext& ctx);
 
 /// `plain[i]`, `calibrated[i]`: training drive i's t_err without and with the calibration of
 /// the drives other than it and the held-out one. Drives without a defined drift (no 100 m

@@ -34,6 +34,10 @@ cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibr
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate-rerun.log"
 grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-rerun.log" ||
   { echo "rerun recomputed calibrate"; cat "$out/calibrate-rerun.log"; exit 1; }
+"$debias" status "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=true | grep -q "calibrate complete" ||
+  { echo "status does not show the calibrate stage complete"; exit 1; }
+"$debias" status "$src/jobs/smoke.yaml" --set output="$out" | grep -q "calibrate off" ||
+  { echo "status does not show the calibrate stage off"; exit 1; }
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
 import sys, h5py, numpy as np
 store, seqs = sys.argv[1], sys.argv[2:]
