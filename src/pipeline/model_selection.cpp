@@ -16,6 +16,7 @@
 #include "debias/gp/vfe.hpp"
 #include "debias/io/kitti.hpp"
 #include "inputs.hpp"
+#include "stage_common.hpp"
 
 namespace debias::pipeline {
 
@@ -152,7 +153,7 @@ std::vector<std::vector<geometry::Vec6>> rows_of(const std::vector<const Sequenc
       for (std::size_t i = 0; i < rows[j].size(); ++i) {
         const auto at = static_cast<Eigen::Index>(i);
         const double m = state[k].scale * p(at);
-        const double w = gated ? m * m / (m * m + inner[k].gate * inner[k].gp_var[j](at) + 1e-300) : 1.0;
+        const double w = gated ? variance_gate_weight(m, inner[k].gp_var[j](at), inner[k].gate) : 1.0;
         rows[j][i](inner[k].dof) += w * m;
       }
     }

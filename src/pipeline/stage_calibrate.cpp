@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "debias/base/error.hpp"
 #include "debias/eval/kitti_metric.hpp"
@@ -125,9 +126,11 @@ double drift(const SequenceSource& seq, const geometry::Trajectory& poses) {
       .metrics.t_err_pct;
 }
 
-// One odometry run of the stage: `seq` with the calibration of every training drive but `without`.
+// One odometry run of the stage: `seq` with the calibration of every training drive but `fold`
+// and `seq` (seq == fold: the held-out drive's own run, with the calibration of all the others).
 struct Run {
   std::size_t fold = 0, seq = 0;  // indices into the training sequences
+  std::vector<LaserError> errors;
   double drift = NAN;
   geometry::Trajectory poses;
 };
@@ -193,9 +196,10 @@ Inputs fold_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSou
 
 // Fold `s` of the training sequences: its calibrated odometry and the nested runs' evidence (the
 // correct stage decides from it, so the test's settings do not cost these runs again).
-void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const std::vector<LaserError>& errors,
-                const Run& outer, const std::vector<std::string>& names, const std::vector<double>& plain,
+void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const Run& outer,
+                const std::vector<std::string>& names, const std::vector<double>& plain,
                 const std::vector<double>& calibrated) {
+  const std::vector<LaserError>& errors = outer.errors;
   io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
                                      job.hash("calibrate"), inputs);
   out.write(kCalibrated + "/poses", outer.poses,
@@ -217,7 +221,7 @@ void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs,
   out.set_attribute(kCalibrated, "inner_sequences", list);
   publish_stage_file(out, kCalibrated, job, seq.name());
   const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
-  spdlog::info("calibrate {}: {} (with the default test; the correct stage decides)", seq.name(), d.reason);
+  spdlog::info("calibrate {}: {} (the correct stage decides)", seq.name(), d.reason);
 }
 
 // Every fold not yet current: one outer run and an inner run per other training drive, all in
@@ -239,14 +243,15 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
   }
   std::vector<Run> runs;
   for (std::size_t s : folds)
-    for (std::size_t t = 0; t < n; ++t) runs.push_back({s, t, NAN, {}});  // t == s: the outer run
+    for (std::size_t t = 0; t < n; ++t) runs.push_back({s, t, {}, NAN, {}});  // t == s: the outer run
   Progress progress("calibrate", runs.size(), "odometry runs");
   tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
     Run& run = runs[r];
     std::vector<const Equations*> from;
     for (std::size_t u = 0; u < n; ++u)
       if (u != run.fold && u != run.seq) from.push_back(&eq[u]);
-    run.poses = odometry_with(job, *train[run.seq], solve(job, from));
+    run.errors = solve(job, from);
+    run.poses = odometry_with(job, *train[run.seq], run.errors);
     if (run.seq != run.fold) run.drift = drift(*train[run.seq], run.poses);
     progress.advance();
   });
@@ -267,10 +272,7 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
       p.push_back(plain[runs[r].seq]);
       c.push_back(runs[r].drift);
     }
-    std::vector<const Equations*> from;
-    for (std::size_t u = 0; u < n; ++u)
-      if (u != s) from.push_back(&eq[u]);
-    write_fold(job, *train[s], inputs, solve(job, from), *outer, names, p, c);
+    write_fold(job, *train[s], inputs, *outer, names, p, c);
   }
 }
 
@@ -307,17 +309,18 @@ std::string calibrate_state(const StageContext& ctx) {
   const Job& job = ctx.job;
   if (!job.calibrate.enabled) return "off";
   const auto train = ctx.with_ground_truth();
-  bool any = false, all = true;
+  std::optional<std::string> key;  // none: an input (lasers, odometry) is missing, so nothing is current
+  try {
+    key = stage_key(job.hash("calibrate"), fold_inputs(job, train));
+  } catch (const InputError&) {
+  }
+  bool any = false, all = key.has_value() && !train.empty();
   for (const auto& s : train) {
     const fs::path file = stage_file(job, s->name(), kCalibrated);
     any = any || fs::exists(file);
-    try {
-      all = all && is_current(file, kCalibrated, stage_key(job.hash("calibrate"), fold_inputs(job, train)));
-    } catch (const InputError&) {
-      all = false;  // an input (lasers, odometry) is missing: what is there is of older inputs
-    }
+    all = all && is_current(file, kCalibrated, *key);
   }
-  return all && !train.empty() ? "complete" : any ? "stale" : "missing";
+  return all ? "complete" : any ? "stale" : "missing";
 }
 
 }  // namespace debias::pipeline

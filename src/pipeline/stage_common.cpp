@@ -72,13 +72,9 @@ std::vector<geometry::Vec6> assemble_xi_star(std::size_t rows, const std::vector
   for (std::size_t k = 0; k < dofs.size(); ++k) {
     const int d = static_cast<int>(dofs[k]);
     for (std::size_t i = 0; i < rows; ++i) {
-      const double m = means[k](static_cast<Eigen::Index>(i));
-      double w = 1.0;
-      if (gate > 0.0) {
-        const double v = vars[k](static_cast<Eigen::Index>(i));
-        w = m * m / (m * m + gate * v + 1e-300);
-      }
-      xi[i](d) = w * m;
+      const auto at = static_cast<Eigen::Index>(i);
+      const double m = means[k](at);
+      xi[i](d) = (gate > 0.0 ? variance_gate_weight(m, vars[k](at), gate) : 1.0) * m;
     }
   }
   return xi;

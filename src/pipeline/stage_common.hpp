@@ -47,8 +47,14 @@ geometry::Trajectory read_odometry(const Job& job, const std::string& seq);
 void write_prediction(io::H5Store& store, const std::string& group, const Eigen::VectorXd& mean,
                       const Eigen::VectorXd& var, const gp::GpModel& model, const std::string& feature);
 
+/// The variance gate's factor for a predicted mean m of variance var: m^2 / (m^2 + gate var)
+/// (1 at gate 0, the paper's setting).
+inline double variance_gate_weight(double m, double var, double gate) {
+  return gate > 0.0 ? m * m / (m * m + gate * var + 1e-300) : 1.0;
+}
+
 /// xi* rows (tau = kappa..N-1) from per-DOF predicted means, optionally shrunk where the GP is
-/// unsure: w = m^2 / (m^2 + gate * var) (gate 0 keeps the mean, the paper's setting).
+/// unsure: w = variance_gate_weight(m, var, gate).
 std::vector<geometry::Vec6> assemble_xi_star(std::size_t rows, const std::vector<Dof>& dofs,
                                              const std::vector<Eigen::VectorXd>& means,
                                              const std::vector<Eigen::VectorXd>& vars, double gate);
