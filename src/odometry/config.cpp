@@ -108,7 +108,8 @@ std::string OdometryConfig::fingerprint() const {
                            static_cast<double>(laser_calibration_start),
                            laser_calibration_noise,
                            laser_calibration_elevation_sigma,
-                           laser_calibration_range_sigma};
+                           laser_calibration_range_sigma,
+                           static_cast<double>(laser_calibration_centered)};
   for (const double f : fields) out << f << ' ';
   out << "speeds";
   for (const double v : initial_speeds) out << ' ' << v;

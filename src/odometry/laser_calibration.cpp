@@ -92,6 +92,19 @@ void LaserCalibration::update() {
     if (!x.allFinite()) continue;
     errors_[l] = {x.x(), x.y()};
   }
+  if (config_.laser_calibration_centered) remove_shared_elevation();
+}
+
+void LaserCalibration::remove_shared_elevation() {
+  double weighted = 0.0, total = 0.0;
+  for (std::size_t l = 0; l < equations_.size(); ++l) {
+    weighted += equations_[l].A(0, 0) * errors_[l].elevation;
+    total += equations_[l].A(0, 0);
+  }
+  if (total <= 0.0) return;
+  const double shared = weighted / total;
+  for (std::size_t l = 0; l < equations_.size(); ++l)
+    if (equations_[l].A(0, 0) > 0.0) errors_[l].elevation -= shared;
 }
 
 }  // namespace debias::odometry

@@ -580,6 +580,8 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
                 "prior sigma of a laser's elevation error [rad]"),
       number<O>("laser_calibration_range_sigma", &O::laser_calibration_range_sigma, {0.0, 10.0, true},
                 "prior sigma of a laser's range error [m]"),
+      flag<O>("laser_calibration_centered", &O::laser_calibration_centered,
+              "remove the lasers' mean elevation error from the self-calibration (the pose's share)"),
       integer<O>("block_size", &O::block_size, {1, 1 << 20}, "points per parallel block (fixes the sum order)"),
   }};
   return t;
@@ -730,6 +732,9 @@ const FieldTable<CalibrateStage>& calibrate_table() {
               "apply the calibration only where its inner gain beats the GP correction's (false: wherever accepted)")
           .in_stage("correct"),
       number<C>("scale", &C::scale, {0.0, 1.0, true}, "fraction of the calibrated odometry's change that is applied")
+          .in_stage("correct"),
+      flag<C>("constant", &C::constant,
+              "weigh the calibrated odometry corrected by the training drives' remaining error per metre too")
           .in_stage("correct"),
   }};
   return t;

@@ -32,6 +32,7 @@
 #include <optional>
 
 #include "debias/base/error.hpp"
+#include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
@@ -42,6 +43,7 @@
 #include "stage_calibrate.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
+#include "training_data.hpp"
 
 namespace debias::pipeline {
 namespace {
@@ -120,11 +122,15 @@ geometry::Trajectory odometry_with(const Job& job, const SequenceSource& seq, co
   return odom.poses();
 }
 
-double drift(const SequenceSource& seq, const geometry::Trajectory& poses) {
+}  // namespace
+
+double drive_drift(const SequenceSource& seq, const geometry::Trajectory& poses) {
   return eval::evaluate_sequence(seq.name(), io::velodyne_to_camera(seq.ground_truth_velodyne(), seq.Tr()),
                                  io::velodyne_to_camera(poses, seq.Tr()))
       .metrics.t_err_pct;
 }
+
+namespace {
 
 // One odometry run of the stage: `seq` with the calibration of every training drive but `fold`
 // and `seq` (seq == fold: the held-out drive's own run, with the calibration of all the others).
@@ -180,11 +186,27 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
   return d;
 }
 
+ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory& poses, int kappa) {
+  ErrorSum s;
+  for (const geometry::Vec6& xi : correction::kappa_window_errors(truth, poses, kappa)) s.xi += xi;
+  s.length = window_lengths(poses, kappa).sum();
+  return s;
+}
+
+geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const geometry::Vec6& rate,
+                                     const std::vector<correction::Dof>& dofs, int kappa) {
+  const Eigen::VectorXd length = window_lengths(poses, kappa);
+  std::vector<geometry::Vec6> xi(static_cast<std::size_t>(length.size()));
+  for (Eigen::Index i = 0; i < length.size(); ++i) xi[static_cast<std::size_t>(i)] = rate * length(i);
+  return correction::apply_correction(poses, correction::select_dofs(xi, dofs), kappa);
+}
+
 namespace {
 
 // What every fold's file depends on: each training drive's equations and odometry.
 Inputs fold_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& train) {
   Inputs inputs;
+  inputs.add("layout", "inner poses");  // files from before the nested runs' trajectories were kept are stale
   for (const auto& s : train) {
     inputs.add_file(s->name() + "/lasers", stage_file(job, s->name(), kLasers), kLasers,
                     "run `debias calibrate` first");
@@ -198,7 +220,7 @@ Inputs fold_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSou
 // correct stage decides from it, so the test's settings do not cost these runs again).
 void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const Run& outer,
                 const std::vector<std::string>& names, const std::vector<double>& plain,
-                const std::vector<double>& calibrated) {
+                const std::vector<double>& calibrated, const std::vector<const geometry::Trajectory*>& inner_poses) {
   const std::vector<LaserError>& errors = outer.errors;
   io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
                                      job.hash("calibrate"), inputs);
@@ -219,6 +241,13 @@ void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs,
   std::string list;
   for (const auto& nm : names) list += (list.empty() ? "" : " ") + nm;
   out.set_attribute(kCalibrated, "inner_sequences", list);
+  // The nested runs' trajectories: what a correction of the calibrated odometry learns from
+  // (the correct stage's per-metre constant), the held-out drive's calibration never in them.
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out.write(kCalibrated + "/inner/" + names[i] + "/poses", *inner_poses[i],
+              {"m", "world<-velodyne",
+               "T_w_s of this training drive's odometry with the calibration of the drives other than it and the "
+               "held-out one"});
   publish_stage_file(out, kCalibrated, job, seq.name());
   const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
   spdlog::info("calibrate {}: {} (the correct stage decides)", seq.name(), d.reason);
@@ -252,16 +281,17 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
       if (u != run.fold && u != run.seq) from.push_back(&eq[u]);
     run.errors = solve(job, from);
     run.poses = odometry_with(job, *train[run.seq], run.errors);
-    if (run.seq != run.fold) run.drift = drift(*train[run.seq], run.poses);
+    if (run.seq != run.fold) run.drift = drive_drift(*train[run.seq], run.poses);
     progress.advance();
   });
   progress.finish();
   std::vector<double> plain(n);
-  for (std::size_t t = 0; t < n; ++t) plain[t] = drift(*train[t], read_odometry(job, train[t]->name()));
+  for (std::size_t t = 0; t < n; ++t) plain[t] = drive_drift(*train[t], read_odometry(job, train[t]->name()));
   for (std::size_t k = 0; k < folds.size(); ++k) {
     const std::size_t s = folds[k];
     std::vector<std::string> names;
     std::vector<double> p, c;
+    std::vector<const geometry::Trajectory*> inner_poses;
     const Run* outer = nullptr;
     for (std::size_t r = k * n; r < (k + 1) * n; ++r) {
       if (runs[r].seq == s) {
@@ -271,8 +301,9 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
       names.push_back(train[runs[r].seq]->name());
       p.push_back(plain[runs[r].seq]);
       c.push_back(runs[r].drift);
+      inner_poses.push_back(&runs[r].poses);
     }
-    write_fold(job, *train[s], inputs, *outer, names, p, c);
+    write_fold(job, *train[s], inputs, *outer, names, p, c, inner_poses);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "debias/correction/correction.hpp"
+#include "debias/geometry/se3.hpp"
 #include "debias/pipeline/job.hpp"
 #include "debias/pipeline/stages.hpp"
 
@@ -17,6 +19,23 @@ struct CalibrationDecision {
   double bound = 0;      ///< the predictive upper bound of a new drive's relative change (harm_level)
   std::string reason;    ///< why, in a sentence
 };
+
+/// The devkit's total t_err (%) of a drive's trajectory (T_w_s) against its ground truth; NaN
+/// without a 100 m segment.
+double drive_drift(const SequenceSource& seq, const geometry::Trajectory& poses);
+
+/// A drive's remaining kappa-window errors summed over its windows, and the windows' summed
+/// length (pipeline::window_lengths): their ratio is the error per metre it drove.
+struct ErrorSum {
+  geometry::Vec6 xi = geometry::Vec6::Zero();
+  double length = 0.0;
+};
+ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory& poses, int kappa);
+
+/// Algorithm 1 with an error per metre on `dofs`: each window's prediction is `rate` times the
+/// window's length (as stages.cv.constant: per_metre), the other DOF zero.
+geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const geometry::Vec6& rate,
+                                     const std::vector<correction::Dof>& dofs, int kappa);
 
 /// complete, stale or missing for the calibrate stage's fold files of this job; off when disabled.
 std::string calibrate_state(const StageContext& ctx);

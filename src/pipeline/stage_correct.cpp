@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
+#include <sstream>
 
 #include "debias/base/error.hpp"
 #include "debias/correction/correction.hpp"
@@ -67,14 +69,66 @@ double gp_inner_gain(const Job& job, const io::H5Store& cv, const std::string& s
   return gain;
 }
 
+/// The names in a space-separated list (the calibrate stage's inner_sequences).
+std::vector<std::string> split_words(const std::string& list) {
+  std::istringstream in(list);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+/// One way the calibrate stage's runs may correct the held-out drive, with its nested evidence.
+struct CalibratedCandidate {
+  std::string what;
+  CalibrationDecision decision;
+  geometry::Vec6 rate = geometry::Vec6::Zero();  ///< the per-metre constant on top (zero: none)
+};
+
+/// The calibrated odometry corrected by the training drives' remaining error per metre. The
+/// evidence: each training drive's nested run corrected by the rate of the other training drives'
+/// nested runs (theirs saw its equations, never the held-out drive's), against its plain drift.
+CalibratedCandidate with_constant(const Job& job, const io::H5Store& store, const std::vector<double>& plain,
+                                  const std::map<std::string, const SequenceSource*>& drives) {
+  const std::vector<std::string> names = split_words(store.string_attribute(kCalibrated, "inner_sequences"));
+  std::vector<geometry::Trajectory> poses;
+  std::vector<ErrorSum> sums;
+  ErrorSum total;
+  for (const std::string& t : names) {
+    const auto it = drives.find(t);
+    if (it == drives.end())
+      throw InputError("correct: " + store.path().string() + " names inner drive " + t +
+                       ", which has no ground truth in this job");
+    const std::string path = kCalibrated + "/inner/" + t + "/poses";
+    if (!store.exists(path))
+      throw InputError("correct: " + store.path().string() + " has no " + path +
+                       " (written before the nested runs' trajectories were kept); run `debias calibrate --force`");
+    poses.push_back(store.read_poses(path));
+    sums.push_back(error_sum(it->second->ground_truth_velodyne(), poses.back(), job.kappa));
+    total.xi += sums.back().xi;
+    total.length += sums.back().length;
+  }
+  std::vector<double> corrected;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const double length = total.length - sums[i].length;
+    const geometry::Vec6 rate = length > 0 ? geometry::Vec6((total.xi - sums[i].xi) / length) : geometry::Vec6::Zero();
+    corrected.push_back(drive_drift(*drives.at(names[i]), with_error_rate(poses[i], rate, job.cv.dofs, job.kappa)));
+  }
+  CalibratedCandidate c{"calibration with the training drives' remaining error per metre",
+                        decide_calibration(plain, corrected, job.calibrate), geometry::Vec6::Zero()};
+  if (total.length > 0) c.rate = total.xi / total.length;
+  return c;
+}
+
 /// Whether the held-out drive `seq` is corrected by its odometry rerun with the other drives'
-/// per-laser calibration (calibrate stage): where the training drives' nested runs pass the test
-/// and gained more with it than with the GP correction. `why` says which and why.
+/// per-laser calibration (calibrate stage), alone or with the per-metre constant on top: where
+/// the training drives' nested runs pass the test and gained more with it than with the GP
+/// correction. `why` says which and why.
 struct CalibratedChoice {
   std::optional<geometry::Trajectory> poses;
   std::string why;
 };
-CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq) {
+CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq,
+                                   const std::map<std::string, const SequenceSource*>& drives) {
   if (!job.calibrate.enabled) return {};
   const io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
   if (!store.is_complete(kCalibrated, job.hash("calibrate")))
@@ -86,18 +140,27 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
     plain.push_back(inner(i, 0));
     calibrated.push_back(inner(i, 1));
   }
-  const CalibrationDecision d = decide_calibration(plain, calibrated, job.calibrate);
+  std::vector<CalibratedCandidate> candidates{
+      {"calibration", decide_calibration(plain, calibrated, job.calibrate), geometry::Vec6::Zero()}};
+  if (job.calibrate.constant) candidates.push_back(with_constant(job, store, plain, drives));
+  const CalibratedCandidate* best = nullptr;
+  std::string weighed;  // every candidate's evidence, so the file says what was passed over too
+  for (const CalibratedCandidate& c : candidates) {
+    weighed += fmt::format("{}{}: {}", weighed.empty() ? "" : "; ", c.what, c.decision.reason);
+    if (c.decision.accepted && (!best || c.decision.mean_gain > best->decision.mean_gain)) best = &c;
+  }
   CalibratedChoice out;
-  if (!d.accepted) {
-    out.why = "calibration not applied: " + d.reason;
+  if (!best) {
+    out.why = "calibration not applied (" + weighed + ")";
   } else if (const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
-             job.calibrate.scale * d.mean_gain <= gp_gain) {
-    out.why = fmt::format("the GP correction, its inner gain {:.1f} % over the calibration's at scale {}: {}",
-                          100 * gp_gain, job.calibrate.scale, d.reason);
+             job.calibrate.scale * best->decision.mean_gain <= gp_gain) {
+    out.why = fmt::format("the GP correction, its inner gain {:.1f} % over the {} at scale {} ({})", 100 * gp_gain,
+                          best->what, job.calibrate.scale, weighed);
   } else {
-    out.why = fmt::format("calibration applied at scale {}: {}", job.calibrate.scale, d.reason);
-    out.poses = correction::blend_motions(read_odometry(job, seq), store.read_poses(kCalibrated + "/poses"),
-                                          job.calibrate.scale);
+    out.why = fmt::format("{} applied at scale {} ({})", best->what, job.calibrate.scale, weighed);
+    geometry::Trajectory poses = store.read_poses(kCalibrated + "/poses");
+    if (!best->rate.isZero()) poses = with_error_rate(poses, best->rate, job.cv.dofs, job.kappa);
+    out.poses = correction::blend_motions(read_odometry(job, seq), poses, job.calibrate.scale);
   }
   spdlog::info("correct {}: {}", seq, out.why);
   return out;
@@ -110,7 +173,10 @@ void run_correct(const StageContext& ctx) {
   const std::string cv_identity = read_identity(cv_store_path(job), "cv", "run `debias cv` first");
   io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
   if (!cv.is_complete("cv", job.hash("cv"))) throw InputError("correct: no complete cv stage in " + cv.path().string());
-  for (const auto& seq : ctx.with_ground_truth()) {
+  const auto with_truth = ctx.with_ground_truth();
+  std::map<std::string, const SequenceSource*> drives;
+  for (const auto& s : with_truth) drives[s->name()] = s.get();
+  for (const auto& seq : with_truth) {
     Inputs inputs;
     inputs.add("cv", cv_identity);
     inputs.add_file("odometry", stage_file(job, seq->name(), kOdometry), kOdometry, "run `debias odometry` first");
@@ -121,7 +187,7 @@ void run_correct(const StageContext& ctx) {
       spdlog::info("correct {}: complete for this job, skipped", seq->name());
       continue;
     }
-    const CalibratedChoice calibrated = calibrated_choice(job, cv, seq->name());
+    const CalibratedChoice calibrated = calibrated_choice(job, cv, seq->name(), drives);
     if (calibrated.poses) {
       write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, *calibrated.poses, -1.0, true,
                       calibrated.why);

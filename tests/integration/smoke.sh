@@ -29,7 +29,7 @@ grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun r
 # its odometry and the nested runs' drift; correct states its decision; a rerun skips it.
 # compare_with_gp off, so that the calibrated path (blended at calibrate.scale) is taken where accepted.
 cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibrate.compare_with_gp=false
-     --stages calibrate,correct,report)
+     --set stages.calibrate.constant=false --stages calibrate,correct,report)
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate.log" || { tail -20 "$out/calibrate.log"; exit 1; }
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate-rerun.log"
 grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-rerun.log" ||
@@ -52,10 +52,13 @@ for s in seqs:
     names = g.attrs["inner_sequences"]
     names = names.decode() if isinstance(names, bytes) else names
     assert sorted(names.split() + [s]) == sorted(seqs), f"{s}: inner sequences {names}"
+    for t in names.split():  # the nested runs' trajectories, which the per-metre constant learns from
+        assert g[f"inner/{t}/poses"].shape == h5py.File(f"{store}/{t}/odometry.h5", "r")["odometry/poses"].shape, t
     c = h5py.File(f"{store}/{s}/corrected.h5", "r")["corrected"]
     source, why = (v.decode() if isinstance(v, bytes) else v for v in (c.attrs["source"], c.attrs["calibration"]))
     assert source in ("gp", "calibration") and len(why) > 10, f"{s}: decision {source} {why}"
     assert (source == "calibration") == why.startswith("calibration applied at scale"), f"{s}: {source} but {why}"
+    assert "per metre" not in why, f"{s}: stages.calibrate.constant=false, yet the constant was weighed: {why}"
     print(f"correct {s}: {source}: {why}")
     if source == "calibration":  # applied at scale 0.5: its end point halfway between the two runs
         end = lambda path, group: h5py.File(f"{store}/{s}/{path}.h5", "r")[f"{group}/poses"][-1][:3, 3]
@@ -64,6 +67,21 @@ for s in seqs:
         assert half > 1e-3 and abs(np.linalg.norm(applied - plain) - half) < 0.3 * half, f"{s}: not halfway"
         applied_any = True
 assert applied_any, "no held-out drive took the calibration"
+PY
+# With the per-metre constant as a second candidate (stages.calibrate.constant, the default) the
+# correct stage alone reruns; whichever it applies, it says which and why.
+"$debias" run "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=true \
+  --set stages.calibrate.compare_with_gp=false --stages correct 2> "$out/calibrate-constant.log" ||
+  { tail -20 "$out/calibrate-constant.log"; exit 1; }
+/usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
+import sys, h5py
+store, seqs = sys.argv[1], sys.argv[2:]
+for s in seqs:
+    c = h5py.File(f"{store}/{s}/corrected.h5", "r")["corrected"]
+    source, why = (v.decode() if isinstance(v, bytes) else v for v in (c.attrs["source"], c.attrs["calibration"]))
+    assert (source == "calibration") == (" applied at scale " in why), f"{s}: {source} but {why}"
+    assert "per metre" in why, f"{s}: the constant candidate is not weighed: {why}"
+    print(f"correct {s} (with the constant): {source}: {why}")
 PY
 # The report's Time section does not wait for a cv: without store/cv.h5 it still shows extract and
 # odometry, only the cv row is left out.

@@ -55,3 +55,47 @@ TEST(CalibrationDecision, DrivesWithoutADefinedDriftDoNotCount) {
 }
 
 }  // namespace
+
+namespace {
+
+using debias::correction::Dof;
+using debias::geometry::Mat4;
+using debias::geometry::Trajectory;
+using debias::geometry::Vec6;
+
+// A straight drive at 1 m a frame, and its odometry pitching 0.1 mrad more each frame and
+// climbing 2 mm more: the bias per metre a per-metre constant is for.
+void drive_with_bias(Trajectory& truth, Trajectory& odometry) {
+  Mat4 gt = Mat4::Identity(), od = Mat4::Identity();
+  Vec6 step = Vec6::Zero(), biased = Vec6::Zero();
+  step(0) = 1.0;
+  biased << 1.0, 0.0, 0.002, 0.0, 1e-4, 0.0;
+  for (int k = 0; k < 300; ++k) {
+    truth.push_back(gt);
+    odometry.push_back(od);
+    gt = gt * debias::geometry::se3_exp(step);
+    od = od * debias::geometry::se3_exp(biased);
+  }
+}
+
+TEST(CalibrationConstant, TheErrorPerMetreOfOneDriveRemovesTheSameBiasFromAnother) {
+  Trajectory truth, odometry;
+  drive_with_bias(truth, odometry);
+  const int kappa = 10;
+  const ErrorSum sum = error_sum(truth, odometry, kappa);
+  EXPECT_NEAR(sum.length, 290.0 * 10.0, 1.0) << "290 windows of 10 m";
+  const Vec6 rate = sum.xi / sum.length;
+  // xi = ln(M_gt^-1 M_odom) over a window (M its motion): the pitch bias, per metre (z mixes
+  // the climb with the pitch's lever arm over the window).
+  EXPECT_NEAR(rate(4), 1e-4, 2e-6);
+  const Trajectory corrected = with_error_rate(odometry, rate, {Dof::kZ, Dof::kRoll, Dof::kPitch}, kappa);
+  const double before = (odometry.back().topRightCorner<3, 1>() - truth.back().topRightCorner<3, 1>()).norm();
+  const double after = (corrected.back().topRightCorner<3, 1>() - truth.back().topRightCorner<3, 1>()).norm();
+  EXPECT_GT(before, 3.0) << "300 m pitching 0.1 mrad a metre more ends metres off";
+  EXPECT_LT(after, 0.05 * before);
+  // DOF left out of the list are not touched: a pitch rate alone on roll and yaw does nothing.
+  const Trajectory untouched = with_error_rate(odometry, rate, {Dof::kRoll, Dof::kYaw}, kappa);
+  EXPECT_LT((untouched.back() - odometry.back()).norm(), 1e-9);
+}
+
+}  // namespace

@@ -102,6 +102,10 @@ struct OdometryConfig {
   double laser_calibration_noise = 0.05;             ///< [m] sigma of one point-to-plane residual
   double laser_calibration_elevation_sigma = 0.005;  ///< [rad] prior sigma of a laser's elevation error
   double laser_calibration_range_sigma = 0.05;       ///< [m] prior sigma of a laser's range error
+  /// Remove the information-weighted mean of the lasers' elevation errors from the estimate: what
+  /// all lasers share tilts the ground like the pose does, so the online estimate of it follows
+  /// the pose's own error instead of the sensor's (laser_calibration.hpp).
+  bool laser_calibration_centered = false;
 
   // --- solver ---
   SolverKind solver = SolverKind::kGaussNewton;

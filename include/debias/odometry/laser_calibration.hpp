@@ -69,6 +69,8 @@ class LaserCalibration {
   void set_errors(const std::vector<LaserError>& errors);
 
  private:
+  void remove_shared_elevation();
+
   OdometryConfig config_;
   std::vector<Equations> equations_;  // per laser
   std::vector<LaserError> errors_;    // per laser, the estimate the points are corrected with

@@ -230,6 +230,11 @@ struct CalibrateStage {
   /// the do-no-harm checks, 0.75 and 1 do not (worlds-turns' 08 +9 % / +13 %,
   /// results/suite/calibration.md). The inner gain it is compared with the GP's by is scaled alike.
   double scale = 0.5;
+  /// The correct stage weighs a second candidate beside the calibrated odometry: it corrected by
+  /// the training drives' remaining window error per metre on the corrected DOF (their nested
+  /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
+  /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
+  bool constant = true;
 };
 
 struct MapStage {
