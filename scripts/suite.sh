@@ -13,6 +13,9 @@
 #   scripts/suite.sh --force-cv         # recompute cv and what follows (after a code change;
 #                                       # the GP fits are reused from store/cv_fits.h5 when valid)
 #   scripts/suite.sh --table-only       # rewrite the table from what is on disk
+#   scripts/suite.sh --calibration-from calibrated --variant calibrated-scale-1 '...'
+#                                       # the variants link the calibrate stage's files of that
+#                                       # variant (its n(n-1) odometry runs are not repeated)
 #
 # A variant runs cv, calibrate, correct, report and diagnose only, in <output>/variants/NAME/ with the
 # sequence stores hard-linked from the default run (calibrate's files too: they stay current
@@ -26,6 +29,7 @@ full=0
 only=""
 table_only=0
 force_cv=()
+calibration_from=""
 declare -a variant_names=("paper")
 declare -A variant_sets=(
   ["paper"]="stages.cv.inputs=frame stages.cv.target_clip=0 stages.cv.selection=always_gp stages.cv.slow_inputs=0 stages.cv.variance_gate=0 stages.calibrate.enabled=false"
@@ -34,6 +38,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --full) full=1 ;;
     --only) only="$2"; shift ;;
+    --calibration-from) calibration_from="$2"; shift ;;
     --table-only) table_only=1 ;;
     --no-variants) variant_names=() ;;
     --force-cv) force_cv=(--force) ;;
@@ -85,7 +90,11 @@ if [ "$table_only" = 0 ]; then
         [ "$seq" = "*" ] && continue
         mkdir -p "$vout/store/$seq"
         for g in extract odometry errors lasers calibrated; do
-          [ -e "$d/$g.h5" ] && ln -f "$d/$g.h5" "$vout/store/$seq/$g.h5"
+          from="$d"
+          if [ -n "$calibration_from" ] && [ "$v" != "$calibration_from" ] && { [ "$g" = lasers ] || [ "$g" = calibrated ]; }; then
+            from="$out/variants/$calibration_from/store/$seq"
+          fi
+          [ -e "$from/$g.h5" ] && ln -f "$from/$g.h5" "$vout/store/$seq/$g.h5"
         done
       done
       # A variant keeps the GP fits it made itself (keyed by their settings, so never stale).

@@ -1,16 +1,15 @@
 #!/usr/bin/env python3
 """The calibrate stage over the correction's suite: per configuration the uncorrected drift, the
-default correction's, and the two calibrate variants' (scripts/suite.sh --variant calibrated
-'stages.calibrate.enabled=true' --variant calibrated-always 'stages.calibrate.enabled=true
-stages.calibrate.compare_with_gp=false' --variant calibrated-scale-1 'stages.calibrate.enabled=true
-stages.calibrate.scale=1'), with which held-out sequences each variant gave the calibrated
-odometry. Markdown on stdout.
+default correction's, and the calibrate variants' (scripts/suite.sh --variant calibrated
+'stages.calibrate.enabled=true' ...; results/suite/calibration.md names them), with which held-out
+sequences each variant gave the calibrated odometry (`+c`: with the per-metre constant on top).
+Markdown on stdout.
 
-Usage: scripts/suite_calibration_table.py jobs/suite/*.yaml > results/suite/calibration-table.md
+Usage: scripts/suite_calibration_table.py [--variants a,b,...] jobs/suite/*.yaml
 """
+import argparse
 import os
 import re
-import sys
 
 import h5py
 
@@ -40,9 +39,11 @@ def cell(out):
         path = os.path.join(store, s, "corrected.h5")
         if os.path.exists(path):
             with h5py.File(path, "r") as f:
-                src = f["corrected"].attrs.get("source", b"gp")
-                if (src.decode() if isinstance(src, bytes) else src) == "calibration":
-                    applied.append(s)
+                text = lambda v: v.decode() if isinstance(v, bytes) else v
+                src = text(f["corrected"].attrs.get("source", b"gp"))
+                why = text(f["corrected"].attrs.get("calibration", b""))
+                if src == "calibration":
+                    applied.append(s + (" +c" if why.startswith("calibration with") else ""))
     change = 100 * (after / before - 1)
     text = (f"{after:.4f} % ({change:+.1f} %), worst {worst[0]} {100 * (worst[1][1] / worst[1][0] - 1):+.0f} %; "
             f"calibrated: {', '.join(applied) if applied else 'none'}")
@@ -50,11 +51,15 @@ def cell(out):
 
 
 def main():
-    variants = ["calibrated", "calibrated-always", "calibrated-scale-1"]
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--variants", default="calibrated,calibrated-constant,calibrated-constant-always,calibrated-constant-scale-1")
+    ap.add_argument("jobs", nargs="+")
+    a = ap.parse_args()
+    variants = a.variants.split(",")
     print("| configuration | uncorrected | default (GP) | " + " | ".join(f"`{v}`" for v in variants) + " |")
     print("|---|---|---|" + "---|" * len(variants))
     fails = {v: [] for v in ["default"] + variants}
-    for job in sys.argv[1:]:
+    for job in a.jobs:
         name = os.path.basename(job)[:-5]
         out = next(line.split(":", 1)[1].strip() for line in open(job) if line.startswith("output:"))
         if not os.path.exists(os.path.join(out, "report.md")):

@@ -77,23 +77,17 @@ std::vector<std::string> split_words(const std::string& list) {
   return out;
 }
 
-/// One way the calibrate stage's runs may correct the held-out drive, with its nested evidence.
-struct CalibratedCandidate {
-  std::string what;
-  CalibrationDecision decision;
-  geometry::Vec6 rate = geometry::Vec6::Zero();  ///< the per-metre constant on top (zero: none)
+/// The calibrate stage's nested runs of one fold: per training drive (inner_sequences) its plain
+/// odometry and its odometry with the calibration of the drives other than it and the held-out one.
+struct NestedRuns {
+  std::vector<const SequenceSource*> drives;
+  std::vector<double> plain_drift;
+  std::vector<geometry::Trajectory> plain, calibrated;
 };
-
-/// The calibrated odometry corrected by the training drives' remaining error per metre. The
-/// evidence: each training drive's nested run corrected by the rate of the other training drives'
-/// nested runs (theirs saw its equations, never the held-out drive's), against its plain drift.
-CalibratedCandidate with_constant(const Job& job, const io::H5Store& store, const std::vector<double>& plain,
-                                  const std::map<std::string, const SequenceSource*>& drives) {
-  const std::vector<std::string> names = split_words(store.string_attribute(kCalibrated, "inner_sequences"));
-  std::vector<geometry::Trajectory> poses;
-  std::vector<ErrorSum> sums;
-  ErrorSum total;
-  for (const std::string& t : names) {
+NestedRuns read_nested_runs(const Job& job, const io::H5Store& store,
+                            const std::map<std::string, const SequenceSource*>& drives) {
+  NestedRuns runs;
+  for (const std::string& t : split_words(store.string_attribute(kCalibrated, "inner_sequences"))) {
     const auto it = drives.find(t);
     if (it == drives.end())
       throw InputError("correct: " + store.path().string() + " names inner drive " + t +
@@ -102,27 +96,59 @@ CalibratedCandidate with_constant(const Job& job, const io::H5Store& store, cons
     if (!store.exists(path))
       throw InputError("correct: " + store.path().string() + " has no " + path +
                        " (written before the nested runs' trajectories were kept); run `debias calibrate --force`");
-    poses.push_back(store.read_poses(path));
-    sums.push_back(error_sum(it->second->ground_truth_velodyne(), poses.back(), job.kappa));
+    runs.drives.push_back(it->second);
+    runs.plain.push_back(read_odometry(job, t));
+    runs.plain_drift.push_back(drive_drift(*it->second, runs.plain.back()));
+    runs.calibrated.push_back(store.read_poses(path));
+  }
+  return runs;
+}
+
+/// One way the calibrate stage's runs may correct the held-out drive, with its nested evidence.
+struct CalibratedCandidate {
+  std::string what;
+  CalibrationDecision decision;
+  geometry::Vec6 rate = geometry::Vec6::Zero();  ///< the per-metre constant on top (zero: none)
+};
+
+/// The test of a candidate as it would be applied: each training drive's plain odometry moved
+/// calibrate.scale of the way toward its candidate trajectory, its drift against the plain one.
+CalibrationDecision test_as_applied(const Job& job, const NestedRuns& runs,
+                                    const std::vector<geometry::Trajectory>& candidate) {
+  std::vector<double> applied;
+  for (std::size_t i = 0; i < runs.drives.size(); ++i)
+    applied.push_back(
+        drive_drift(*runs.drives[i], correction::blend_motions(runs.plain[i], candidate[i], job.calibrate.scale)));
+  return decide_calibration(runs.plain_drift, applied, job.calibrate);
+}
+
+/// The calibrated odometry corrected by the training drives' remaining error per metre. The
+/// evidence: each training drive's nested run corrected by the rate of the other training drives'
+/// nested runs (theirs saw its equations, never the held-out drive's).
+CalibratedCandidate with_constant(const Job& job, const NestedRuns& runs) {
+  std::vector<ErrorSum> sums;
+  ErrorSum total;
+  for (std::size_t i = 0; i < runs.drives.size(); ++i) {
+    sums.push_back(error_sum(runs.drives[i]->ground_truth_velodyne(), runs.calibrated[i], job.kappa));
     total.xi += sums.back().xi;
     total.length += sums.back().length;
   }
-  std::vector<double> corrected;
-  for (std::size_t i = 0; i < names.size(); ++i) {
+  std::vector<geometry::Trajectory> corrected;
+  for (std::size_t i = 0; i < runs.drives.size(); ++i) {
     const double length = total.length - sums[i].length;
     const geometry::Vec6 rate = length > 0 ? geometry::Vec6((total.xi - sums[i].xi) / length) : geometry::Vec6::Zero();
-    corrected.push_back(drive_drift(*drives.at(names[i]), with_error_rate(poses[i], rate, job.cv.dofs, job.kappa)));
+    corrected.push_back(with_error_rate(runs.calibrated[i], rate, job.cv.dofs, job.kappa));
   }
   CalibratedCandidate c{"calibration with the training drives' remaining error per metre",
-                        decide_calibration(plain, corrected, job.calibrate), geometry::Vec6::Zero()};
+                        test_as_applied(job, runs, corrected), geometry::Vec6::Zero()};
   if (total.length > 0) c.rate = total.xi / total.length;
   return c;
 }
 
 /// Whether the held-out drive `seq` is corrected by its odometry rerun with the other drives'
 /// per-laser calibration (calibrate stage), alone or with the per-metre constant on top: where
-/// the training drives' nested runs pass the test and gained more with it than with the GP
-/// correction. `why` says which and why.
+/// the training drives' nested runs, corrected as the held-out drive would be, pass the test
+/// and gained more than with the GP correction. `why` says which and why.
 struct CalibratedChoice {
   std::optional<geometry::Trajectory> poses;
   std::string why;
@@ -134,15 +160,10 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
   if (!store.is_complete(kCalibrated, job.hash("calibrate")))
     throw InputError("correct " + seq + ": no complete calibrate stage in " + store.path().string() +
                      "; run `debias calibrate` first");
-  const io::RowMatrixXd inner = store.read_matrix(kCalibrated + "/inner_drift");
-  std::vector<double> plain, calibrated;
-  for (Eigen::Index i = 0; i < inner.rows(); ++i) {
-    plain.push_back(inner(i, 0));
-    calibrated.push_back(inner(i, 1));
-  }
+  const NestedRuns runs = read_nested_runs(job, store, drives);
   std::vector<CalibratedCandidate> candidates{
-      {"calibration", decide_calibration(plain, calibrated, job.calibrate), geometry::Vec6::Zero()}};
-  if (job.calibrate.constant) candidates.push_back(with_constant(job, store, plain, drives));
+      {"calibration", test_as_applied(job, runs, runs.calibrated), geometry::Vec6::Zero()}};
+  if (job.calibrate.constant) candidates.push_back(with_constant(job, runs));
   const CalibratedCandidate* best = nullptr;
   std::string weighed;  // every candidate's evidence, so the file says what was passed over too
   for (const CalibratedCandidate& c : candidates) {
@@ -153,7 +174,7 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
   if (!best) {
     out.why = "calibration not applied (" + weighed + ")";
   } else if (const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
-             job.calibrate.scale * best->decision.mean_gain <= gp_gain) {
+             best->decision.mean_gain <= gp_gain) {
     out.why = fmt::format("the GP correction, its inner gain {:.1f} % over the {} at scale {} ({})", 100 * gp_gain,
                           best->what, job.calibrate.scale, weighed);
   } else {

@@ -68,10 +68,11 @@ for s in seqs:
         applied_any = True
 assert applied_any, "no held-out drive took the calibration"
 PY
-# With the per-metre constant as a second candidate (stages.calibrate.constant, the default) the
+# With the per-metre constant as a second candidate (stages.calibrate.constant, opt-in) the
 # correct stage alone reruns; whichever it applies, it says which and why.
 "$debias" run "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=true \
-  --set stages.calibrate.compare_with_gp=false --stages correct 2> "$out/calibrate-constant.log" ||
+  --set stages.calibrate.compare_with_gp=false --set stages.calibrate.constant=true --stages correct \
+  2> "$out/calibrate-constant.log" ||
   { tail -20 "$out/calibrate-constant.log"; exit 1; }
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
 import sys, h5py

@@ -228,13 +228,17 @@ struct CalibrateStage {
   /// The calibrated odometry is applied at this fraction of its change of each frame-to-frame
   /// motion (correction::blend_motions): over the suite 0.5 keeps every configuration within
   /// the do-no-harm checks, 0.75 and 1 do not (worlds-turns' 08 +9 % / +13 %,
-  /// results/suite/calibration.md). The inner gain it is compared with the GP's by is scaled alike.
+  /// results/suite/calibration.md). The nested runs are tested as applied: each training drive's
+  /// plain odometry moved this fraction toward its candidate trajectory.
   double scale = 0.5;
   /// The correct stage weighs a second candidate beside the calibrated odometry: it corrected by
   /// the training drives' remaining window error per metre on the corrected DOF (their nested
   /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
   /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
-  bool constant = true;
+  /// Off by default: over the suite it lifts the mean capture of the oracle's gain from 26 to
+  /// 33 %, but makes one drive of worlds-mixed-speed (hills, +16 %) and of worlds-turns (08,
+  /// +20 %) worse, drives unlike every training drive (results/suite/calibration.md).
+  bool constant = false;
 };
 
 struct MapStage {
