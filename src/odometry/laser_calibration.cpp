@@ -37,7 +37,7 @@ Vec3 LaserCalibration::corrected(const Vec3& p, std::uint16_t laser) const {
 }
 
 void LaserCalibration::add_frame(const std::vector<Sample>& samples, const std::vector<Correspondence>& matches,
-                                 const Mat4& T, const Vec6& varpi, bool continuous, double gm_scale) {
+                                 const Mat4& T, const Vec6& varpi, bool continuous, double gm_scale, double min_range) {
   const GemanMcClure loss(gm_scale);
   const Mat4 Tinv = se3_inverse(T);
   for (const Correspondence& c : matches) {
@@ -46,7 +46,7 @@ void LaserCalibration::add_frame(const std::vector<Sample>& samples, const std::
     if (s.laser == cloud::kUnknownLaser) continue;
     double rho = 0.0;
     Vec3 e_r, e_theta;
-    if (!ray_directions(s.p, rho, e_r, e_theta)) continue;
+    if (!ray_directions(s.p, rho, e_r, e_theta) || rho < min_range) continue;
     const Mat4 Ti = continuous ? se3_inverse(pose_at(T, varpi, s.t)) : Tinv;
     const Vec3 e = c.q - (Ti.topLeftCorner<3, 3>() * s.p + Ti.topRightCorner<3, 1>());
     const double r = c.n.dot(e);

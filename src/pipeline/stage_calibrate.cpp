@@ -66,7 +66,7 @@ Equations equations_at_truth(const Job& job, const SequenceSource& seq) {
     odom.set_laser_errors(estimate);
     for (std::size_t f = 0; f < seq.size(); ++f) {
       stop_point("calibrate " + seq.name() + " frame " + std::to_string(f));
-      odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate);
+      odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate, job.calibrate.min_range);
     }
     eq = odom.laser_calibration().equations();
     LaserCalibration own(job.odometry);

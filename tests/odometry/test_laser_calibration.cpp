@@ -242,3 +242,49 @@ TEST(LaserCalibration, AtTheTruePosesTheSharedLiftIsLearnedTooAndTheOdometryDrif
 
 }  // namespace
 }  // namespace debias::odometry
+
+namespace debias::odometry {
+namespace {
+
+TEST(LaserCalibration, KeypointsNearerThanMinRangeTeachNoLaserAndTheFarLiftsStillHelp) {
+  // calibrate.min_range: on the suite's almost ideal sensor the lowest rings' near ground taught
+  // them +5 mrad and -9 cm (results/suite/calibration.md); left out, a ring whose returns all lie
+  // nearer keeps the prior's zero, and the farther rings, whose lifts grow with range, still
+  // take the drift down.
+  const CalibrationDrive& d = calibration_drive();
+  OdometryConfig config;
+  LidarOdometry observer(config);
+  const double min_range = 8.0;
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    observer.observe_at_pose(d.keypoints[k], d.truth[k], 0.5, min_range);
+  LaserCalibration learned(config);
+  learned.add_equations(observer.laser_calibration().equations());
+  learned.update();
+  ASSERT_EQ(learned.errors().size(), d.elevation.size());
+  int near_rings = 0, far_learned = 0;
+  for (std::size_t l = 0; l < d.elevation.size(); ++l) {
+    const double ground_range = 1.73 / std::tan(-d.elevation[l]);
+    if (d.elevation[l] < 0 && ground_range < 0.8 * min_range) {
+      ++near_rings;
+      EXPECT_EQ(learned.errors()[l].elevation, 0.0) << "ring " << l << " meets the ground at " << ground_range << " m";
+    } else if (d.elevation[l] < 0 && ground_range < 40.0) {
+      far_learned += learned.errors()[l].elevation != 0.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(near_rings, 10);
+  EXPECT_GT(far_learned, 10);
+  const DriveResult plain = drive_with(config);
+  LidarOdometry corrected(config);
+  corrected.set_laser_errors(learned.errors());
+  Mat4 last = Mat4::Identity();
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    last = corrected.register_frame(d.keypoints[k], d.times[k]).T_w_s;
+  const Mat4 truth = se3_inverse(d.truth.front()) * d.truth.back();
+  const double height_error = std::abs(truth(2, 3) - last(2, 3));
+  // Measured: 1.41 -> 0.33 m (0.54 m with the near keypoints, the test above).
+  EXPECT_LT(height_error, 0.4 * plain.end_height_error)
+      << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
+}
+
+}  // namespace
+}  // namespace debias::odometry

@@ -49,7 +49,7 @@ class LaserCalibration {
   /// gives, per match, the rotation taking its point into the world; residuals are weighted by
   /// the Geman-McClure scale the frame was solved with.
   void add_frame(const std::vector<Sample>& samples, const std::vector<Correspondence>& matches, const Mat4& T,
-                 const Vec6& varpi, bool continuous, double gm_scale);
+                 const Vec6& varpi, bool continuous, double gm_scale, double min_range = 0.0);
 
   /// Solves every laser's estimate from what was added (the frames from then on are corrected).
   void update();

@@ -69,7 +69,7 @@ class LidarOdometry {
   /// planar keypoints' residuals against the map to the per-laser equations, and maps it. A
   /// drive observed this way (matches within `gate` metres, a Geman-McClure scale of gate / 3) teaches the sensor's
   /// calibration without the pose absorbing any of it.
-  void observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate);
+  void observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate, double min_range = 0.0);
 
  private:
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;

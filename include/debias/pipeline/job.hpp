@@ -215,8 +215,10 @@ struct CvStage {
 /// (results/suite/calibration.md).
 struct CalibrateStage {
   bool enabled = false;
-  double gate = 0.5;        ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
-  int passes = 2;           ///< over each drive at its truth, each corrected by the drive's estimate from the last
+  double gate = 0.5;  ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
+  int passes = 2;     ///< over each drive at its truth, each corrected by the drive's estimate from the last
+  /// [m] keypoints nearer than this teach no laser: 0 = all.
+  double min_range = 0.0;
   double max_harm = 0.05;   ///< no training drive's drift may grow by more than this fraction with it
   double min_t = 1.0;       ///< paired t of the training drives' mean relative drift gain
   double harm_level = 0.9;  ///< level of the predictive bound on a new drive's change (within max_harm)
