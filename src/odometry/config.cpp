@@ -109,7 +109,8 @@ std::string OdometryConfig::fingerprint() const {
                            laser_calibration_noise,
                            laser_calibration_elevation_sigma,
                            laser_calibration_range_sigma,
-                           static_cast<double>(laser_calibration_centered)};
+                           static_cast<double>(laser_calibration_centered),
+                           laser_calibration_min_range};
   for (const double f : fields) out << f << ' ';
   out << "speeds";
   for (const double v : initial_speeds) out << ' ' << v;

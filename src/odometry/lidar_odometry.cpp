@@ -138,7 +138,8 @@ void LidarOdometry::learn_calibration(const std::vector<Sample>& samples, const 
   // A frame whose motion is not to be trusted would teach the calibration its own error. A
   // degenerate frame (a straight canyon: motion along it weakly held) still fits its planes.
   if (!reg.ok || out.fallback || out.suspect || reg.solution_matches.empty()) return;
-  calibration_.add_frame(samples, reg.solution_matches, reg.measured.T, reg.measured.w, opt.continuous, opt.gm_scale);
+  calibration_.add_frame(samples, reg.solution_matches, reg.measured.T, reg.measured.w, opt.continuous, opt.gm_scale,
+                         config_.laser_calibration_min_range);
   if (calibration_.frames() >= config_.laser_calibration_start) calibration_.update();
 }
 

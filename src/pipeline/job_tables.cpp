@@ -582,6 +582,8 @@ const FieldTable<odometry::OdometryConfig>& odometry_table() {
                 "prior sigma of a laser's range error [m]"),
       flag<O>("laser_calibration_centered", &O::laser_calibration_centered,
               "remove the lasers' mean elevation error from the self-calibration (the pose's share)"),
+      number<O>("laser_calibration_min_range", &O::laser_calibration_min_range, {0.0, 1000.0},
+                "keypoints nearer than this teach the self-calibration nothing [m]; 0 = all"),
       integer<O>("block_size", &O::block_size, {1, 1 << 20}, "points per parallel block (fixes the sum order)"),
   }};
   return t;

@@ -106,6 +106,9 @@ struct OdometryConfig {
   /// all lasers share tilts the ground like the pose does, so the online estimate of it follows
   /// the pose's own error instead of the sensor's (laser_calibration.hpp).
   bool laser_calibration_centered = false;
+  /// [m] keypoints nearer than this teach the self-calibration nothing (0 = all): near the sensor
+  /// the lowest rings' normals, computed across rings, are tilted by the lifts to be learned.
+  double laser_calibration_min_range = 0.0;
 
   // --- solver ---
   SolverKind solver = SolverKind::kGaussNewton;
