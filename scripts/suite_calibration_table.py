@@ -52,7 +52,7 @@ def cell(out):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--variants", default="calibrated,calibrated-constant,calibrated-constant-always,calibrated-constant-scale-1")
+    ap.add_argument("--variants", default="calibrated-min-range-0,calibrated-min-range-8,calibrated-min-range-8-scale-1,calibrated-constant,calibrated-min-range-8-constant")
     ap.add_argument("jobs", nargs="+")
     a = ap.parse_args()
     variants = a.variants.split(",")

@@ -29,7 +29,7 @@ grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun r
 # its odometry and the nested runs' drift; correct states its decision; a rerun skips it.
 # compare_with_gp off, so that the calibrated path (blended at calibrate.scale) is taken where accepted.
 cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibrate.compare_with_gp=false
-     --set stages.calibrate.constant=false --stages calibrate,correct,report)
+     --set stages.calibrate.constant=false --set stages.calibrate.scale=0.5 --stages calibrate,correct,report)
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate.log" || { tail -20 "$out/calibrate.log"; exit 1; }
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate-rerun.log"
 grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-rerun.log" ||
@@ -71,7 +71,8 @@ PY
 # With the per-metre constant as a second candidate (stages.calibrate.constant, opt-in) the
 # correct stage alone reruns; whichever it applies, it says which and why.
 "$debias" run "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=true \
-  --set stages.calibrate.compare_with_gp=false --set stages.calibrate.constant=true --stages correct \
+  --set stages.calibrate.compare_with_gp=false --set stages.calibrate.scale=0.5 --set stages.calibrate.constant=true \
+  --stages correct \
   2> "$out/calibrate-constant.log" ||
   { tail -20 "$out/calibrate-constant.log"; exit 1; }
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'

@@ -217,8 +217,12 @@ struct CalibrateStage {
   bool enabled = false;
   double gate = 0.5;  ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
   int passes = 2;     ///< over each drive at its truth, each corrected by the drive's estimate from the last
-  /// [m] keypoints nearer than this teach no laser: 0 = all.
-  double min_range = 0.0;
+  /// [m] keypoints nearer than this teach no laser (0 = all). Within a few metres the lowest
+  /// rings' ground normals, computed across rings, are tilted by the lifts to be learned: on the
+  /// suite's almost ideal sensor they taught those rings +5 mrad and -9 cm at the true poses,
+  /// 0.16 mrad and 1 cm with 8 m (checked against the simulator's own errors); over the suite
+  /// it also removed the held-out drive the calibration made worse (results/suite/calibration.md).
+  double min_range = 8.0;
   double max_harm = 0.05;   ///< no training drive's drift may grow by more than this fraction with it
   double min_t = 1.0;       ///< paired t of the training drives' mean relative drift gain
   double harm_level = 0.9;  ///< level of the predictive bound on a new drive's change (within max_harm)
@@ -228,18 +232,19 @@ struct CalibrateStage {
   /// false: the calibration wherever it is accepted.
   bool compare_with_gp = true;
   /// The calibrated odometry is applied at this fraction of its change of each frame-to-frame
-  /// motion (correction::blend_motions): over the suite 0.5 keeps every configuration within
-  /// the do-no-harm checks, 0.75 and 1 do not (worlds-turns' 08 +9 % / +13 %,
-  /// results/suite/calibration.md). The nested runs are tested as applied: each training drive's
-  /// plain odometry moved this fraction toward its candidate trajectory.
-  double scale = 0.5;
+  /// motion (correction::blend_motions). Whole (1) since min_range: with the near rings' artifact
+  /// every configuration of the suite kept the do-no-harm checks only at 0.5 (worlds-turns' 08
+  /// +13 % at 1), without it at 1 as well (results/suite/calibration.md). The nested runs are
+  /// tested as applied: each training drive's plain odometry moved this fraction toward its
+  /// candidate trajectory.
+  double scale = 1.0;
   /// The correct stage weighs a second candidate beside the calibrated odometry: it corrected by
   /// the training drives' remaining window error per metre on the corrected DOF (their nested
   /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
   /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
-  /// Off by default: over the suite it lifts the mean capture of the oracle's gain from 26 to
-  /// 33 %, but makes one drive of worlds-mixed-speed (hills, +16 %) and of worlds-turns (08,
-  /// +20 %) worse, drives unlike every training drive (results/suite/calibration.md).
+  /// Off by default: over the suite (min_range 8, scale 0.5) it lifts the mean capture of the
+  /// oracle's gain from 32 to 37 %, but makes worlds-mixed-speed's hills worse, a drive unlike
+  /// each of its flat training drives (results/suite/calibration.md).
   bool constant = false;
 };
 
