@@ -77,17 +77,30 @@ std::vector<std::string> split_words(const std::string& list) {
   return out;
 }
 
-/// The calibrate stage's nested runs of one fold: per training drive (inner_sequences) its plain
-/// odometry and its odometry with the calibration of the drives other than it and the held-out one.
-struct NestedRuns {
-  std::vector<const SequenceSource*> drives;
-  std::vector<double> plain_drift;
-  std::vector<geometry::Trajectory> plain, calibrated;
+/// A drive with ground truth as the calibrate candidates' tests need it, read once for every fold.
+struct TrainingDrive {
+  const SequenceSource* source = nullptr;
+  geometry::Trajectory plain;  ///< its odometry
 };
-NestedRuns read_nested_runs(const Job& job, const io::H5Store& store,
-                            const std::map<std::string, const SequenceSource*>& drives) {
+using TrainingDrives = std::map<std::string, TrainingDrive>;
+
+/// The calibrate stage's nested runs of one fold: per training drive (inner_sequences) its plain
+/// odometry's drift (stored beside them) and its odometry with the calibration of the drives
+/// other than it and the held-out one.
+struct NestedRuns {
+  std::vector<const TrainingDrive*> drives;
+  std::vector<double> plain_drift;
+  std::vector<geometry::Trajectory> calibrated;
+};
+NestedRuns read_nested_runs(const io::H5Store& store, const TrainingDrives& drives) {
   NestedRuns runs;
-  for (const std::string& t : split_words(store.string_attribute(kCalibrated, "inner_sequences"))) {
+  const std::vector<std::string> names = split_words(store.string_attribute(kCalibrated, "inner_sequences"));
+  const io::RowMatrixXd inner = store.read_matrix(kCalibrated + "/inner_drift");
+  if (inner.rows() != static_cast<Eigen::Index>(names.size()))
+    throw InputError("correct: " + store.path().string() + " has " + std::to_string(inner.rows()) +
+                     " inner_drift rows for " + std::to_string(names.size()) + " inner sequences");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& t = names[i];
     const auto it = drives.find(t);
     if (it == drives.end())
       throw InputError("correct: " + store.path().string() + " names inner drive " + t +
@@ -96,9 +109,8 @@ NestedRuns read_nested_runs(const Job& job, const io::H5Store& store,
     if (!store.exists(path))
       throw InputError("correct: " + store.path().string() + " has no " + path +
                        " (written before the nested runs' trajectories were kept); run `debias calibrate --force`");
-    runs.drives.push_back(it->second);
-    runs.plain.push_back(read_odometry(job, t));
-    runs.plain_drift.push_back(drive_drift(*it->second, runs.plain.back()));
+    runs.drives.push_back(&it->second);
+    runs.plain_drift.push_back(inner(static_cast<Eigen::Index>(i), 0));
     runs.calibrated.push_back(store.read_poses(path));
   }
   return runs;
@@ -117,8 +129,8 @@ CalibrationDecision test_as_applied(const Job& job, const NestedRuns& runs,
                                     const std::vector<geometry::Trajectory>& candidate) {
   std::vector<double> applied;
   for (std::size_t i = 0; i < runs.drives.size(); ++i)
-    applied.push_back(
-        drive_drift(*runs.drives[i], correction::blend_motions(runs.plain[i], candidate[i], job.calibrate.scale)));
+    applied.push_back(drive_drift(*runs.drives[i]->source,
+                                  correction::blend_motions(runs.drives[i]->plain, candidate[i], job.calibrate.scale)));
   return decide_calibration(runs.plain_drift, applied, job.calibrate);
 }
 
@@ -129,7 +141,7 @@ CalibratedCandidate with_constant(const Job& job, const NestedRuns& runs) {
   std::vector<ErrorSum> sums;
   ErrorSum total;
   for (std::size_t i = 0; i < runs.drives.size(); ++i) {
-    sums.push_back(error_sum(runs.drives[i]->ground_truth_velodyne(), runs.calibrated[i], job.kappa));
+    sums.push_back(error_sum(runs.drives[i]->source->ground_truth_velodyne(), runs.calibrated[i], job.kappa));
     total.xi += sums.back().xi;
     total.length += sums.back().length;
   }
@@ -154,13 +166,13 @@ struct CalibratedChoice {
   std::string why;
 };
 CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq,
-                                   const std::map<std::string, const SequenceSource*>& drives) {
+                                   const TrainingDrives& drives) {
   if (!job.calibrate.enabled) return {};
   const io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
   if (!store.is_complete(kCalibrated, job.hash("calibrate")))
     throw InputError("correct " + seq + ": no complete calibrate stage in " + store.path().string() +
                      "; run `debias calibrate` first");
-  const NestedRuns runs = read_nested_runs(job, store, drives);
+  const NestedRuns runs = read_nested_runs(store, drives);
   std::vector<CalibratedCandidate> candidates{
       {"calibration", test_as_applied(job, runs, runs.calibrated), geometry::Vec6::Zero()}};
   if (job.calibrate.constant) candidates.push_back(with_constant(job, runs));
@@ -181,7 +193,7 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
     out.why = fmt::format("{} applied at scale {} ({})", best->what, job.calibrate.scale, weighed);
     geometry::Trajectory poses = store.read_poses(kCalibrated + "/poses");
     if (!best->rate.isZero()) poses = with_error_rate(poses, best->rate, job.cv.dofs, job.kappa);
-    out.poses = correction::blend_motions(read_odometry(job, seq), poses, job.calibrate.scale);
+    out.poses = correction::blend_motions(drives.at(seq).plain, poses, job.calibrate.scale);
   }
   spdlog::info("correct {}: {}", seq, out.why);
   return out;
@@ -195,8 +207,9 @@ void run_correct(const StageContext& ctx) {
   io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
   if (!cv.is_complete("cv", job.hash("cv"))) throw InputError("correct: no complete cv stage in " + cv.path().string());
   const auto with_truth = ctx.with_ground_truth();
-  std::map<std::string, const SequenceSource*> drives;
-  for (const auto& s : with_truth) drives[s->name()] = s.get();
+  TrainingDrives drives;  // what the calibrate candidates' tests read, once for every fold
+  if (job.calibrate.enabled)
+    for (const auto& s : with_truth) drives[s->name()] = {s.get(), read_odometry(job, s->name())};
   for (const auto& seq : with_truth) {
     Inputs inputs;
     inputs.add("cv", cv_identity);

@@ -133,9 +133,11 @@ struct DriveResult {
   std::vector<LaserError> learned;
 };
 
-DriveResult drive_with(const OdometryConfig& config) {
+// The drive's odometry, its keypoints corrected by `errors` (learned on other data) from the start.
+DriveResult drive_with(const OdometryConfig& config, const std::vector<LaserError>& errors = {}) {
   const CalibrationDrive& d = calibration_drive();
   LidarOdometry odometry(config);
+  if (!errors.empty()) odometry.set_laser_errors(errors);
   Mat4 last = Mat4::Identity();
   for (std::size_t k = 0; k < d.keypoints.size(); ++k) last = odometry.register_frame(d.keypoints[k], d.times[k]).T_w_s;
   const Mat4 truth = se3_inverse(d.truth.front()) * d.truth.back();
@@ -229,22 +231,10 @@ TEST(LaserCalibration, AtTheTruePosesTheSharedLiftIsLearnedTooAndTheOdometryDrif
   // than with the self-calibration (measured 1.41 -> 0.54 m; self-calibration 1.21 m). A known answer of the mechanism
   // on one drive; the calibrate stage learns on other drives than the one it corrects.
   const DriveResult plain = drive_with(config);
-  LidarOdometry corrected(config);
-  corrected.set_laser_errors(learned.errors());
-  Mat4 last = Mat4::Identity();
-  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
-    last = corrected.register_frame(d.keypoints[k], d.times[k]).T_w_s;
-  const Mat4 truth = se3_inverse(d.truth.front()) * d.truth.back();
-  const double height_error = std::abs(truth(2, 3) - last(2, 3));
+  const double height_error = drive_with(config, learned.errors()).end_height_error;
   EXPECT_LT(height_error, 0.5 * plain.end_height_error)
       << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
 }
-
-}  // namespace
-}  // namespace debias::odometry
-
-namespace debias::odometry {
-namespace {
 
 TEST(LaserCalibration, KeypointsNearerThanMinRangeTeachNoLaserAndTheFarLiftsStillHelp) {
   // calibrate.min_range: on the suite's almost ideal sensor the lowest rings' near ground taught
@@ -274,13 +264,7 @@ TEST(LaserCalibration, KeypointsNearerThanMinRangeTeachNoLaserAndTheFarLiftsStil
   EXPECT_GT(near_rings, 10);
   EXPECT_GT(far_learned, 10);
   const DriveResult plain = drive_with(config);
-  LidarOdometry corrected(config);
-  corrected.set_laser_errors(learned.errors());
-  Mat4 last = Mat4::Identity();
-  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
-    last = corrected.register_frame(d.keypoints[k], d.times[k]).T_w_s;
-  const Mat4 truth = se3_inverse(d.truth.front()) * d.truth.back();
-  const double height_error = std::abs(truth(2, 3) - last(2, 3));
+  const double height_error = drive_with(config, learned.errors()).end_height_error;
   // Measured: 1.41 -> 0.33 m (0.54 m with the near keypoints, the test above).
   EXPECT_LT(height_error, 0.4 * plain.end_height_error)
       << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
