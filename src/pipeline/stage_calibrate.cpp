@@ -20,6 +20,8 @@
 // no drive's drift may grow by more than calibrate.max_harm, the mean relative gain needs a paired
 // t of calibrate.min_t) and applies the calibrated odometry where the test accepts it and its
 // inner gain is larger than the GP correction's.
+// Per drive without ground truth, store/<t>/calibrated.h5: its odometry with every training
+// drive's calibration; `apply` decides the same way, the folds' outer runs its evidence.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
@@ -132,10 +134,13 @@ double drive_drift(const SequenceSource& seq, const geometry::Trajectory& poses)
 
 namespace {
 
-// One odometry run of the stage: `seq` with the calibration of every training drive but `fold`
-// and `seq` (seq == fold: the held-out drive's own run, with the calibration of all the others).
+// One odometry run of the stage: `drive` with the calibration of the training drives not in
+// `without` (a fold's nested run leaves out the held-out drive and itself, its outer run the
+// held-out drive; a drive without ground truth takes every training drive's).
 struct Run {
-  std::size_t fold = 0, seq = 0;  // indices into the training sequences
+  const SequenceSource* drive = nullptr;
+  std::vector<std::size_t> without;  // indices into the training sequences
+  bool nested = false;               // its drift is evidence of a fold's test
   std::vector<LaserError> errors;
   double drift = NAN;
   geometry::Trajectory poses;
@@ -216,6 +221,14 @@ Inputs fold_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSou
   return inputs;
 }
 
+void write_laser_errors(io::H5Store& out, const std::vector<LaserError>& errors, const std::string& from) {
+  io::RowMatrixXd m(static_cast<Eigen::Index>(errors.size()), 2);
+  for (std::size_t l = 0; l < errors.size(); ++l)
+    m.row(static_cast<Eigen::Index>(l)) << errors[l].elevation, errors[l].range;
+  out.write(kCalibrated + "/laser_errors", m,
+            {"rad|m", "sensor", "per laser (ring from the bottom): elevation error, range error, " + from});
+}
+
 // Fold `s` of the training sequences: its calibrated odometry and the nested runs' evidence (the
 // correct stage decides from it, so the test's settings do not cost these runs again).
 void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs, const Run& outer,
@@ -226,12 +239,7 @@ void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs,
                                      job.hash("calibrate"), inputs);
   out.write(kCalibrated + "/poses", outer.poses,
             {"m", "world<-velodyne", "T_w_s of the odometry with the other drives' per-laser calibration"});
-  io::RowMatrixXd m(static_cast<Eigen::Index>(errors.size()), 2);
-  for (std::size_t l = 0; l < errors.size(); ++l)
-    m.row(static_cast<Eigen::Index>(l)) << errors[l].elevation, errors[l].range;
-  out.write(
-      kCalibrated + "/laser_errors", m,
-      {"rad|m", "sensor", "per laser (ring from the bottom): elevation error, range error, from the other drives"});
+  write_laser_errors(out, errors, "from the other drives");
   io::RowMatrixXd inner(static_cast<Eigen::Index>(plain.size()), 2);
   for (std::size_t i = 0; i < plain.size(); ++i) inner.row(static_cast<Eigen::Index>(i)) << plain[i], calibrated[i];
   out.write(kCalibrated + "/inner_drift", inner,
@@ -253,8 +261,42 @@ void write_fold(const Job& job, const SequenceSource& seq, const Inputs& inputs,
   spdlog::info("calibrate {}: {} (the correct stage decides)", seq.name(), d.reason);
 }
 
-// Every fold not yet current: one outer run and an inner run per other training drive, all in
-// parallel (each run's frames in order), then each fold's file.
+// A drive without ground truth (corrected by `apply`): its odometry with the calibration of every
+// training drive. apply decides from the folds' outer runs whether to use it.
+void write_test_drive(const Job& job, const SequenceSource& seq, const Inputs& inputs, const Run& run,
+                      const std::vector<std::shared_ptr<SequenceSource>>& train) {
+  io::H5Store out = begin_stage_file(stage_file(job, seq.name(), kCalibrated), kCalibrated, "calibrate",
+                                     job.hash("calibrate"), inputs);
+  out.write(kCalibrated + "/poses", run.poses,
+            {"m", "world<-velodyne", "T_w_s of the odometry with every training drive's per-laser calibration"});
+  write_laser_errors(out, run.errors, "from every training drive");
+  std::string list;
+  for (const auto& s : train) list += (list.empty() ? "" : " ") + s->name();
+  out.set_attribute(kCalibrated, "training_sequences", list);
+  publish_stage_file(out, kCalibrated, job, seq.name());
+  spdlog::info("calibrate {}: odometry with the calibration of {} training drives (apply decides)", seq.name(),
+               train.size());
+}
+
+// What a drive without ground truth's file depends on: the training drives' and its own scans.
+Inputs test_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& train,
+                   const SequenceSource& seq) {
+  Inputs inputs = fold_inputs(job, train);
+  inputs.add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
+  return inputs;
+}
+
+// The drives without ground truth that calibrate writes a file for (those --sequence selects).
+std::vector<const SequenceSource*> test_drives(const StageContext& ctx) {
+  std::vector<const SequenceSource*> out;
+  for (const auto& s : ctx.sequences)
+    if (!s->has_ground_truth() && (!ctx.options.sequence || *ctx.options.sequence == s->name())) out.push_back(s.get());
+  return out;
+}
+
+// Every fold not yet current (one outer run and a nested run per other training drive) and every
+// drive without ground truth not yet current, all runs in parallel (each run's frames in order),
+// then each file.
 void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<SequenceSource>>& train,
                const std::vector<Equations>& eq, const Inputs& inputs) {
   const Job& job = ctx.job;
@@ -266,45 +308,58 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
     if (ctx.options.force || !is_current(stage_file(job, train[s]->name(), kCalibrated), kCalibrated, key))
       folds.push_back(s);
   }
-  if (folds.empty()) {
+  std::vector<const SequenceSource*> tests;
+  for (const SequenceSource* t : test_drives(ctx))
+    if (ctx.options.force || !is_current(stage_file(job, t->name(), kCalibrated), kCalibrated,
+                                         stage_key(job.hash("calibrate"), test_inputs(job, train, *t))))
+      tests.push_back(t);
+  if (folds.empty() && tests.empty()) {
     spdlog::info("calibrate: every fold complete for this job, skipped");
     return;
   }
   std::vector<Run> runs;
   for (std::size_t s : folds)
-    for (std::size_t t = 0; t < n; ++t) runs.push_back({s, t, {}, NAN, {}});  // t == s: the outer run
+    for (std::size_t t = 0; t < n; ++t)  // t == s: the outer run
+      runs.push_back(
+          {train[t].get(), t == s ? std::vector<std::size_t>{s} : std::vector<std::size_t>{s, t}, t != s, {}, NAN, {}});
+  for (const SequenceSource* t : tests) runs.push_back({t, {}, false, {}, NAN, {}});
   Progress progress("calibrate", runs.size(), "odometry runs");
   tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
     Run& run = runs[r];
     std::vector<const Equations*> from;
     for (std::size_t u = 0; u < n; ++u)
-      if (u != run.fold && u != run.seq) from.push_back(&eq[u]);
+      if (std::find(run.without.begin(), run.without.end(), u) == run.without.end()) from.push_back(&eq[u]);
     run.errors = solve(job, from);
-    run.poses = odometry_with(job, *train[run.seq], run.errors);
-    if (run.seq != run.fold) run.drift = drive_drift(*train[run.seq], run.poses);
+    run.poses = odometry_with(job, *run.drive, run.errors);
+    if (run.nested) run.drift = drive_drift(*run.drive, run.poses);
     progress.advance();
   });
   progress.finish();
-  std::vector<double> plain(n);
-  for (std::size_t t = 0; t < n; ++t) plain[t] = drive_drift(*train[t], read_odometry(job, train[t]->name()));
-  for (std::size_t k = 0; k < folds.size(); ++k) {
-    const std::size_t s = folds[k];
-    std::vector<std::string> names;
-    std::vector<double> p, c;
-    std::vector<const geometry::Trajectory*> inner_poses;
-    const Run* outer = nullptr;
-    for (std::size_t r = k * n; r < (k + 1) * n; ++r) {
-      if (runs[r].seq == s) {
-        outer = &runs[r];
-        continue;
+  if (!folds.empty()) {
+    std::vector<double> plain(n);
+    for (std::size_t t = 0; t < n; ++t) plain[t] = drive_drift(*train[t], read_odometry(job, train[t]->name()));
+    for (std::size_t k = 0; k < folds.size(); ++k) {
+      const std::size_t s = folds[k];
+      std::vector<std::string> names;
+      std::vector<double> p, c;
+      std::vector<const geometry::Trajectory*> inner_poses;
+      const Run* outer = nullptr;
+      for (std::size_t t = 0; t < n; ++t) {
+        const Run& run = runs[k * n + t];
+        if (t == s) {
+          outer = &run;
+          continue;
+        }
+        names.push_back(train[t]->name());
+        p.push_back(plain[t]);
+        c.push_back(run.drift);
+        inner_poses.push_back(&run.poses);
       }
-      names.push_back(train[runs[r].seq]->name());
-      p.push_back(plain[runs[r].seq]);
-      c.push_back(runs[r].drift);
-      inner_poses.push_back(&runs[r].poses);
+      write_fold(job, *train[s], inputs, *outer, names, p, c, inner_poses);
     }
-    write_fold(job, *train[s], inputs, *outer, names, p, c, inner_poses);
   }
+  for (std::size_t k = 0; k < tests.size(); ++k)
+    write_test_drive(job, *tests[k], test_inputs(job, train, *tests[k]), runs[folds.size() * n + k], train);
 }
 
 }  // namespace
@@ -350,6 +405,15 @@ std::string calibrate_state(const StageContext& ctx) {
     const fs::path file = stage_file(job, s->name(), kCalibrated);
     any = any || fs::exists(file);
     all = all && is_current(file, kCalibrated, *key);
+  }
+  for (const SequenceSource* t : test_drives(ctx)) {
+    const fs::path file = stage_file(job, t->name(), kCalibrated);
+    any = any || fs::exists(file);
+    try {
+      all = all && is_current(file, kCalibrated, stage_key(job.hash("calibrate"), test_inputs(job, train, *t)));
+    } catch (const InputError&) {
+      all = false;  // its scans' keypoints are missing
+    }
   }
   return all ? "complete" : any ? "stale" : "missing";
 }

@@ -84,16 +84,17 @@ struct TrainingDrive {
 };
 using TrainingDrives = std::map<std::string, TrainingDrive>;
 
-/// The calibrate stage's nested runs of one fold: per training drive (inner_sequences) its plain
-/// odometry's drift (stored beside them) and its odometry with the calibration of the drives
-/// other than it and the held-out one.
-struct NestedRuns {
+/// Runs of the calibrate stage that tell whether its calibration helps a drive it was not learned
+/// on: per training drive its plain odometry's drift and its odometry with a calibration learned
+/// without it. For a fold of `correct`, its nested runs (the calibration of the drives other than
+/// it and the held-out one); for `apply`, the folds' outer runs.
+struct EvidenceRuns {
   std::vector<const TrainingDrive*> drives;
   std::vector<double> plain_drift;
   std::vector<geometry::Trajectory> calibrated;
 };
-NestedRuns read_nested_runs(const io::H5Store& store, const TrainingDrives& drives) {
-  NestedRuns runs;
+EvidenceRuns read_nested_runs(const io::H5Store& store, const TrainingDrives& drives) {
+  EvidenceRuns runs;
   const std::vector<std::string> names = split_words(store.string_attribute(kCalibrated, "inner_sequences"));
   const io::RowMatrixXd inner = store.read_matrix(kCalibrated + "/inner_drift");
   if (inner.rows() != static_cast<Eigen::Index>(names.size()))
@@ -116,6 +117,27 @@ NestedRuns read_nested_runs(const io::H5Store& store, const TrainingDrives& driv
   return runs;
 }
 
+/// The calibrate stage's file of `seq`, checked complete for this job.
+io::H5Store open_calibrated(const Job& job, const std::string& stage, const std::string& seq) {
+  io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
+  if (!store.is_complete(kCalibrated, job.hash("calibrate")))
+    throw InputError(stage + " " + seq + ": no complete calibrate stage in " + store.path().string() +
+                     "; run `debias calibrate` first");
+  return store;
+}
+
+/// For `apply`: every training drive's outer run (its odometry with the calibration of all the
+/// other training drives), the same procedure a drive without ground truth gets with one drive more.
+EvidenceRuns read_outer_runs(const Job& job, const TrainingDrives& drives) {
+  EvidenceRuns runs;
+  for (const auto& [name, drive] : drives) {
+    runs.drives.push_back(&drive);
+    runs.plain_drift.push_back(drive_drift(*drive.source, drive.plain));
+    runs.calibrated.push_back(open_calibrated(job, "apply", name).read_poses(kCalibrated + "/poses"));
+  }
+  return runs;
+}
+
 /// One way the calibrate stage's runs may correct the held-out drive, with its nested evidence.
 struct CalibratedCandidate {
   std::string what;
@@ -125,7 +147,7 @@ struct CalibratedCandidate {
 
 /// The test of a candidate as it would be applied: each training drive's plain odometry moved
 /// calibrate.scale of the way toward its candidate trajectory, its drift against the plain one.
-CalibrationDecision test_as_applied(const Job& job, const NestedRuns& runs,
+CalibrationDecision test_as_applied(const Job& job, const EvidenceRuns& runs,
                                     const std::vector<geometry::Trajectory>& candidate) {
   std::vector<double> applied;
   for (std::size_t i = 0; i < runs.drives.size(); ++i)
@@ -137,7 +159,7 @@ CalibrationDecision test_as_applied(const Job& job, const NestedRuns& runs,
 /// The calibrated odometry corrected by the training drives' remaining error per metre. The
 /// evidence: each training drive's nested run corrected by the rate of the other training drives'
 /// nested runs (theirs saw its equations, never the held-out drive's).
-CalibratedCandidate with_constant(const Job& job, const NestedRuns& runs) {
+CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs) {
   std::vector<ErrorSum> sums;
   ErrorSum total;
   for (std::size_t i = 0; i < runs.drives.size(); ++i) {
@@ -157,22 +179,16 @@ CalibratedCandidate with_constant(const Job& job, const NestedRuns& runs) {
   return c;
 }
 
-/// Whether the held-out drive `seq` is corrected by its odometry rerun with the other drives'
-/// per-laser calibration (calibrate stage), alone or with the per-metre constant on top: where
-/// the training drives' nested runs, corrected as the held-out drive would be, pass the test
-/// and gained more than with the GP correction. `why` says which and why.
+/// Whether a drive is corrected by its odometry rerun with the calibration of drives other than
+/// it (calibrate stage), alone or with the per-metre constant on top: where the evidence runs,
+/// corrected as the drive would be, pass the test and gained more than the GP correction
+/// (`gp_gain`, its gain on comparable evidence). `why` says which and why.
 struct CalibratedChoice {
   std::optional<geometry::Trajectory> poses;
   std::string why;
 };
-CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq,
-                                   const TrainingDrives& drives) {
-  if (!job.calibrate.enabled) return {};
-  const io::H5Store store(stage_file(job, seq, kCalibrated), io::H5Store::Mode::kRead);
-  if (!store.is_complete(kCalibrated, job.hash("calibrate")))
-    throw InputError("correct " + seq + ": no complete calibrate stage in " + store.path().string() +
-                     "; run `debias calibrate` first");
-  const NestedRuns runs = read_nested_runs(store, drives);
+CalibratedChoice choose_calibrated(const Job& job, const EvidenceRuns& runs, double gp_gain,
+                                   const geometry::Trajectory& plain, const io::H5Store& store) {
   std::vector<CalibratedCandidate> candidates{
       {"calibration", test_as_applied(job, runs, runs.calibrated), geometry::Vec6::Zero()}};
   if (job.calibrate.constant) candidates.push_back(with_constant(job, runs));
@@ -185,18 +201,67 @@ CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const 
   CalibratedChoice out;
   if (!best) {
     out.why = "calibration not applied (" + weighed + ")";
-  } else if (const double gp_gain = job.calibrate.compare_with_gp ? gp_inner_gain(job, cv, seq) : 0.0;
-             best->decision.mean_gain <= gp_gain) {
-    out.why = fmt::format("the GP correction, its inner gain {:.1f} % over the {} at scale {} ({})", 100 * gp_gain,
-                          best->what, job.calibrate.scale, weighed);
+  } else if (job.calibrate.compare_with_gp && best->decision.mean_gain <= gp_gain) {
+    out.why = fmt::format("the GP correction, its gain {:.1f} % on the same drives over the {} at scale {} ({})",
+                          100 * gp_gain, best->what, job.calibrate.scale, weighed);
   } else {
     out.why = fmt::format("{} applied at scale {} ({})", best->what, job.calibrate.scale, weighed);
     geometry::Trajectory poses = store.read_poses(kCalibrated + "/poses");
     if (!best->rate.isZero()) poses = with_error_rate(poses, best->rate, job.cv.dofs, job.kappa);
-    out.poses = correction::blend_motions(drives.at(seq).plain, poses, job.calibrate.scale);
+    out.poses = correction::blend_motions(plain, poses, job.calibrate.scale);
   }
+  return out;
+}
+
+/// The held-out drive `seq` of `correct`: decided on its fold's nested runs.
+CalibratedChoice calibrated_choice(const Job& job, const io::H5Store& cv, const std::string& seq,
+                                   const TrainingDrives& drives) {
+  if (!job.calibrate.enabled) return {};
+  const io::H5Store store = open_calibrated(job, "correct", seq);
+  CalibratedChoice out =
+      choose_calibrated(job, read_nested_runs(store, drives), gp_inner_gain(job, cv, seq), drives.at(seq).plain, store);
   spdlog::info("correct {}: {}", seq, out.why);
   return out;
+}
+
+/// Algorithm 1 with the cv stage's predictions for the held-out drive `seq`.
+geometry::Trajectory gp_corrected(const Job& job, const io::H5Store& cv, const std::string& seq,
+                                  const geometry::Trajectory& odom) {
+  std::vector<Eigen::VectorXd> means, vars;
+  for (Dof d : job.cv.dofs) {
+    const std::string g = "cv/" + seq + "/" + to_string(d);
+    const auto m = cv.read_vector(g + "/mean"), v = cv.read_vector(g + "/var");
+    means.emplace_back(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+    vars.emplace_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    if (job.cv.selection_gated && !gate_shrinks(correction_from_string(cv.string_attribute(g, "correction")), job.cv))
+      vars.back().setZero();
+  }
+  const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
+  const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
+  return correction::apply_correction(odom, xi, job.kappa);
+}
+
+/// Every training drive with its plain odometry (what the calibrate candidates' tests read).
+TrainingDrives read_training_drives(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& with_truth) {
+  TrainingDrives drives;
+  for (const auto& s : with_truth) drives[s->name()] = {s.get(), read_odometry(job, s->name())};
+  return drives;
+}
+
+/// The mean relative drift gain of the cv stage's correction over the outer folds: what the GP
+/// gained on drives it was not trained on, the evidence `apply` weighs the calibration against.
+double gp_outer_gain(const Job& job, const io::H5Store& cv, const EvidenceRuns& outer) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < outer.drives.size(); ++i) {
+    const TrainingDrive& d = *outer.drives[i];
+    const double plain = outer.plain_drift[i];
+    const double gp = drive_drift(*d.source, gp_corrected(job, cv, d.source->name(), d.plain));
+    if (!(plain > 0) || !std::isfinite(gp)) continue;
+    sum += 1.0 - gp / plain;
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
 }
 
 }  // namespace
@@ -207,9 +272,8 @@ void run_correct(const StageContext& ctx) {
   io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
   if (!cv.is_complete("cv", job.hash("cv"))) throw InputError("correct: no complete cv stage in " + cv.path().string());
   const auto with_truth = ctx.with_ground_truth();
-  TrainingDrives drives;  // what the calibrate candidates' tests read, once for every fold
-  if (job.calibrate.enabled)
-    for (const auto& s : with_truth) drives[s->name()] = {s.get(), read_odometry(job, s->name())};
+  // What the calibrate candidates' tests read, once for every fold.
+  const TrainingDrives drives = job.calibrate.enabled ? read_training_drives(job, with_truth) : TrainingDrives{};
   for (const auto& seq : with_truth) {
     Inputs inputs;
     inputs.add("cv", cv_identity);
@@ -228,18 +292,7 @@ void run_correct(const StageContext& ctx) {
       continue;
     }
     const auto odom = read_odometry(job, seq->name());
-    std::vector<Eigen::VectorXd> means, vars;
-    for (Dof d : job.cv.dofs) {
-      const std::string g = "cv/" + seq->name() + "/" + to_string(d);
-      const auto m = cv.read_vector(g + "/mean"), v = cv.read_vector(g + "/var");
-      means.emplace_back(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
-      vars.emplace_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-      if (job.cv.selection_gated && !gate_shrinks(correction_from_string(cv.string_attribute(g, "correction")), job.cv))
-        vars.back().setZero();
-    }
-    const std::size_t rows = odom.size() - static_cast<std::size_t>(job.kappa);
-    const auto xi = assemble_xi_star(rows, job.cv.dofs, means, vars, job.cv.variance_gate);
-    const auto corrected = correction::apply_correction(odom, xi, job.kappa);
+    const auto corrected = gp_corrected(job, cv, seq->name(), odom);
     write_corrected(job, *seq, {kCorrected, "correct", "corrected"}, inputs, corrected, -1.0, false, calibrated.why);
     spdlog::info("correct {}: {} frames corrected with kappa {}", seq->name(), odom.size(), job.kappa);
   }
@@ -385,6 +438,24 @@ void predict_corrections(const TrainedModel& m, const SequenceData& data, std::v
   }
 }
 
+/// What apply's calibration decision reads once for all drives without ground truth.
+struct ApplyEvidence {
+  TrainingDrives drives;
+  EvidenceRuns outer;    // points into drives (a map's nodes stay where they are when it moves)
+  double gp_gain = 0.0;  // the cv stage's correction's mean gain over the same folds
+};
+ApplyEvidence read_apply_evidence(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& with_truth) {
+  const io::H5Store cv(cv_store_path(job), io::H5Store::Mode::kRead);
+  if (!cv.is_complete("cv", job.hash("cv")))
+    throw InputError("apply: stages.calibrate.enabled weighs the calibration against the cv stage's folds, and " +
+                     cv.path().string() + " has no complete cv stage; run `debias cv` first");
+  ApplyEvidence e;
+  e.drives = read_training_drives(job, with_truth);
+  e.outer = read_outer_runs(job, e.drives);
+  e.gp_gain = gp_outer_gain(job, cv, e.outer);
+  return e;
+}
+
 }  // namespace
 
 void run_apply(const StageContext& ctx) {
@@ -398,18 +469,44 @@ void run_apply(const StageContext& ctx) {
                      std::to_string(trained.kappa) + ", the job uses " + std::to_string(job.kappa));
   }
   const std::string model = model_identity(model_path);
+  // With the calibrate stage on, the training drives' outer runs are the evidence whether a drive
+  // without ground truth takes the calibration of them all, weighed against what the GP gained on
+  // the same folds; read when the first sequence needs them.
+  const auto with_truth = ctx.with_ground_truth();
+  std::optional<ApplyEvidence> evidence;
   for (const auto& seq : ctx.selected()) {
     if (seq->has_ground_truth() && !ctx.options.sequence) continue;  // training sequences: see cv
     Inputs inputs;
     inputs.add("model", model);
     inputs.add_file("extract", stage_file(job, seq->name(), kExtract), kExtract, "run `debias extract` first");
     inputs.add_file("odometry", stage_file(job, seq->name(), kOdometry), kOdometry, "run `debias odometry` first");
+    const bool calibrate = job.calibrate.enabled && !seq->has_ground_truth() && with_truth.size() >= 2;
+    if (calibrate) {
+      inputs.add("decision", job.hash("correct"));  // calibrate's test settings, the cv folds
+      inputs.add("calibrated", identity_or_none(stage_file(job, seq->name(), kCalibrated), kCalibrated));
+      for (const auto& s : with_truth)
+        inputs.add(s->name() + "/calibrated", identity_or_none(stage_file(job, s->name(), kCalibrated), kCalibrated));
+    }
     if (!ctx.options.force &&
         is_current(stage_file(job, seq->name(), kApplied), kApplied, stage_key(job.hash("cv"), inputs))) {
       spdlog::info("apply {}: complete for this job, skipped", seq->name());
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
+    std::string why;
+    if (calibrate) {
+      if (!evidence) evidence = read_apply_evidence(job, with_truth);
+      const io::H5Store store = open_calibrated(job, "apply", seq->name());
+      const CalibratedChoice choice =
+          choose_calibrated(job, evidence->outer, evidence->gp_gain, read_odometry(job, seq->name()), store);
+      spdlog::info("apply {}: {}", seq->name(), choice.why);
+      if (choice.poses) {
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, *choice.poses, secs, true, choice.why);
+        continue;
+      }
+      why = choice.why;
+    }
     SequenceData data = load_sequence_data(job, seq->name(), false,
                                            std::set<std::string>(trained.features.begin(), trained.features.end()),
                                            trained.window, trained.smoothing, trained.slow_average);
@@ -435,7 +532,7 @@ void run_apply(const StageContext& ctx) {
     const auto xi = assemble_xi_star(rows, trained.dofs, means, vars, job.cv.variance_gate);
     const auto corrected = correction::apply_correction(odom, xi, trained.kappa);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs);
+    write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs, false, why);
     const io::H5Store store(stage_file(job, seq->name(), kOdometry), io::H5Store::Mode::kRead);
     const double odo_secs =
         store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;

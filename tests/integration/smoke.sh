@@ -29,7 +29,7 @@ grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun r
 # its odometry and the nested runs' drift; correct states its decision; a rerun skips it.
 # compare_with_gp off, so that the calibrated path (blended at calibrate.scale) is taken where accepted.
 cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibrate.compare_with_gp=false
-     --set stages.calibrate.constant=false --set stages.calibrate.scale=0.5 --stages calibrate,correct,report)
+     --set stages.calibrate.constant=false --set stages.calibrate.scale=0.5 --stages calibrate,correct,apply,report)
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate.log" || { tail -20 "$out/calibrate.log"; exit 1; }
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate-rerun.log"
 grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-rerun.log" ||
@@ -67,6 +67,21 @@ for s in seqs:
         assert half > 1e-3 and abs(np.linalg.norm(applied - plain) - half) < 0.3 * half, f"{s}: not halfway"
         applied_any = True
 assert applied_any, "no held-out drive took the calibration"
+# The drive without ground truth: its odometry with every training drive's calibration, and
+# apply's decision from the folds' outer runs, stated, and as applied (halfway at scale 0.5).
+g = h5py.File(f"{store}/t00/calibrated.h5", "r")["calibrated"]
+odo = h5py.File(f"{store}/t00/odometry.h5", "r")["odometry/poses"]
+assert g["poses"].shape == odo.shape, f"t00: calibrated poses {g['poses'].shape}"
+names = g.attrs["training_sequences"]
+assert sorted((names.decode() if isinstance(names, bytes) else names).split()) == sorted(seqs), names
+a = h5py.File(f"{store}/t00/applied.h5", "r")["applied"]
+source, why = (v.decode() if isinstance(v, bytes) else v for v in (a.attrs["source"], a.attrs["calibration"]))
+assert (source == "calibration") == why.startswith("calibration applied at scale"), f"t00: {source} but {why}"
+print(f"apply t00: {source}: {why}")
+if source == "calibration":
+    plain, full, applied = odo[-1][:3, 3], g["poses"][-1][:3, 3], a["poses"][-1][:3, 3]
+    half = np.linalg.norm(full - plain) / 2
+    assert half > 1e-3 and abs(np.linalg.norm(applied - plain) - half) < 0.3 * half, "t00: not halfway"
 PY
 # With the per-metre constant as a second candidate (stages.calibrate.constant, opt-in) the
 # correct stage alone reruns; whichever it applies, it says which and why.
