@@ -10,6 +10,10 @@ dataset:
   sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10"]
   test_sequences: ["11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21"]
 stages:
+  # Not yet measured on real ground truth (KITTI's GPS/INS poses carry centimetres of error, at
+  # which the per-laser equations are learned), and n(n-1) extra full-length odometry runs.
+  calibrate:
+    enabled: false
   extract:
     eps_intensity: auto
     eps_planarity: auto

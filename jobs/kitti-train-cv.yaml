@@ -10,6 +10,10 @@ dataset:
   sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10"]
   vertical_angle_correction_deg: 0.0   # 0.205 = KISS-ICP's fix; off is the paper's setting
 stages:
+  # Not yet measured on real ground truth (KITTI's GPS/INS poses carry centimetres of error, at
+  # which the per-laser equations are learned), and n(n-1) extra full-length odometry runs.
+  calibrate:
+    enabled: false
   extract:
     eps_intensity: auto
     eps_planarity: auto

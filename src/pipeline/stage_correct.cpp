@@ -438,6 +438,34 @@ void predict_corrections(const TrainedModel& m, const SequenceData& data, std::v
   }
 }
 
+/// Algorithm 1 with model.h5's predictions for `seq`, scaled back to the effect training validated.
+geometry::Trajectory model_corrected(const Job& job, const TrainedModel& trained, const SequenceSource& seq) {
+  SequenceData data = load_sequence_data(job, seq.name(), false,
+                                         std::set<std::string>(trained.features.begin(), trained.features.end()),
+                                         trained.window, trained.smoothing, trained.slow_average);
+  data.Tr = seq.Tr();                                // the effect is measured in the camera frame, as train measured it
+  const geometry::Trajectory& odom = data.odometry;  // read with the inputs
+  std::vector<Eigen::VectorXd> means, vars;
+  predict_corrections(trained, data, means, vars);
+  for (std::size_t k = 0; k < means.size(); ++k)
+    if (!gate_shrinks(trained.choices[k], job.cv)) vars[k].setZero();
+  const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
+  const double effect = job.cv.selection_effect_limit > 0 && std::isfinite(trained.validated_effect)
+                            ? correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0),
+                                                trained.kappa)
+                            : std::numeric_limits<double>::quiet_NaN();  // no limit: nothing to measure
+  if (const double f = validated_effect_factor(effect, trained.validated_effect, job.cv.selection_effect_limit);
+      f < 1.0) {
+    for (auto& m : means) m *= f;
+    spdlog::info(
+        "apply {}: correction scaled by {:.3g}: it would move the trajectory by {:.3g} %, training "
+        "validated at most {:.3g} %",
+        seq.name(), f, effect, trained.validated_effect);
+  }
+  const auto xi = assemble_xi_star(rows, trained.dofs, means, vars, job.cv.variance_gate);
+  return correction::apply_correction(odom, xi, trained.kappa);
+}
+
 /// What apply's calibration decision reads once for all drives without ground truth.
 struct ApplyEvidence {
   TrainingDrives drives;
@@ -507,36 +535,13 @@ void run_apply(const StageContext& ctx) {
       }
       why = choice.why;
     }
-    SequenceData data = load_sequence_data(job, seq->name(), false,
-                                           std::set<std::string>(trained.features.begin(), trained.features.end()),
-                                           trained.window, trained.smoothing, trained.slow_average);
-    data.Tr = seq->Tr();  // the effect is measured in the camera frame, as train measured it
-    const geometry::Trajectory& odom = data.odometry;  // read with the inputs
-    std::vector<Eigen::VectorXd> means, vars;
-    predict_corrections(trained, data, means, vars);
-    for (std::size_t k = 0; k < means.size(); ++k)
-      if (!gate_shrinks(trained.choices[k], job.cv)) vars[k].setZero();
-    const std::size_t rows = odom.size() - static_cast<std::size_t>(trained.kappa);
-    const double effect = job.cv.selection_effect_limit > 0 && std::isfinite(trained.validated_effect)
-                              ? correction_effect(data, assemble_xi_star(rows, trained.dofs, means, vars, 0.0),
-                                                  trained.kappa)
-                              : std::numeric_limits<double>::quiet_NaN();  // no limit: nothing to measure
-    if (const double f = validated_effect_factor(effect, trained.validated_effect, job.cv.selection_effect_limit);
-        f < 1.0) {
-      for (auto& m : means) m *= f;
-      spdlog::info(
-          "apply {}: correction scaled by {:.3g}: it would move the trajectory by {:.3g} %, training "
-          "validated at most {:.3g} %",
-          seq->name(), f, effect, trained.validated_effect);
-    }
-    const auto xi = assemble_xi_star(rows, trained.dofs, means, vars, job.cv.variance_gate);
-    const auto corrected = correction::apply_correction(odom, xi, trained.kappa);
+    const geometry::Trajectory corrected = model_corrected(job, trained, *seq);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_corrected(job, *seq, {kApplied, "apply", "applied"}, inputs, corrected, secs, false, why);
     const io::H5Store store(stage_file(job, seq->name(), kOdometry), io::H5Store::Mode::kRead);
     const double odo_secs =
         store.has_attribute(kOdometry, "seconds") ? store.double_attribute(kOdometry, "seconds") : 0.0;
-    spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), odom.size(),
+    spdlog::info("apply {}: corrected {} frames in {:.3f} s ({:.2f} % of odometry time)", seq->name(), corrected.size(),
                  secs, odo_secs > 0 ? 100.0 * secs / odo_secs : 0.0);
   }
 }

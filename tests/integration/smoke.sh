@@ -24,10 +24,13 @@ grep -q "cv: complete for this job, skipped" "$out/rerun.log" || { echo "rerun r
 # schemas/store.md promises software_version on every file's root, model.h5 included.
 /usr/bin/python3 -c "import h5py, sys; sys.exit('software_version' not in h5py.File(sys.argv[1], 'r').attrs)" \
   "$out/model.h5" || { echo "model.h5 has no software_version"; exit 1; }
-# calibrate (opt-in): on the same stores only calibrate, correct and report run; each training
-# drive's per-laser equations at its truth, and per held-out drive the calibration of the others,
-# its odometry and the nested runs' drift; correct states its decision; a rerun skips it.
-# compare_with_gp off, so that the calibrated path (blended at calibrate.scale) is taken where accepted.
+# calibrate (on by default, so the first run computed it): each training drive's per-laser
+# equations at its truth, and per held-out drive the calibration of the others, its odometry and
+# the nested runs' drift; correct states its decision. With the correct stage's settings changed
+# (compare_with_gp off, so that the calibrated path, blended at calibrate.scale, is taken where
+# accepted) the calibrate stage is still current and skipped.
+grep -q "stage calibrate" "$out/run.log" && ! grep -q "calibrate: off" "$out/run.log" ||
+  { echo "the default run did not run the calibrate stage"; exit 1; }
 cal=(--set output="$out" --set stages.calibrate.enabled=true --set stages.calibrate.compare_with_gp=false
      --set stages.calibrate.constant=false --set stages.calibrate.scale=0.5 --stages calibrate,correct,apply,report)
 "$debias" run "$src/jobs/smoke.yaml" "${cal[@]}" 2> "$out/calibrate.log" || { tail -20 "$out/calibrate.log"; exit 1; }
@@ -36,7 +39,7 @@ grep -q "calibrate: every fold complete for this job, skipped" "$out/calibrate-r
   { echo "rerun recomputed calibrate"; cat "$out/calibrate-rerun.log"; exit 1; }
 "$debias" status "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=true | grep -q "calibrate complete" ||
   { echo "status does not show the calibrate stage complete"; exit 1; }
-"$debias" status "$src/jobs/smoke.yaml" --set output="$out" | grep -q "calibrate off" ||
+"$debias" status "$src/jobs/smoke.yaml" --set output="$out" --set stages.calibrate.enabled=false | grep -q "calibrate off" ||
   { echo "status does not show the calibrate stage off"; exit 1; }
 /usr/bin/python3 - "$out/store" s00 s01 s02 s03 <<'PY'
 import sys, h5py, numpy as np

@@ -214,7 +214,12 @@ struct CvStage {
 /// which no test on the training drives can see), at n(n-1) extra odometry runs a job
 /// (results/suite/calibration.md).
 struct CalibrateStage {
-  bool enabled = false;
+  /// On since session 17: over the suite's seventeen simulated configurations the stage lifts
+  /// the mean capture of the oracle's gain from 22 to 39 % with every configuration within the
+  /// do-no-harm checks (results/suite/calibration.md). Its cost is n(n-1) + n extra odometry
+  /// runs for n training drives (plus one per drive without ground truth); the real-KITTI jobs
+  /// turn it off until it is measured on real ground truth.
+  bool enabled = true;
   double gate = 0.5;  ///< [m] match distance at a ground-truth pose (the residuals are the sensor's error)
   int passes = 2;     ///< over each drive at its truth, each corrected by the drive's estimate from the last
   /// [m] keypoints nearer than this teach no laser (0 = all). Within a few metres the lowest
