@@ -191,7 +191,17 @@ CalibratedChoice choose_calibrated(const Job& job, const EvidenceRuns& runs, dou
                                    const geometry::Trajectory& plain, const io::H5Store& store) {
   std::vector<CalibratedCandidate> candidates{
       {"calibration", test_as_applied(job, runs, runs.calibrated), geometry::Vec6::Zero()}};
-  if (job.calibrate.constant) candidates.push_back(with_constant(job, runs));
+  if (job.calibrate.constant) {
+    candidates.push_back(with_constant(job, runs));
+    // The constant refines the calibration: where the calibration alone fails its test, the
+    // rate learned on top of it is not taken either (the suite's two drives it made worse, hills
+    // and an almost ideal sensor's 06, were each such a fold; results/suite/calibration.md).
+    CalibrationDecision& d = candidates.back().decision;
+    if (d.accepted && !candidates.front().decision.accepted) {
+      d.accepted = false;
+      d.reason += ", but the calibration it refines was refused";
+    }
+  }
   const CalibratedCandidate* best = nullptr;
   std::string weighed;  // every candidate's evidence, so the file says what was passed over too
   for (const CalibratedCandidate& c : candidates) {
