@@ -75,6 +75,35 @@ CLI::App* add_stage(CLI::App& app, const std::string& name, const std::string& h
   return cmd;
 }
 
+// The stages a scheduler's fold unit runs for one held-out sequence (--fold).
+void add_fold_commands(CLI::App& app) {
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "cv",
+                          "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5; "
+                          "folds already computed by --fold are merged without refitting",
+                          args);
+    auto* fold = cmd->add_option("--fold", args->fold,
+                                 "only the fold holding out this sequence (all its DOF) -> store/cv/<seq>.h5");
+    cmd->add_flag("--merge", args->merge,
+                  "only combine the complete folds of store/cv/ into store/cv.h5; fails if one is missing")
+        ->excludes(fold);
+    cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"cv"}); });
+  }
+  {
+    auto args = std::make_shared<PipelineArgs>();
+    auto* cmd = add_stage(app, "calibrate",
+                          "per-laser errors learned on the training drives at their truth, each held-out drive's "
+                          "odometry rerun with them -> store/<seq>/lasers.h5, store/<seq>/calibrated.h5; "
+                          "--sequence: that drive's equations only",
+                          args);
+    cmd->add_option("--fold", args->fold,
+                    "only the fold holding out this sequence (or a drive without ground truth's run); every "
+                    "training drive's equations must be there");
+    cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"calibrate"}); });
+  }
+}
+
 }  // namespace
 
 void add_pipeline_commands(CLI::App& app) {
@@ -87,9 +116,6 @@ void add_pipeline_commands(CLI::App& app) {
       {"odometry",
        "lidar odometry per sequence (sequences in parallel) -> store/<seq>/odometry.h5, poses/odometry/<seq>.txt"},
       {"errors", "kappa-window odometry errors against ground truth -> store/<seq>/errors.h5"},
-      {"calibrate",
-       "per-laser errors learned on the training drives at their truth, each held-out drive's odometry rerun "
-       "with them -> store/<seq>/lasers.h5, store/<seq>/calibrated.h5"},
       {"correct",
        "Algorithm 1 with the cross-validated predictions -> store/<seq>/corrected.h5, poses/corrected/<seq>.txt"},
       {"train", "fit one GP per corrected DOF on every sequence with ground truth -> model.h5"},
@@ -105,19 +131,7 @@ void add_pipeline_commands(CLI::App& app) {
       pipeline::run_job(job, options(*args), {name});
     });
   }
-  {
-    auto args = std::make_shared<PipelineArgs>();
-    auto* cmd = add_stage(app, "cv",
-                          "leave-one-sequence-out GP cross-validation, (fold, DOF) in parallel -> store/cv.h5; "
-                          "folds already computed by --fold are merged without refitting",
-                          args);
-    auto* fold = cmd->add_option("--fold", args->fold,
-                                 "only the fold holding out this sequence (all its DOF) -> store/cv/<seq>.h5");
-    cmd->add_flag("--merge", args->merge,
-                  "only combine the complete folds of store/cv/ into store/cv.h5; fails if one is missing")
-        ->excludes(fold);
-    cmd->callback([args] { pipeline::run_job(load(*args), options(*args), {"cv"}); });
-  }
+  add_fold_commands(app);
   {
     auto args = std::make_shared<PipelineArgs>();
     auto* cmd =

@@ -78,10 +78,11 @@ void check_kappa(const StageContext& ctx) {
 
 // The lock of a unit run (one sequence's per-sequence stages, one cv fold), "" for the folder.
 std::string lock_unit(const StageOptions& options, const std::vector<std::string>& stages) {
-  if (options.fold && stages == std::vector<std::string>{"cv"}) return "fold-" + *options.fold;
+  if (options.fold && (stages == std::vector<std::string>{"cv"} || stages == std::vector<std::string>{"calibrate"}))
+    return "fold-" + *options.fold;
   if (!options.sequence || stages.empty()) return "";
   for (const auto& s : stages)
-    if (s != "extract" && s != "odometry" && s != "errors") return "";
+    if (s != "extract" && s != "odometry" && s != "errors" && s != "calibrate") return "";  // calibrate: S's equations
   return "sequence-" + *options.sequence;
 }
 
@@ -112,7 +113,8 @@ void run_stage(const std::string& name, const StageContext& ctx) {
 
 void run_job(const Job& job, const StageOptions& options, const std::vector<std::string>& stages) {
   check_stage_names(stages);
-  if (options.fold && stages != std::vector<std::string>{"cv"}) throw InputError("--fold is an option of the cv stage");
+  if (options.fold && stages != std::vector<std::string>{"cv"} && stages != std::vector<std::string>{"calibrate"})
+    throw InputError("--fold is an option of the cv and calibrate stages");
   prepare_output(job);
   // A unit (one sequence's per-sequence stages, one cv fold) writes only its own files, so units
   // of one output run side by side, as a scheduler starts them.

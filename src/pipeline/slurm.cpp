@@ -219,7 +219,7 @@ Batch sequence_batch(const Job& job, const SubmitOptions& o, const UnitStates& u
     if (!units.sequence_complete[i]) seqs.tasks.push_back(i);
   seqs.body = "# Array index -> sequence: the job's sequences in order.\n" + table_lines("sequences", units.sequences) +
               "exec " + debias_command(job, o, "run") +
-              " --stages extract,odometry,errors --sequence \"${sequences[$SLURM_ARRAY_TASK_ID]}\"\n";
+              " --stages extract,odometry,errors,calibrate --sequence \"${sequences[$SLURM_ARRAY_TASK_ID]}\"\n";
   return seqs;
 }
 
@@ -229,8 +229,11 @@ Batch fold_batch(const Job& job, const SubmitOptions& o, const UnitStates& units
   for (std::size_t i = 0; i < units.folds.size(); ++i)
     if (!units.fold_complete[i]) folds.tasks.push_back(i);
   folds.body = "# Array index -> held-out sequence: the job's sequences with ground truth in order.\n" +
-               table_lines("folds", units.folds) + "exec " + debias_command(job, o, "cv") +
-               " --fold \"${folds[$SLURM_ARRAY_TASK_ID]}\"\n";
+               table_lines("folds", units.folds) + debias_command(job, o, "cv") +
+               " --fold \"${folds[$SLURM_ARRAY_TASK_ID]}\" || exit $?\n";
+  // The calibrate stage's fold: the held-out drive's odometry with the other drives' calibration
+  // and the nested runs (the sequence units wrote every drive's equations).
+  folds.body += "exec " + debias_command(job, o, "calibrate") + " --fold \"${folds[$SLURM_ARRAY_TASK_ID]}\"\n";
   return folds;
 }
 

@@ -286,11 +286,11 @@ Inputs test_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSou
   return inputs;
 }
 
-// The drives without ground truth that calibrate writes a file for (those --sequence selects).
+// The drives without ground truth that calibrate writes a file for (the one --fold names).
 std::vector<const SequenceSource*> test_drives(const StageContext& ctx) {
   std::vector<const SequenceSource*> out;
   for (const auto& s : ctx.sequences)
-    if (!s->has_ground_truth() && (!ctx.options.sequence || *ctx.options.sequence == s->name())) out.push_back(s.get());
+    if (!s->has_ground_truth() && (!ctx.options.fold || *ctx.options.fold == s->name())) out.push_back(s.get());
   return out;
 }
 
@@ -304,7 +304,7 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
   const std::string key = stage_key(job.hash("calibrate"), inputs);
   std::vector<std::size_t> folds;
   for (std::size_t s = 0; s < n; ++s) {
-    if (ctx.options.sequence && *ctx.options.sequence != train[s]->name()) continue;
+    if (ctx.options.fold && *ctx.options.fold != train[s]->name()) continue;
     if (ctx.options.force || !is_current(stage_file(job, train[s]->name(), kCalibrated), kCalibrated, key))
       folds.push_back(s);
   }
@@ -364,6 +364,46 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
 
 }  // namespace
 
+namespace {
+
+// What a drive's equations depend on: its keypoints and its ground truth.
+Inputs lasers_inputs(const Job& job, const SequenceSource& seq) {
+  Inputs inputs;
+  inputs.add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
+  inputs.add("truth", seq.input_identity());
+  return inputs;
+}
+
+bool lasers_current(const Job& job, const SequenceSource& seq) {
+  try {
+    return is_current(stage_file(job, seq.name(), kLasers), kLasers,
+                      stage_key(job.hash("calibrate"), lasers_inputs(job, seq)));
+  } catch (const InputError&) {
+    return false;  // its keypoints are missing
+  }
+}
+
+// --fold names a sequence of the job, and every training drive's equations are there.
+void check_fold(const StageContext& ctx, const std::vector<std::shared_ptr<SequenceSource>>& train) {
+  const Job& job = ctx.job;
+  std::string names;
+  bool known = false;
+  for (const auto& s : ctx.sequences) {
+    known = known || s->name() == *ctx.options.fold;
+    names += (names.empty() ? "" : " ") + s->name();
+  }
+  if (!known)
+    throw InputError("calibrate --fold " + *ctx.options.fold + ": not a sequence of this job (" + names + ")");
+  std::string missing;
+  for (const auto& s : train)
+    if (!lasers_current(job, *s)) missing += (missing.empty() ? "" : " ") + s->name();
+  if (!missing.empty())
+    throw InputError("calibrate --fold " + *ctx.options.fold + ": no current per-laser equations of " + missing +
+                     "; run `debias calibrate --sequence` on each, or `debias calibrate`");
+}
+
+}  // namespace
+
 void run_calibrate(const StageContext& ctx) {
   const Job& job = ctx.job;
   if (!job.calibrate.enabled) {
@@ -374,21 +414,46 @@ void run_calibrate(const StageContext& ctx) {
   const std::size_t n = train.size();
   const std::string hash = job.hash("calibrate");
   // Each drive at its truth: its equations (cheap next to an odometry run; no optimisation).
-  std::vector<Inputs> lasers_inputs(n);
+  // With --sequence (a scheduler's sequence unit) only that drive's, with --fold none.
+  const std::optional<std::string>& only = ctx.options.sequence;
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     const SequenceSource& seq = *train[i];
-    lasers_inputs[i].add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
-    lasers_inputs[i].add("truth", seq.input_identity());
-    const fs::path file = stage_file(job, seq.name(), kLasers);
-    if (!ctx.options.force && is_current(file, kLasers, stage_key(hash, lasers_inputs[i]))) {
+    if ((only && *only != seq.name()) || ctx.options.fold) return;
+    const Inputs inputs = lasers_inputs(job, seq);
+    if (!ctx.options.force && is_current(stage_file(job, seq.name(), kLasers), kLasers, stage_key(hash, inputs))) {
       spdlog::info("calibrate {}: its equations are complete for this job, skipped", seq.name());
       return;
     }
-    write_equations(job, seq, lasers_inputs[i], hash, equations_at_truth(job, seq));
+    write_equations(job, seq, inputs, hash, equations_at_truth(job, seq));
   });
+  if (only) {
+    spdlog::info("calibrate {}: its equations only (--sequence); its fold: `debias calibrate --fold {}`", *only, *only);
+    return;
+  }
+  // A fold (or a drive without ground truth's run) needs every training drive's equations.
+  if (ctx.options.fold) check_fold(ctx, train);
   std::vector<Equations> eq(n);
   for (std::size_t i = 0; i < n; ++i) eq[i] = read_equations(job, train[i]->name());
   run_folds(ctx, train, eq, fold_inputs(job, train));
+}
+
+std::string calibrate_fold_state(const StageContext& ctx, const SequenceSource& seq) {
+  const Job& job = ctx.job;
+  if (!job.calibrate.enabled) return "n/a";
+  const auto train = ctx.with_ground_truth();
+  const fs::path file = stage_file(job, seq.name(), kCalibrated);
+  try {
+    const Inputs inputs = seq.has_ground_truth() ? fold_inputs(job, train) : test_inputs(job, train, seq);
+    for (const auto& s : train)
+      if (!lasers_current(job, *s)) throw InputError("");
+    if (is_current(file, kCalibrated, stage_key(job.hash("calibrate"), inputs))) return "complete";
+  } catch (const InputError&) {
+  }
+  return fs::exists(file) ? "stale" : "missing";
+}
+
+bool calibrate_equations_done(const Job& job, const SequenceSource& seq) {
+  return !job.calibrate.enabled || !seq.has_ground_truth() || lasers_current(job, seq);
 }
 
 std::string calibrate_state(const StageContext& ctx) {

@@ -40,6 +40,14 @@ geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const ge
 /// complete, stale or missing for the calibrate stage's fold files of this job; off when disabled.
 std::string calibrate_state(const StageContext& ctx);
 
+/// complete, stale or missing for the calibrate stage's file of one sequence (the fold holding
+/// it out, or a drive without ground truth's run); n/a when the stage is off.
+std::string calibrate_fold_state(const StageContext& ctx, const SequenceSource& seq);
+
+/// Whether a sequence unit's part of the calibrate stage is done: its drive's equations at its
+/// truth (true when the stage is off or the sequence has no ground truth).
+bool calibrate_equations_done(const Job& job, const SequenceSource& seq);
+
 /// `plain[i]`, `calibrated[i]`: training drive i's t_err without and with the calibration of
 /// the drives other than it and the held-out one. Drives without a defined drift (no 100 m
 /// segment) are left out. Accepted when at least min_sequences - 1 drives count, none got worse

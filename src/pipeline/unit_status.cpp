@@ -1,6 +1,7 @@
 #include "unit_status.hpp"
 
 #include "debias/base/error.hpp"
+#include "stage_calibrate.hpp"
 #include "stage_common.hpp"
 #include "stage_files.hpp"
 #include "store_layout.hpp"
@@ -80,6 +81,7 @@ UnitStates unit_states(const StageContext& ctx) {
       const std::string state = sequence_stage_state(ctx.job, *s, stage);
       complete = complete && (state == "complete" || state == "n/a");
     }
+    complete = complete && calibrate_equations_done(ctx.job, *s);
     u.sequences.push_back(s->name());
     u.sequence_complete.push_back(complete);
     all = all && complete;
@@ -88,7 +90,9 @@ UnitStates unit_states(const StageContext& ctx) {
     for (const auto& s : ctx.with_ground_truth()) {
       u.folds.push_back(s->name());
       // A fold merged into a current cv.h5 is done even if its own file went away.
-      u.fold_complete.push_back(fold_state(ctx, s->name()) == "complete" || run_stage_state(ctx, "cv") == "complete");
+      const bool cv = fold_state(ctx, s->name()) == "complete" || run_stage_state(ctx, "cv") == "complete";
+      const std::string calibrate = calibrate_fold_state(ctx, *s);
+      u.fold_complete.push_back(cv && (calibrate == "complete" || calibrate == "n/a"));
     }
   }
   u.finish_complete = all && run_stage_state(ctx, "report") == "complete" &&

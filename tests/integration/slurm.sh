@@ -125,6 +125,19 @@ echo "case 1: through slurm in $(( $(date +%s) - start )) s"
 identical "$tmp/one"
 "$debias" status "$job" --set output="$tmp/one" "${sets[@]}" --engine slurm
 grep -q "cv: .* folds from" "$tmp/one/slurm/logs/"finish-*.log || { echo "the finish unit did not merge the folds"; exit 1; }
+# The calibrate stage in units too: each sequence unit its drive's equations, each fold unit its
+# fold's odometry runs; the finish unit only the drive without ground truth's run.
+for s in s00 s01 s02 s03; do
+  grep -q "calibrate $s: .*(the correct stage decides)" "$tmp/one/slurm/logs/"folds-*.log ||
+    { echo "no fold unit computed calibrate's fold $s"; show_logs "$tmp/one"; exit 1; }
+done
+if grep -q "(the correct stage decides)" "$tmp/one/slurm/logs/"{finish,sequences}-*.log; then
+  echo "a sequence or the finish unit computed a calibrate fold"; exit 1
+fi
+grep -q "calibrate s02: its equations only" "$tmp/one/slurm/logs/"sequences-*.log ||
+  { echo "s02's sequence unit did not write its equations"; exit 1; }
+grep -q "calibrate t00: odometry with the calibration of 4 training drives" "$tmp/one/slurm/logs/"finish-*.log ||
+  { echo "the finish unit did not run t00 with the calibration"; exit 1; }
 "$debias" submit "$job" --set output="$tmp/one" "${sets[@]}" | grep -q "nothing submitted" || {
   echo "a complete job was submitted again"; exit 1; }
 
