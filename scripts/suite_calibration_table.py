@@ -56,7 +56,7 @@ def main():
     ap.add_argument("jobs", nargs="+")
     a = ap.parse_args()
     variants = a.variants.split(",")
-    print("| configuration | uncorrected | default (GP) | " + " | ".join(f"`{v}`" for v in variants) + " |")
+    print("| configuration | uncorrected | default | " + " | ".join(f"`{v}`" for v in variants) + " |")
     print("|---|---|---|" + "---|" * len(variants))
     fails = {v: [] for v in ["default"] + variants}
     for job in a.jobs:

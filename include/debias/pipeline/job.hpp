@@ -247,9 +247,10 @@ struct CalibrateStage {
   /// the training drives' remaining window error per metre on the corrected DOF (their nested
   /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
   /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
-  /// Off by default: over the suite (min_range 8, scale 0.5) it lifts the mean capture of the
-  /// oracle's gain from 32 to 37 %, but makes worlds-mixed-speed's hills worse, a drive unlike
-  /// each of its flat training drives (results/suite/calibration.md).
+  /// Not taken in a fold whose calibration alone fails its test. Off by default: over the suite
+  /// (scale 1) it lifts the mean capture of the oracle's gain from 39 to 43 % (49 % without that
+  /// rule), but makes worlds-turns' 08 26 % worse, a turning stretch unlike its training loops
+  /// (results/suite/calibration.md).
   bool constant = false;
 };
 
