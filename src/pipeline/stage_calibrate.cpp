@@ -191,6 +191,14 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
   return d;
 }
 
+CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined) {
+  if (refined.accepted && !base.accepted) {
+    refined.accepted = false;
+    refined.reason += ", but the calibration it refines was refused";
+  }
+  return refined;
+}
+
 ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory& poses, int kappa) {
   ErrorSum s;
   for (const geometry::Vec6& xi : correction::kappa_window_errors(truth, poses, kappa)) s.xi += xi;

@@ -37,6 +37,11 @@ ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory
 geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const geometry::Vec6& rate,
                                      const std::vector<correction::Dof>& dofs, int kappa);
 
+/// A candidate that refines another (the per-metre constant on top of the calibration) is taken
+/// only where the one it refines passed its own test: `refined`, refused with the reason where
+/// `base` was refused.
+CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined);
+
 /// complete, stale or missing for the calibrate stage's fold files of this job; off when disabled.
 std::string calibrate_state(const StageContext& ctx);
 

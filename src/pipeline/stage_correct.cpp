@@ -196,11 +196,7 @@ CalibratedChoice choose_calibrated(const Job& job, const EvidenceRuns& runs, dou
     // The constant refines the calibration: where the calibration alone fails its test, the
     // rate learned on top of it is not taken either (the suite's two drives it made worse, hills
     // and an almost ideal sensor's 06, were each such a fold; results/suite/calibration.md).
-    CalibrationDecision& d = candidates.back().decision;
-    if (d.accepted && !candidates.front().decision.accepted) {
-      d.accepted = false;
-      d.reason += ", but the calibration it refines was refused";
-    }
+    candidates.back().decision = refine_decision(candidates.front().decision, candidates.back().decision);
   }
   const CalibratedCandidate* best = nullptr;
   std::string weighed;  // every candidate's evidence, so the file says what was passed over too

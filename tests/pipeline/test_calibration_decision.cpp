@@ -47,6 +47,24 @@ TEST(CalibrationDecision, ADriveLikeNoneOfTheTrainingOnesIsNotRiskedOnSpreadEvid
   EXPECT_NE(d.reason.find("bound a new drive's at +18.4 %"), std::string::npos) << d.reason;
 }
 
+TEST(CalibrationDecision, ARefinementIsTakenOnlyOnAnAcceptedBase) {
+  // The constant on top gains 40 % on every training drive; the calibration alone made one 6 % worse.
+  const CalibrationDecision base = decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, CalibrateStage{});
+  const CalibrationDecision refined =
+      decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.6, 0.3, 0.48, 0.24}, CalibrateStage{});
+  ASSERT_FALSE(base.accepted);
+  ASSERT_TRUE(refined.accepted) << refined.reason;
+  const CalibrationDecision d = refine_decision(base, refined);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NEAR(d.mean_gain, 0.4, 1e-12) << "the evidence is kept, only the verdict changes";
+  EXPECT_NE(d.reason.find("the calibration it refines was refused"), std::string::npos) << d.reason;
+  const CalibrationDecision good_base =
+      decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.9, 0.45, 0.7, 0.35}, CalibrateStage{});
+  ASSERT_TRUE(good_base.accepted) << good_base.reason;
+  EXPECT_TRUE(refine_decision(good_base, refined).accepted);
+  EXPECT_EQ(refine_decision(good_base, refined).reason, refined.reason);
+}
+
 TEST(CalibrationDecision, DrivesWithoutADefinedDriftDoNotCount) {
   // A drive too short for a 100 m segment has no t_err: two of three left, fewer than needed.
   const CalibrationDecision d = decide_calibration({NAN, 0.5}, {0.2, 0.4}, CalibrateStage{});
