@@ -37,6 +37,9 @@ Inputs report_inputs(const StageContext& ctx) {
     inputs.add_file(n + "/odometry", stage_file(job, n, kOdometry), kOdometry, "run `debias odometry` first");
     inputs.add(n + "/corrected", identity_or_none(stage_file(job, n, kCorrected), kCorrected));
   }
+  for (const auto& seq : ctx.sequences)
+    if (!seq->has_ground_truth())
+      inputs.add(seq->name() + "/applied", identity_or_none(stage_file(job, seq->name(), kApplied), kApplied));
   inputs.add("cv", identity_or_none(cv_store_path(job), "cv"));
   return inputs;
 }
@@ -49,7 +52,25 @@ struct ReportData {
   double extract_s = 0, odometry_s = 0, total_frames = 0;
   std::string fills;  // measured ground truth only: a simulator's is exact wherever its path came from
   std::string calibrated, gp_corrected;  // the sequences each kind of correction was applied to
+  std::string applied;                   // the sequences without ground truth `apply` corrected, and by what
 };
+
+// What `apply` gave each sequence without ground truth (its file's source: gp or calibration).
+std::string applied_sources(const StageContext& ctx) {
+  std::string out;
+  for (const auto& seq : ctx.sequences) {
+    if (seq->has_ground_truth()) continue;
+    const fs::path file = stage_file(ctx.job, seq->name(), kApplied);
+    if (!fs::exists(file)) continue;
+    const io::H5Store store(file, io::H5Store::Mode::kRead);
+    if (!store.is_complete(kApplied, ctx.job.hash("cv"))) continue;
+    const std::string source =
+        store.has_attribute(kApplied, "source") ? store.string_attribute(kApplied, "source") : "gp";
+    out += fmt::format("{}{}: {}", out.empty() ? "" : ", ", seq->name(),
+                       source == "calibration" ? "the calibration of every training drive" : "the trained model");
+  }
+  return out;
+}
 
 // Names the stretches where a measured ground truth repeats one motion, and warns about them.
 void note_fills(const std::string& name, const geometry::Trajectory& gt_cam, std::string& fills) {
@@ -95,6 +116,7 @@ ReportData gather(const StageContext& ctx) {
     d.frames.push_back(seq->size());
   }
   if (d.odo.sequences.empty()) throw InputError("report: the job has no sequence with ground truth");
+  d.applied = applied_sources(ctx);
   d.corrected = d.cor.sequences.size() == d.odo.sequences.size();
   d.odo.totals = eval::pool(d.odo.sequences);
   if (d.corrected) d.cor.totals = eval::pool(d.cor.sequences);
@@ -255,6 +277,7 @@ void run_report(const StageContext& ctx) {
   meta.notes.push_back({"vertical_angle_correction_deg", fmt::format("{}", job.dataset.vertical_angle_correction_deg)});
   meta.notes.push_back({"dataset", to_string(job.dataset.kind)});
   if (!d.fills.empty()) meta.notes.push_back({"ground_truth_fills", d.fills});
+  if (!d.applied.empty()) meta.notes.push_back({"applied", d.applied});
   eval::write_runs_json(job.output / "report.json", runs, meta);
 
   // report.md: the paper's Table I, then what a reader needs to trust it.
@@ -271,6 +294,8 @@ void run_report(const StageContext& ctx) {
        << "; by Algorithm 1 with the cross-validated correction: " << (d.gp_corrected.empty() ? "none" : d.gp_corrected)
        << ".\n\n";
   }
+  if (!d.applied.empty())
+    md << "Sequences without ground truth (`apply`, `poses/applied/`), corrected by " << d.applied << ".\n\n";
   md << "Totals are the devkit's: the mean over all segments of all sequences (segment-weighted). "
         "Sequences shorter than 100 m have no segments (n/a); the one-frame RPE still scores them.\n\n";
   if (!d.fills.empty()) {

@@ -81,6 +81,10 @@ a = h5py.File(f"{store}/t00/applied.h5", "r")["applied"]
 source, why = (v.decode() if isinstance(v, bytes) else v for v in (a.attrs["source"], a.attrs["calibration"]))
 assert (source == "calibration") == why.startswith("calibration applied at scale"), f"t00: {source} but {why}"
 print(f"apply t00: {source}: {why}")
+import json
+notes = json.load(open(f"{store}/../report.json"))["notes"]
+expected = "t00: the calibration of every training drive" if source == "calibration" else "t00: the trained model"
+assert notes.get("applied") == expected, f"report.json notes {notes.get('applied')!r}, applied.h5 says {source}"
 if source == "calibration":
     plain, full, applied = odo[-1][:3, 3], g["poses"][-1][:3, 3], a["poses"][-1][:3, 3]
     half = np.linalg.norm(full - plain) / 2
