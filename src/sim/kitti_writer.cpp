@@ -2,12 +2,36 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <fstream>
 #include <mutex>
+#include <numbers>
+#include <stdexcept>
 
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
 
 namespace debias::sim {
+
+namespace {
+
+// The simulated sensor's own per-laser errors, the truth a learned calibration is checked against
+// (the calibrate stage's /calibrated/laser_errors uses the same signs and ring order). Rows: ring
+// from the bottom (lowest beam first), as the odometry numbers them.
+void write_sensor_truth(const Simulator& sim, const std::filesystem::path& file) {
+  const LaserTable& table = sim.lasers();
+  const LaserCalibration& c = sim.calibration();
+  std::ofstream out(file);
+  out << "# per laser, ring from the bottom: nominal elevation [deg], elevation error [rad] (the beam leaves this "
+         "much above where it is reported), azimuth error [rad], range error [m] (added to every range)\n";
+  for (int r = 0; r < table.lasers(); ++r) {
+    const auto l = static_cast<std::size_t>(table.lasers() - 1 - r);  // the table lists the highest first
+    out << fmt::format("{} {:.6f} {:.17g} {:.17g} {:.17g}\n", r, table.elevation_rad[l] * 180.0 / std::numbers::pi,
+                       c.d_elevation_rad[l], c.d_azimuth_rad[l], c.d_range[l]);
+  }
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
 
 void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& root, const std::string& name,
                           const WriteOptions& options) {
@@ -25,6 +49,7 @@ void write_kitti_sequence(const Simulator& sim, const std::filesystem::path& roo
   const std::vector<double> stamps(sim.times().begin() + static_cast<long>(first),
                                    sim.times().begin() + static_cast<long>(last));
   io::write_calib(dir / "calib.txt", options.calib);
+  write_sensor_truth(sim, dir / "sensor_truth.txt");
   io::write_times(dir / "times.txt", stamps);
   io::write_poses(root / "poses" / (name + ".txt"), io::velodyne_to_camera(velo, options.calib.Tr));
 

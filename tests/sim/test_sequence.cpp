@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/io/kitti.hpp"
@@ -59,7 +61,7 @@ TEST(SimSequence, SameSeedSameBytesOnAnyThreadCountAndOtherSeedDiffers) {
     return tree(tmp.path() / sub);
   };
   const auto a = write(7, "a", 2), b = write(7, "b", 1), c = write(8, "c", 2);
-  ASSERT_EQ(a.size(), 3u + 3u + 3u);  // 3 scans, 3 time sidecars, calib, times, poses
+  ASSERT_EQ(a.size(), 3u + 3u + 4u);  // 3 scans, 3 time sidecars, calib, times, poses, sensor truth
   EXPECT_EQ(a, b);
   EXPECT_NE(a.at("sequences/07/velodyne/000000.bin"), c.at("sequences/07/velodyne/000000.bin"));
 }
@@ -134,6 +136,41 @@ TEST(SimSequence, RawMotionDistortedOutputHasPointTimes) {
     EXPECT_GE(t, -0.05f);
     EXPECT_LT(t, 0.05f);
   }
+}
+
+TEST(SimSequence, SensorTruthListsTheDrawnPerLaserErrorsFromTheLowestRing) {
+  sim::PathConfig pc;
+  pc.length = 30.0;
+  const auto traj = sim::builtin_path(pc);
+  const sim::Simulator s(quick_config(3), traj.T_w_s, traj.times);
+  TempDir tmp;
+  sim::WriteOptions o;
+  o.calib = traj.calib;
+  o.last = 1;
+  sim::write_kitti_sequence(s, tmp.path(), "00", o);
+  std::ifstream in(tmp.path() / "sequences/00/sensor_truth.txt");
+  std::string header;
+  std::getline(in, header);
+  ASSERT_EQ(header.rfind("# per laser, ring from the bottom", 0), 0u) << header;
+  const auto& table = s.lasers();
+  const auto& truth = s.calibration();
+  const int L = table.lasers();
+  double previous = -1e9;
+  int rows = 0;
+  for (int ring, r = 0; in >> ring; ++r, ++rows) {
+    double elevation_deg, d_elevation, d_azimuth, d_range;
+    in >> elevation_deg >> d_elevation >> d_azimuth >> d_range;
+    ASSERT_EQ(ring, r);
+    EXPECT_GT(elevation_deg, previous) << "ring " << r << ": not lowest first";
+    previous = elevation_deg;
+    const auto l = static_cast<std::size_t>(L - 1 - r);  // the simulator's table lists the highest first
+    EXPECT_NEAR(elevation_deg, table.elevation_rad[l] * 180.0 / std::numbers::pi, 1e-5);
+    EXPECT_NEAR(d_elevation, truth.d_elevation_rad[l], 1e-12);
+    EXPECT_NEAR(d_range, truth.d_range[l], 1e-12);
+    EXPECT_NEAR(d_azimuth, truth.d_azimuth_rad[l], 1e-12);
+  }
+  EXPECT_EQ(rows, L);
+  EXPECT_GT(std::abs(truth.d_range.front()) + std::abs(truth.d_elevation_rad.front()), 0.0) << "the bias is on";
 }
 
 TEST(SimSequence, WholeKitti04GroundTruthScoresZeroAgainstItself) {
