@@ -8,7 +8,8 @@ the correlation of learned and true errors and the rms of their difference over 
 truth (below 1: the correction helps that laser; above 1: it hurts more than no correction).
 Markdown on stdout.
 
-Usage: scripts/suite_calibration_truth.py [--debias build/debias] jobs/suite/*.yaml
+Usage: scripts/suite_calibration_truth.py [--debias build/debias] [--variant NAME] jobs/suite/*.yaml
+(--variant: the folds of <output>/variants/NAME/store, a variant of scripts/suite.sh)
 """
 import argparse
 import glob
@@ -50,6 +51,7 @@ def quarter_stats(true, learned):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--debias", default="build/debias")
+    ap.add_argument("--variant", default="")
     ap.add_argument("jobs", nargs="+")
     a = ap.parse_args()
     print("| configuration | sensor | rings | elevation: corr, rms diff / truth | range: corr, rms diff / truth |")
@@ -57,7 +59,8 @@ def main():
     for path in a.jobs:
         job = yaml.safe_load(open(path))
         name = os.path.splitext(os.path.basename(path))[0]
-        folds = sorted(glob.glob(os.path.join(job["output"], "store", "*", "calibrated.h5")))
+        where = os.path.join(job["output"], "variants", a.variant) if a.variant else job["output"]
+        folds = sorted(glob.glob(os.path.join(where, "store", "*", "calibrated.h5")))
         learned = []
         for f in folds:
             g = h5py.File(f, "r")["calibrated"]
@@ -77,7 +80,8 @@ def main():
             med = lambda v, i: np.nanmedian([x[i] for x in v])
             print(f"| `{name}` | {model} (seed {seed}) | {lo}-{hi - 1} | {med(el, 0):+.2f}, {med(el, 1):.2f} | "
                   f"{med(rg, 0):+.2f}, {med(rg, 1):.2f} |")
-    print(f"\nMedians over each configuration's folds. Written by `scripts/suite_calibration_truth.py "
+    variant = f" --variant {a.variant}" if a.variant else ""
+    print(f"\nMedians over each configuration's folds. Written by `scripts/suite_calibration_truth.py{variant} "
           f"jobs/suite/*.yaml`.")
 
 
