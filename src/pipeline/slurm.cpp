@@ -369,7 +369,13 @@ void print_status(const Job& job, bool scheduler, std::ostream& out) {
     const auto& s = *ctx.sequences[i];
     std::string fold = "n/a";
     for (std::size_t f = 0; f < units.folds.size(); ++f)
-      if (units.folds[f] == s.name()) fold = units.fold_complete[f] ? "complete" : fold_state(ctx, s.name());
+      if (units.folds[f] == s.name()) {
+        // A fold unit is cv's fold and calibrate's: name the part that is not complete.
+        const std::string cv = run_stage_state(ctx, "cv") == "complete" ? "complete" : fold_state(ctx, s.name());
+        fold = units.fold_complete[f]                       ? "complete"
+               : cv != "complete" || !job.calibrate.enabled ? cv
+                                                            : "calibrate " + calibrate_fold_state(ctx, s);
+      }
     std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-10s %-10s", s.name().c_str(),
                   sequence_stage_state(job, s, kExtract).c_str(), sequence_stage_state(job, s, kOdometry).c_str(),
                   sequence_stage_state(job, s, kErrors).c_str(), fold.c_str());
