@@ -35,7 +35,8 @@ void add_cluster_commands(CLI::App& app) {
     auto args = std::make_shared<ClusterArgs>();
     auto* cmd = add_job_command(app, "submit",
                                 "submit the job's incomplete work units to a scheduler: an array of sequences "
-                                "(extract, odometry, errors), an array of cv folds, then one finish unit",
+                                "(extract, odometry, errors, the calibrate stage's equations), an array of folds "
+                                "(cv, calibrate), then one finish unit",
                                 args);
     cmd->add_option("--engine", args->engine, "scheduler")->check(CLI::IsMember({"slurm"}))->capture_default_str();
     cmd->add_flag("--dry-run", args->submit.dry_run, "print the sbatch scripts and commands, submit nothing");

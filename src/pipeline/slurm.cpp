@@ -365,13 +365,14 @@ void print_status(const Job& job, bool scheduler, std::ostream& out) {
   std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-10s %-10s", "sequence", "extract", "odometry", "errors",
                 "fold");
   out << line << (scheduler ? "  scheduler: sequence unit; fold unit" : "") << "\n";
+  const bool cv_merged = run_stage_state(ctx, "cv") == "complete";
   for (std::size_t i = 0; i < ctx.sequences.size(); ++i) {
     const auto& s = *ctx.sequences[i];
     std::string fold = "n/a";
     for (std::size_t f = 0; f < units.folds.size(); ++f)
       if (units.folds[f] == s.name()) {
         // A fold unit is cv's fold and calibrate's: name the part that is not complete.
-        const std::string cv = run_stage_state(ctx, "cv") == "complete" ? "complete" : fold_state(ctx, s.name());
+        const std::string cv = cv_merged ? "complete" : fold_state(ctx, s.name());
         fold = units.fold_complete[f]                       ? "complete"
                : cv != "complete" || !job.calibrate.enabled ? cv
                                                             : "calibrate " + calibrate_fold_state(ctx, s);

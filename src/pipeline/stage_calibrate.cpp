@@ -286,12 +286,11 @@ void write_test_drive(const Job& job, const SequenceSource& seq, const Inputs& i
                train.size());
 }
 
-// What a drive without ground truth's file depends on: the training drives' and its own scans.
-Inputs test_inputs(const Job& job, const std::vector<std::shared_ptr<SequenceSource>>& train,
-                   const SequenceSource& seq) {
-  Inputs inputs = fold_inputs(job, train);
-  inputs.add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
-  return inputs;
+// What a drive without ground truth's file depends on: what every fold does (`fold`,
+// fold_inputs) and its own scans.
+Inputs test_inputs(Inputs fold, const Job& job, const SequenceSource& seq) {
+  fold.add_file("extract", stage_file(job, seq.name(), kExtract), kExtract, "run `debias extract` first");
+  return fold;
 }
 
 // The drives without ground truth that calibrate writes a file for (the one --fold names).
@@ -317,10 +316,15 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
       folds.push_back(s);
   }
   std::vector<const SequenceSource*> tests;
-  for (const SequenceSource* t : test_drives(ctx))
-    if (ctx.options.force || !is_current(stage_file(job, t->name(), kCalibrated), kCalibrated,
-                                         stage_key(job.hash("calibrate"), test_inputs(job, train, *t))))
+  std::vector<Inputs> tests_inputs;
+  for (const SequenceSource* t : test_drives(ctx)) {
+    Inputs t_inputs = test_inputs(inputs, job, *t);
+    if (ctx.options.force ||
+        !is_current(stage_file(job, t->name(), kCalibrated), kCalibrated, stage_key(job.hash("calibrate"), t_inputs))) {
       tests.push_back(t);
+      tests_inputs.push_back(std::move(t_inputs));
+    }
+  }
   if (folds.empty() && tests.empty()) {
     spdlog::info("calibrate: every fold complete for this job, skipped");
     return;
@@ -367,12 +371,8 @@ void run_folds(const StageContext& ctx, const std::vector<std::shared_ptr<Sequen
     }
   }
   for (std::size_t k = 0; k < tests.size(); ++k)
-    write_test_drive(job, *tests[k], test_inputs(job, train, *tests[k]), runs[folds.size() * n + k], train);
+    write_test_drive(job, *tests[k], tests_inputs[k], runs[folds.size() * n + k], train);
 }
-
-}  // namespace
-
-namespace {
 
 // What a drive's equations depend on: its keypoints and its ground truth.
 Inputs lasers_inputs(const Job& job, const SequenceSource& seq) {
@@ -451,7 +451,8 @@ std::string calibrate_fold_state(const StageContext& ctx, const SequenceSource& 
   const auto train = ctx.with_ground_truth();
   const fs::path file = stage_file(job, seq.name(), kCalibrated);
   try {
-    const Inputs inputs = seq.has_ground_truth() ? fold_inputs(job, train) : test_inputs(job, train, seq);
+    const Inputs inputs =
+        seq.has_ground_truth() ? fold_inputs(job, train) : test_inputs(fold_inputs(job, train), job, seq);
     for (const auto& s : train)
       if (!lasers_current(job, *s)) throw InputError("");
     if (is_current(file, kCalibrated, stage_key(job.hash("calibrate"), inputs))) return "complete";
@@ -465,28 +466,14 @@ bool calibrate_equations_done(const Job& job, const SequenceSource& seq) {
 }
 
 std::string calibrate_state(const StageContext& ctx) {
-  const Job& job = ctx.job;
-  if (!job.calibrate.enabled) return "off";
-  const auto train = ctx.with_ground_truth();
-  std::optional<std::string> key;  // none: an input (lasers, odometry) is missing, so nothing is current
-  try {
-    key = stage_key(job.hash("calibrate"), fold_inputs(job, train));
-  } catch (const InputError&) {
-  }
-  bool any = false, all = key.has_value() && !train.empty();
-  for (const auto& s : train) {
-    const fs::path file = stage_file(job, s->name(), kCalibrated);
-    any = any || fs::exists(file);
-    all = all && is_current(file, kCalibrated, *key);
-  }
-  for (const SequenceSource* t : test_drives(ctx)) {
-    const fs::path file = stage_file(job, t->name(), kCalibrated);
-    any = any || fs::exists(file);
-    try {
-      all = all && is_current(file, kCalibrated, stage_key(job.hash("calibrate"), test_inputs(job, train, *t)));
-    } catch (const InputError&) {
-      all = false;  // its scans' keypoints are missing
-    }
+  if (!ctx.job.calibrate.enabled) return "off";
+  std::vector<const SequenceSource*> files = test_drives(ctx);  // every file the stage writes
+  for (const auto& s : ctx.with_ground_truth()) files.push_back(s.get());
+  bool any = false, all = !ctx.with_ground_truth().empty();
+  for (const SequenceSource* s : files) {
+    const std::string state = calibrate_fold_state(ctx, *s);
+    any = any || state != "missing";
+    all = all && state == "complete";
   }
   return all ? "complete" : any ? "stale" : "missing";
 }
