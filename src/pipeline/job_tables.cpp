@@ -739,6 +739,12 @@ const FieldTable<CalibrateStage>& calibrate_table() {
       flag<C>("constant", &C::constant,
               "weigh the calibrated odometry corrected by the training drives' remaining error per metre too")
           .in_stage("correct"),
+      flag<C>("constant_shrink", &C::constant_shrink,
+              "that error per metre: the median drive's, shrunk by the drives' disagreement (false: pooled)")
+          .in_stage("correct"),
+      number<C>("constant_domain_ratio", &C::constant_domain_ratio, {0.0, 1e6},
+                "refuse that constant for a drive climbing this many times beyond its training drives (0: off)")
+          .in_stage("correct"),
   }};
   return t;
 }

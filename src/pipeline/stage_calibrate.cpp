@@ -191,10 +191,13 @@ CalibrationDecision decide_calibration(const std::vector<double>& plain, const s
   return d;
 }
 
-CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined) {
-  if (refined.accepted && !base.accepted) {
+CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined,
+                                    const CalibrateStage& c) {
+  if (refined.accepted && !(base.mean_gain > 0 && base.t >= c.min_t)) {
     refined.accepted = false;
-    refined.reason += ", but the calibration it refines was refused";
+    refined.reason += fmt::format(
+        ", but the calibration it refines does not help them on average (mean gain {:.1f} %, t {:.2f})",
+        100 * base.mean_gain, base.t);
   }
   return refined;
 }
@@ -204,6 +207,55 @@ ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory
   for (const geometry::Vec6& xi : correction::kappa_window_errors(truth, poses, kappa)) s.xi += xi;
   s.length = window_lengths(poses, kappa).sum();
   return s;
+}
+
+double mean_climb(const geometry::Trajectory& odometry, int kappa) {
+  double climb = 0.0;
+  int windows = 0;
+  for (std::size_t b = static_cast<std::size_t>(kappa); b < odometry.size(); ++b) {
+    const geometry::Mat4& from = odometry[b - static_cast<std::size_t>(kappa)];
+    const double length = (odometry[b].topRightCorner<3, 1>() - from.topRightCorner<3, 1>()).norm();
+    if (length < 1.0) continue;  // a stop climbs nothing per metre
+    climb += std::abs(odometry[b](2, 3) - from(2, 3)) / length;
+    ++windows;
+  }
+  return windows > 0 ? climb / windows : 0.0;
+}
+
+std::string outside_climb_domain(double held_out, const std::vector<double>& training, double ratio) {
+  if (training.empty()) return "no training drives";
+  const auto [lo, hi] = std::minmax_element(training.begin(), training.end());
+  if (held_out > ratio * *hi || held_out * ratio < *lo)
+    return fmt::format("it climbs {:.1f} % where its training drives climb {:.1f} to {:.1f} %", 100 * held_out,
+                       100 * *lo, 100 * *hi);
+  return "";
+}
+
+geometry::Vec6 pooled_error_rate(const std::vector<ErrorSum>& drives, bool shrink) {
+  ErrorSum total;
+  std::vector<geometry::Vec6> rates;
+  for (const ErrorSum& d : drives) {
+    total.xi += d.xi;
+    total.length += d.length;
+    if (d.length > 0) rates.push_back(d.xi / d.length);
+  }
+  if (!shrink) return total.length > 0 ? geometry::Vec6(total.xi / total.length) : geometry::Vec6::Zero();
+  if (rates.size() < 2) return geometry::Vec6::Zero();
+  const double n = static_cast<double>(rates.size());
+  geometry::Vec6 shrunk;
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> v;
+    for (const geometry::Vec6& r : rates) v.push_back(r(k));
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / n;
+    double spread = 0.0;
+    for (double x : v) spread += (x - mean) * (x - mean) / (n - 1.0);
+    std::sort(v.begin(), v.end());
+    const std::size_t h = v.size() / 2;
+    const double centre = v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+    const double m2 = centre * centre, s2 = spread * (1.0 + 1.0 / n);
+    shrunk(k) = m2 + s2 > 0 ? centre * m2 / (m2 + s2) : 0.0;
+  }
+  return shrunk;
 }
 
 geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const geometry::Vec6& rate,

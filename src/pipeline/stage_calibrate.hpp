@@ -32,15 +32,35 @@ struct ErrorSum {
 };
 ErrorSum error_sum(const geometry::Trajectory& truth, const geometry::Trajectory& poses, int kappa);
 
+/// The error per metre of `drives`. Without `shrink` their summed errors over their summed
+/// length. With it, per DOF, the median drive's rate m (one drive whose odometry failed does not
+/// set it) shrunk toward zero by how much the drives' rates disagree: a new drive is one more
+/// draw, and m^3 / (m^2 + s^2 (1 + 1/n)) minimizes its expected squared residual (s the spread of
+/// the n drives' rates). Fewer than two drives give no spread: zero then.
+geometry::Vec6 pooled_error_rate(const std::vector<ErrorSum>& drives, bool shrink);
+
 /// Algorithm 1 with an error per metre on `dofs`: each window's prediction is `rate` times the
 /// window's length (as stages.cv.constant: per_metre), the other DOF zero.
 geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const geometry::Vec6& rate,
                                      const std::vector<correction::Dof>& dofs, int kappa);
 
+/// How steeply a drive climbs, from its odometry alone (no ground truth): over its kappa windows
+/// longer than a metre, the mean |rise| over distance travelled (world z up).
+double mean_climb(const geometry::Trajectory& odometry, int kappa);
+
+/// Why an error per metre learned on drives that climb `training` does not cover one that climbs
+/// `held_out` (empty if it does): it climbs more than `ratio` times the steepest of them, or less
+/// than the flattest over `ratio`. On slopes the remaining error per metre is another one (the
+/// suite's hills and KITTI 08 stretches: results/suite/calibration.md).
+std::string outside_climb_domain(double held_out, const std::vector<double>& training, double ratio);
+
 /// A candidate that refines another (the per-metre constant on top of the calibration) is taken
-/// only where the one it refines passed its own test: `refined`, refused with the reason where
-/// `base` was refused.
-CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined);
+/// only where the one it refines helps the training drives on average (`base`'s mean gain
+/// positive with a paired t of c.min_t, its other checks not needed): `refined`, refused with the
+/// reason otherwise. On an almost ideal sensor the calibration alone makes the drives worse and a
+/// constant on top of it follows noise.
+CalibrationDecision refine_decision(const CalibrationDecision& base, CalibrationDecision refined,
+                                    const CalibrateStage& c);
 
 /// complete, stale or missing for the calibrate stage's fold files of this job; off when disabled.
 std::string calibrate_state(const StageContext& ctx);

@@ -156,26 +156,37 @@ CalibrationDecision test_as_applied(const Job& job, const EvidenceRuns& runs,
   return decide_calibration(runs.plain_drift, applied, job.calibrate);
 }
 
-/// The calibrated odometry corrected by the training drives' remaining error per metre. The
-/// evidence: each training drive's nested run corrected by the rate of the other training drives'
-/// nested runs (theirs saw its equations, never the held-out drive's).
-CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs) {
+/// The calibrated odometry corrected by the training drives' remaining error per metre
+/// (pooled_error_rate). The evidence: each training drive's nested run corrected by the rate of
+/// the other training drives' nested runs (theirs saw its equations, never the held-out drive's).
+/// It refines the calibration (`base`, refine_decision) and is not taken for a held-out drive
+/// that climbs unlike the training drives (outside_climb_domain; `plain` its odometry).
+CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, const CalibrationDecision& base,
+                                  const geometry::Trajectory& plain) {
+  const bool shrink = job.calibrate.constant_shrink;
   std::vector<ErrorSum> sums;
-  ErrorSum total;
-  for (std::size_t i = 0; i < runs.drives.size(); ++i) {
+  for (std::size_t i = 0; i < runs.drives.size(); ++i)
     sums.push_back(error_sum(runs.drives[i]->source->ground_truth_velodyne(), runs.calibrated[i], job.kappa));
-    total.xi += sums.back().xi;
-    total.length += sums.back().length;
-  }
   std::vector<geometry::Trajectory> corrected;
   for (std::size_t i = 0; i < runs.drives.size(); ++i) {
-    const double length = total.length - sums[i].length;
-    const geometry::Vec6 rate = length > 0 ? geometry::Vec6((total.xi - sums[i].xi) / length) : geometry::Vec6::Zero();
-    corrected.push_back(with_error_rate(runs.calibrated[i], rate, job.cv.dofs, job.kappa));
+    std::vector<ErrorSum> others = sums;
+    others.erase(others.begin() + static_cast<std::ptrdiff_t>(i));
+    corrected.push_back(with_error_rate(runs.calibrated[i], pooled_error_rate(others, shrink), job.cv.dofs, job.kappa));
   }
-  CalibratedCandidate c{"calibration with the training drives' remaining error per metre",
-                        test_as_applied(job, runs, corrected), geometry::Vec6::Zero()};
-  if (total.length > 0) c.rate = total.xi / total.length;
+  CalibratedCandidate c{shrink ? "calibration with the training drives' remaining error per metre, shrunk"
+                               : "calibration with the training drives' remaining error per metre",
+                        refine_decision(base, test_as_applied(job, runs, corrected), job.calibrate),
+                        pooled_error_rate(sums, shrink)};
+  if (job.calibrate.constant_domain_ratio > 0 && c.decision.accepted) {
+    std::vector<double> training;
+    for (const TrainingDrive* d : runs.drives) training.push_back(mean_climb(d->plain, job.kappa));
+    const std::string outside =
+        outside_climb_domain(mean_climb(plain, job.kappa), training, job.calibrate.constant_domain_ratio);
+    if (!outside.empty()) {
+      c.decision.accepted = false;
+      c.decision.reason += ", but the drive is unlike them: " + outside;
+    }
+  }
   return c;
 }
 
@@ -191,13 +202,7 @@ CalibratedChoice choose_calibrated(const Job& job, const EvidenceRuns& runs, dou
                                    const geometry::Trajectory& plain, const io::H5Store& store) {
   std::vector<CalibratedCandidate> candidates{
       {"calibration", test_as_applied(job, runs, runs.calibrated), geometry::Vec6::Zero()}};
-  if (job.calibrate.constant) {
-    candidates.push_back(with_constant(job, runs));
-    // The constant refines the calibration: where the calibration alone fails its test, the
-    // rate learned on top of it is not taken either (the suite's two drives it made worse, hills
-    // and an almost ideal sensor's 06, were each such a fold; results/suite/calibration.md).
-    candidates.back().decision = refine_decision(candidates.front().decision, candidates.back().decision);
-  }
+  if (job.calibrate.constant) candidates.push_back(with_constant(job, runs, candidates.front().decision, plain));
   const CalibratedCandidate* best = nullptr;
   std::string weighed;  // every candidate's evidence, so the file says what was passed over too
   for (const CalibratedCandidate& c : candidates) {

@@ -47,22 +47,29 @@ TEST(CalibrationDecision, ADriveLikeNoneOfTheTrainingOnesIsNotRiskedOnSpreadEvid
   EXPECT_NE(d.reason.find("bound a new drive's at +18.4 %"), std::string::npos) << d.reason;
 }
 
-TEST(CalibrationDecision, ARefinementIsTakenOnlyOnAnAcceptedBase) {
-  // The constant on top gains 40 % on every training drive; the calibration alone made one 6 % worse.
-  const CalibrationDecision base = decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, CalibrateStage{});
+TEST(CalibrationDecision, ARefinementIsTakenOnlyWhereTheBaseHelpsOnAverage) {
   const CalibrationDecision refined =
       decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.6, 0.3, 0.48, 0.24}, CalibrateStage{});
-  ASSERT_FALSE(base.accepted);
   ASSERT_TRUE(refined.accepted) << refined.reason;
-  const CalibrationDecision d = refine_decision(base, refined);
+  // The calibration alone made one drive 6 % worse (refused on its own) but helps on average: a
+  // constant on top of it may still be taken.
+  const CalibrationDecision mixed_base =
+      decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.5, 0.25, 0.4, 0.424}, CalibrateStage{});
+  ASSERT_FALSE(mixed_base.accepted);
+  EXPECT_TRUE(refine_decision(mixed_base, refined, CalibrateStage{}).accepted);
+  EXPECT_EQ(refine_decision(mixed_base, refined, CalibrateStage{}).reason, refined.reason);
+  // On an almost ideal sensor the calibration alone makes the drives worse: nothing on top of it.
+  const CalibrationDecision harmful_base =
+      decide_calibration({1.0, 0.5, 0.8, 0.4}, {1.3, 0.6, 0.9, 0.38}, CalibrateStage{});
+  ASSERT_LT(harmful_base.mean_gain, 0.0);
+  const CalibrationDecision d = refine_decision(harmful_base, refined, CalibrateStage{});
   EXPECT_FALSE(d.accepted);
   EXPECT_NEAR(d.mean_gain, 0.4, 1e-12) << "the evidence is kept, only the verdict changes";
-  EXPECT_NE(d.reason.find("the calibration it refines was refused"), std::string::npos) << d.reason;
-  const CalibrationDecision good_base =
-      decide_calibration({1.0, 0.5, 0.8, 0.4}, {0.9, 0.45, 0.7, 0.35}, CalibrateStage{});
-  ASSERT_TRUE(good_base.accepted) << good_base.reason;
-  EXPECT_TRUE(refine_decision(good_base, refined).accepted);
-  EXPECT_EQ(refine_decision(good_base, refined).reason, refined.reason);
+  EXPECT_NE(d.reason.find("does not help them on average"), std::string::npos) << d.reason;
+  // A positive mean without a t of min_t is not enough either: gains +4, -3, +1 %.
+  const CalibrationDecision weak_base = decide_calibration({1.0, 1.0, 1.0}, {0.96, 1.03, 0.99}, CalibrateStage{});
+  ASSERT_GT(weak_base.mean_gain, 0.0);
+  EXPECT_FALSE(refine_decision(weak_base, refined, CalibrateStage{}).accepted);
 }
 
 TEST(CalibrationDecision, DrivesWithoutADefinedDriftDoNotCount) {
@@ -114,6 +121,50 @@ TEST(CalibrationConstant, TheErrorPerMetreOfOneDriveRemovesTheSameBiasFromAnothe
   // DOF left out of the list are not touched: a pitch rate alone on roll and yaw does nothing.
   const Trajectory untouched = with_error_rate(odometry, rate, {Dof::kRoll, Dof::kYaw}, kappa);
   EXPECT_LT((untouched.back() - odometry.back()).norm(), 1e-9);
+}
+
+TEST(CalibrationConstant, ThePooledRateIsTheMedianDrivesShrunkByTheirDisagreement) {
+  auto drive = [](double rate, double length) {
+    ErrorSum s;
+    s.xi = Vec6::Constant(rate * length);
+    s.length = length;
+    return s;
+  };
+  // Three drives agree on 1e-4 per metre, a fourth (its odometry failed) says 5e-4 over a long
+  // drive: the length-weighted pool follows the failure, the median does not.
+  const std::vector<ErrorSum> drives{drive(1e-4, 100), drive(1.1e-4, 100), drive(0.9e-4, 100), drive(5e-4, 700)};
+  EXPECT_NEAR(pooled_error_rate(drives, false)(4), (3e-2 + 3.5e-1) / 1000.0, 1e-12);
+  // Median 1.05e-4; the rates' sample variance var{1, 1.1, 0.9, 5} e-8 = 12.02 / 3 e-8, times
+  // 1 + 1/4: the shrink factor m^2 / (m^2 + s^2 (1 + 1/n)) = 1.1025 / (1.1025 + 5.008333) = 0.1804.
+  EXPECT_NEAR(pooled_error_rate(drives, true)(4), 1.05e-4 * 1.1025 / (1.1025 + 12.02 / 3 * 1.25), 1e-12);
+  // Drives that agree exactly are not shrunk; one drive gives no spread, so nothing.
+  const std::vector<ErrorSum> same{drive(2e-4, 100), drive(2e-4, 300)};
+  EXPECT_NEAR(pooled_error_rate(same, true)(2), 2e-4, 1e-15);
+  EXPECT_TRUE(pooled_error_rate({drive(2e-4, 100)}, true).isZero());
+}
+
+// A drive on a constant grade: `rise` metres up per metre along x, 1 m a frame.
+Trajectory climbing(double rise) {
+  Trajectory t;
+  for (int k = 0; k < 100; ++k) {
+    Mat4 p = Mat4::Identity();
+    p(0, 3) = k;
+    p(2, 3) = rise * k;
+    t.push_back(p);
+  }
+  return t;
+}
+
+TEST(CalibrationConstant, AHeldOutDriveClimbingUnlikeItsTrainingDrivesIsOutsideTheirDomain) {
+  const double grade = mean_climb(climbing(0.2), 10);
+  EXPECT_NEAR(grade, 0.2 / std::sqrt(1.04), 1e-9) << "rise over distance travelled";
+  Trajectory standing(50, Mat4::Identity());
+  EXPECT_EQ(mean_climb(standing, 10), 0.0) << "a stop climbs nothing";
+  const std::vector<double> flat{0.01, 0.02, 0.03};
+  EXPECT_EQ(outside_climb_domain(0.05, flat, 2.0), "") << "within twice the steepest";
+  const std::string why = outside_climb_domain(0.18, flat, 2.0);
+  EXPECT_NE(why.find("climbs 18.0 % where its training drives climb 1.0 to 3.0 %"), std::string::npos) << why;
+  EXPECT_NE(outside_climb_domain(0.004, flat, 2.0), "") << "flatter than the flattest over 2";
 }
 
 }  // namespace

@@ -247,11 +247,18 @@ struct CalibrateStage {
   /// the training drives' remaining window error per metre on the corrected DOF (their nested
   /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
   /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
-  /// Not taken in a fold whose calibration alone fails its test. Off by default: over the suite
-  /// (scale 1) it lifts the mean capture of the oracle's gain from 39 to 43 % (49 % without that
-  /// rule), but makes worlds-turns' 08 26 % worse, a turning stretch unlike its training loops
-  /// (results/suite/calibration.md).
-  bool constant = false;
+  /// Taken only where the calibration alone helps the training drives on average
+  /// (refine_decision). On since session 18: with constant_shrink and constant_domain_ratio it
+  /// lifts the suite's mean capture of the oracle's gain from 39 to 52 % with every configuration
+  /// within the do-no-harm checks (results/suite/calibration.md).
+  bool constant = true;
+  /// The constant's rate per DOF: the median training drive's, shrunk toward zero by how much
+  /// the drives disagree (pooled_error_rate); false: their pooled rate as it is (before session
+  /// 18; made a stress configuration's drive 15 % worse, an odometry failure setting the mean).
+  bool constant_shrink = true;
+  /// The constant is not taken for a drive that climbs more than this many times the steepest of
+  /// its training drives (or less than the flattest over it): outside_climb_domain. 0: off.
+  double constant_domain_ratio = 2.0;
 };
 
 struct MapStage {
