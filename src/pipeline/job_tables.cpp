@@ -743,7 +743,7 @@ const FieldTable<CalibrateStage>& calibrate_table() {
               "that error per metre: the median drive's, shrunk by the drives' disagreement (false: pooled)")
           .in_stage("correct"),
       number<C>("constant_domain_ratio", &C::constant_domain_ratio, {0.0, 1e6},
-                "refuse that constant for a drive climbing this many times beyond its training drives (0: off)")
+                "learn that constant on the training drives climbing within this factor of the drive (0: all)")
           .in_stage("correct"),
   }};
   return t;

@@ -222,13 +222,12 @@ double mean_climb(const geometry::Trajectory& odometry, int kappa) {
   return windows > 0 ? climb / windows : 0.0;
 }
 
-std::string outside_climb_domain(double held_out, const std::vector<double>& training, double ratio) {
-  if (training.empty()) return "no training drives";
-  const auto [lo, hi] = std::minmax_element(training.begin(), training.end());
-  if (held_out > ratio * *hi || held_out * ratio < *lo)
-    return fmt::format("it climbs {:.1f} % where its training drives climb {:.1f} to {:.1f} %", 100 * held_out,
-                       100 * *lo, 100 * *hi);
-  return "";
+std::vector<std::size_t> drives_climbing_alike(const std::vector<double>& climbs, double climb, double ratio,
+                                               std::optional<std::size_t> skip) {
+  std::vector<std::size_t> out;
+  for (std::size_t j = 0; j < climbs.size(); ++j)
+    if (j != skip && (ratio <= 0 || (climbs[j] <= ratio * climb && climb <= ratio * climbs[j]))) out.push_back(j);
+  return out;
 }
 
 geometry::Vec6 pooled_error_rate(const std::vector<ErrorSum>& drives, bool shrink) {

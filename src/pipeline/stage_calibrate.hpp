@@ -1,6 +1,7 @@
 #pragma once
 // The calibrate stage's test (stage_calibrate.cpp): whether the training drives' nested runs
 // support applying the other drives' per-laser calibration to a held-out drive.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,12 @@ geometry::Trajectory with_error_rate(const geometry::Trajectory& poses, const ge
 /// longer than a metre, the mean |rise| over distance travelled (world z up).
 double mean_climb(const geometry::Trajectory& odometry, int kappa);
 
-/// Why an error per metre learned on drives that climb `training` does not cover one that climbs
-/// `held_out` (empty if it does): it climbs more than `ratio` times the steepest of them, or less
-/// than the flattest over `ratio`. On slopes the remaining error per metre is another one (the
-/// suite's hills and KITTI 08 stretches: results/suite/calibration.md).
-std::string outside_climb_domain(double held_out, const std::vector<double>& training, double ratio);
+/// The drives (indices into `climbs`) climbing within `ratio` times `climb` either way (every
+/// drive with ratio 0), `skip` left out: those whose remaining error per metre is taken for a
+/// drive that climbs `climb`. On slopes the remaining error per metre is another one than on the
+/// flat (the suite's hills and KITTI 08 stretches: results/suite/calibration.md).
+std::vector<std::size_t> drives_climbing_alike(const std::vector<double>& climbs, double climb, double ratio,
+                                               std::optional<std::size_t> skip = std::nullopt);
 
 /// A candidate that refines another (the per-metre constant on top of the calibration) is taken
 /// only where the one it refines helps the training drives on average (`base`'s mean gain

@@ -156,36 +156,46 @@ CalibrationDecision test_as_applied(const Job& job, const EvidenceRuns& runs,
   return decide_calibration(runs.plain_drift, applied, job.calibrate);
 }
 
-/// The calibrated odometry corrected by the training drives' remaining error per metre
-/// (pooled_error_rate). The evidence: each training drive's nested run corrected by the rate of
-/// the other training drives' nested runs (theirs saw its equations, never the held-out drive's).
-/// It refines the calibration (`base`, refine_decision) and is not taken for a held-out drive
-/// that climbs unlike the training drives (outside_climb_domain; `plain` its odometry).
+/// The calibrated odometry corrected by the remaining error per metre (pooled_error_rate) of
+/// the training drives that climb like it (drives_climbing_alike, calibrate.constant_domain_ratio;
+/// at least two, else it is not a candidate). The evidence: each training drive that has two such
+/// others, its nested run corrected by their rate (their runs saw its equations, never the
+/// held-out drive's). It refines the calibration (`base`, refine_decision); `plain` is the
+/// held-out drive's odometry.
 CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, const CalibrationDecision& base,
                                   const geometry::Trajectory& plain) {
   const bool shrink = job.calibrate.constant_shrink;
+  const double ratio = job.calibrate.constant_domain_ratio;
   std::vector<ErrorSum> sums;
-  for (std::size_t i = 0; i < runs.drives.size(); ++i)
+  std::vector<double> climbs;
+  for (std::size_t i = 0; i < runs.drives.size(); ++i) {
     sums.push_back(error_sum(runs.drives[i]->source->ground_truth_velodyne(), runs.calibrated[i], job.kappa));
+    climbs.push_back(mean_climb(runs.drives[i]->plain, job.kappa));
+  }
+  const auto rate_of = [&](const std::vector<std::size_t>& drives) {
+    std::vector<ErrorSum> of;
+    for (std::size_t j : drives) of.push_back(sums[j]);
+    return pooled_error_rate(of, shrink);
+  };
+  EvidenceRuns tested;  // the training drives the constant would be applied to, were they held out
   std::vector<geometry::Trajectory> corrected;
   for (std::size_t i = 0; i < runs.drives.size(); ++i) {
-    std::vector<ErrorSum> others = sums;
-    others.erase(others.begin() + static_cast<std::ptrdiff_t>(i));
-    corrected.push_back(with_error_rate(runs.calibrated[i], pooled_error_rate(others, shrink), job.cv.dofs, job.kappa));
+    const std::vector<std::size_t> alike = drives_climbing_alike(climbs, climbs[i], ratio, i);
+    if (alike.size() < 2) continue;
+    tested.drives.push_back(runs.drives[i]);
+    tested.plain_drift.push_back(runs.plain_drift[i]);
+    tested.calibrated.push_back(runs.calibrated[i]);
+    corrected.push_back(with_error_rate(runs.calibrated[i], rate_of(alike), job.cv.dofs, job.kappa));
   }
-  CalibratedCandidate c{shrink ? "calibration with the training drives' remaining error per metre, shrunk"
-                               : "calibration with the training drives' remaining error per metre",
-                        refine_decision(base, test_as_applied(job, runs, corrected), job.calibrate),
-                        pooled_error_rate(sums, shrink)};
-  if (job.calibrate.constant_domain_ratio > 0 && c.decision.accepted) {
-    std::vector<double> training;
-    for (const TrainingDrive* d : runs.drives) training.push_back(mean_climb(d->plain, job.kappa));
-    const std::string outside =
-        outside_climb_domain(mean_climb(plain, job.kappa), training, job.calibrate.constant_domain_ratio);
-    if (!outside.empty()) {
-      c.decision.accepted = false;
-      c.decision.reason += ", but the drive is unlike them: " + outside;
-    }
+  const double climb = mean_climb(plain, job.kappa);
+  const std::vector<std::size_t> alike = drives_climbing_alike(climbs, climb, ratio);
+  CalibratedCandidate c{"calibration with the remaining error per metre of the training drives climbing alike",
+                        refine_decision(base, test_as_applied(job, tested, corrected), job.calibrate),
+                        rate_of(alike)};
+  if (c.decision.accepted && alike.size() < 2) {
+    c.decision.accepted = false;
+    c.decision.reason += fmt::format(", but {} training drives climb within {} times its {:.1f} % (two needed)",
+                                     alike.size(), ratio, 100 * climb);
   }
   return c;
 }

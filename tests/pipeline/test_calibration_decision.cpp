@@ -155,16 +155,18 @@ Trajectory climbing(double rise) {
   return t;
 }
 
-TEST(CalibrationConstant, AHeldOutDriveClimbingUnlikeItsTrainingDrivesIsOutsideTheirDomain) {
+TEST(CalibrationConstant, TheConstantIsLearnedOnTheDrivesThatClimbAlike) {
   const double grade = mean_climb(climbing(0.2), 10);
   EXPECT_NEAR(grade, 0.2 / std::sqrt(1.04), 1e-9) << "rise over distance travelled";
   Trajectory standing(50, Mat4::Identity());
   EXPECT_EQ(mean_climb(standing, 10), 0.0) << "a stop climbs nothing";
-  const std::vector<double> flat{0.01, 0.02, 0.03};
-  EXPECT_EQ(outside_climb_domain(0.05, flat, 2.0), "") << "within twice the steepest";
-  const std::string why = outside_climb_domain(0.18, flat, 2.0);
-  EXPECT_NE(why.find("climbs 18.0 % where its training drives climb 1.0 to 3.0 %"), std::string::npos) << why;
-  EXPECT_NE(outside_climb_domain(0.004, flat, 2.0), "") << "flatter than the flattest over 2";
+  // Three hills drives and a flat one: a flat drive has one alike, a 6 % one the hills drives.
+  const std::vector<double> climbs{0.05, 0.07, 0.14, 0.006};
+  EXPECT_EQ(drives_climbing_alike(climbs, 0.008, 2.0), (std::vector<std::size_t>{3}));
+  EXPECT_EQ(drives_climbing_alike(climbs, 0.06, 2.0), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(drives_climbing_alike(climbs, 0.07, 2.0, 1), (std::vector<std::size_t>{0, 2})) << "itself left out";
+  EXPECT_TRUE(drives_climbing_alike(climbs, 0.30, 2.0).empty()) << "steeper than twice the steepest";
+  EXPECT_EQ(drives_climbing_alike(climbs, 0.30, 0.0).size(), 4u) << "ratio 0: every drive";
 }
 
 }  // namespace

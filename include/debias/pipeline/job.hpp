@@ -244,20 +244,22 @@ struct CalibrateStage {
   /// candidate trajectory.
   double scale = 1.0;
   /// The correct stage weighs a second candidate beside the calibrated odometry: it corrected by
-  /// the training drives' remaining window error per metre on the corrected DOF (their nested
-  /// runs' errors summed over their windows' lengths, as stages.cv.constant: per_metre), tested
-  /// on the nested runs the same way; the one with the larger inner gain is the calibration's.
-  /// Taken only where the calibration alone helps the training drives on average
-  /// (refine_decision). On since session 18: with constant_shrink and constant_domain_ratio it
-  /// lifts the suite's mean capture of the oracle's gain from 39 to 52 % with every configuration
-  /// within the do-no-harm checks (results/suite/calibration.md).
+  /// the remaining window error per metre on the corrected DOF of the training drives that climb
+  /// like it (their nested runs' errors over their windows' lengths, as stages.cv.constant:
+  /// per_metre), tested on those nested runs the same way; the one with the larger inner gain is
+  /// the calibration's. Taken only where the calibration alone helps the training drives on
+  /// average (refine_decision). On since session 18: it lifts the suite's mean capture of the
+  /// oracle's gain from 39 to 46 % over 21 configurations, every one within the do-no-harm
+  /// checks (results/suite/calibration.md).
   bool constant = true;
   /// The constant's rate per DOF: the median training drive's, shrunk toward zero by how much
   /// the drives disagree (pooled_error_rate); false: their pooled rate as it is (before session
   /// 18; made a stress configuration's drive 15 % worse, an odometry failure setting the mean).
   bool constant_shrink = true;
-  /// The constant is not taken for a drive that climbs more than this many times the steepest of
-  /// its training drives (or less than the flattest over it): outside_climb_domain. 0: off.
+  /// The constant is learned from the training drives climbing within this factor of the drive
+  /// it corrects, either way (drives_climbing_alike; two needed); 0: every training drive. On
+  /// slopes the remaining error per metre is another one: learned on all, it made a hills drive,
+  /// two steep KITTI 08 stretches and a flat drive among hills drives worse.
   double constant_domain_ratio = 2.0;
 };
 
