@@ -249,8 +249,8 @@ struct CalibrateStage {
   /// per_metre), tested on those nested runs the same way; the one with the larger inner gain is
   /// the calibration's. Taken only where the calibration alone helps the training drives on
   /// average (refine_decision). On since session 18: it lifts the suite's mean capture of the
-  /// oracle's gain from 39 to 46 % over 21 configurations, every one within the do-no-harm
-  /// checks (results/suite/calibration.md).
+  /// oracle's gain from 38 to 44.5 % over 24 configurations, every one within the do-no-harm
+  /// checks, the last three held out (results/suite/calibration.md).
   bool constant = true;
   /// The constant's rate per DOF: the median training drive's, shrunk toward zero by how much
   /// the drives disagree (pooled_error_rate); false: their pooled rate as it is (before session
