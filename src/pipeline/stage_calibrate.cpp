@@ -195,9 +195,9 @@ CalibrationDecision refine_decision(const CalibrationDecision& base, Calibration
                                     const CalibrateStage& c) {
   if (refined.accepted && !(base.mean_gain > 0 && base.t >= c.min_t)) {
     refined.accepted = false;
-    refined.reason += fmt::format(
-        ", but the calibration it refines does not help them on average (mean gain {:.1f} %, t {:.2f})",
-        100 * base.mean_gain, base.t);
+    refined.reason +=
+        fmt::format(", but the calibration it refines does not help them on average (mean gain {:.1f} %, t {:.2f})",
+                    100 * base.mean_gain, base.t);
   }
   return refined;
 }

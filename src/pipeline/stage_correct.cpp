@@ -190,8 +190,7 @@ CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, cons
   const double climb = mean_climb(plain, job.kappa);
   const std::vector<std::size_t> alike = drives_climbing_alike(climbs, climb, ratio);
   CalibratedCandidate c{"calibration with the remaining error per metre of the training drives climbing alike",
-                        refine_decision(base, test_as_applied(job, tested, corrected), job.calibrate),
-                        rate_of(alike)};
+                        refine_decision(base, test_as_applied(job, tested, corrected), job.calibrate), rate_of(alike)};
   if (c.decision.accepted && alike.size() < 2) {
     c.decision.accepted = false;
     c.decision.reason += fmt::format(", but {} training drives climb within {} times its {:.1f} % (two needed)",
