@@ -187,6 +187,15 @@ CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, cons
     tested.calibrated.push_back(runs.calibrated[i]);
     corrected.push_back(with_error_rate(runs.calibrated[i], rate_of(alike), job.cv.dofs, job.kappa));
   }
+  if (static_cast<int>(tested.drives.size()) + 1 < job.calibrate.min_sequences) {
+    CalibratedCandidate none{"calibration with the remaining error per metre of the training drives climbing alike",
+                             {},
+                             geometry::Vec6::Zero()};
+    none.decision.reason =
+        fmt::format("{} of the {} training drives have two others climbing within {} times theirs ({} needed)",
+                    tested.drives.size(), runs.drives.size(), ratio, job.calibrate.min_sequences - 1);
+    return none;
+  }
   const double climb = mean_climb(plain, job.kappa);
   const std::vector<std::size_t> alike = drives_climbing_alike(climbs, climb, ratio);
   CalibratedCandidate c{"calibration with the remaining error per metre of the training drives climbing alike",
