@@ -260,7 +260,7 @@ struct CalibrateStage {
   /// it corrects, either way (drives_climbing_alike; two needed); 0: every training drive. On
   /// slopes the remaining error per metre is another one: learned on all, it made a hills drive,
   /// two steep KITTI 08 stretches and a flat drive among hills drives worse.
-  double constant_domain_ratio = 2.0;
+  double constant_domain_ratio = 4.0;
 };
 
 struct MapStage {
