@@ -249,8 +249,8 @@ struct CalibrateStage {
   /// per_metre), tested on those nested runs the same way; the one with the larger inner gain is
   /// the calibration's. Taken only where the calibration alone helps the training drives on
   /// average (refine_decision). On since session 18: it lifts the suite's mean capture of the
-  /// oracle's gain from 38 to 44.5 % over 24 configurations, every one within the do-no-harm
-  /// checks, the last three held out (results/suite/calibration.md).
+  /// oracle's gain from 40 to 53 % over 28 configurations, every one within the do-no-harm
+  /// checks, the last four held out (results/suite/calibration.md).
   bool constant = true;
   /// The constant's rate per DOF: the median training drive's, shrunk toward zero by how much
   /// the drives disagree (pooled_error_rate); false: their pooled rate as it is (before session
@@ -259,7 +259,8 @@ struct CalibrateStage {
   /// The constant is learned from the training drives climbing within this factor of the drive
   /// it corrects, either way (drives_climbing_alike; two needed); 0: every training drive. On
   /// slopes the remaining error per metre is another one: learned on all, it made a hills drive,
-  /// two steep KITTI 08 stretches and a flat drive among hills drives worse.
+  /// a steep KITTI 08 stretch and a flat drive among hills drives worse. 4: over the suite 4 to
+  /// 10 capture the same, 3 and below less, every drive fails three configurations.
   double constant_domain_ratio = 4.0;
 };
 
