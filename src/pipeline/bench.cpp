@@ -1,4 +1,5 @@
 #include "debias/pipeline/bench.hpp"
+#include "debias/base/median.hpp"
 #include "debias/base/text_file.hpp"
 
 #include <fmt/format.h>
@@ -23,10 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
+using base::median;
 
 // The job's sequence `name` (empty = the first).
 std::shared_ptr<SequenceSource> find_sequence(const Job& job, const std::string& name) {

@@ -34,6 +34,7 @@
 #include <optional>
 
 #include "debias/base/error.hpp"
+#include "debias/base/median.hpp"
 #include "debias/correction/correction.hpp"
 #include "debias/eval/kitti_metric.hpp"
 #include "debias/io/kitti.hpp"
@@ -248,9 +249,7 @@ geometry::Vec6 pooled_error_rate(const std::vector<ErrorSum>& drives, bool shrin
     const double mean = std::accumulate(v.begin(), v.end(), 0.0) / n;
     double spread = 0.0;
     for (double x : v) spread += (x - mean) * (x - mean) / (n - 1.0);
-    std::sort(v.begin(), v.end());
-    const std::size_t h = v.size() / 2;
-    const double centre = v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+    const double centre = base::median(v);
     const double m2 = centre * centre, s2 = spread * (1.0 + 1.0 / n);
     shrunk(k) = m2 + s2 > 0 ? centre * m2 / (m2 + s2) : 0.0;
   }

@@ -187,10 +187,10 @@ CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, cons
     tested.calibrated.push_back(runs.calibrated[i]);
     corrected.push_back(with_error_rate(runs.calibrated[i], rate_of(alike), job.cv.dofs, job.kappa));
   }
+  static const std::string what =
+      "calibration with the remaining error per metre of the training drives climbing alike";
   if (static_cast<int>(tested.drives.size()) + 1 < job.calibrate.min_sequences) {
-    CalibratedCandidate none{"calibration with the remaining error per metre of the training drives climbing alike",
-                             {},
-                             geometry::Vec6::Zero()};
+    CalibratedCandidate none{what, {}, geometry::Vec6::Zero()};
     none.decision.reason =
         fmt::format("{} of the {} training drives have two others climbing within {} times theirs ({} needed)",
                     tested.drives.size(), runs.drives.size(), ratio, job.calibrate.min_sequences - 1);
@@ -198,8 +198,8 @@ CalibratedCandidate with_constant(const Job& job, const EvidenceRuns& runs, cons
   }
   const double climb = mean_climb(plain, job.kappa);
   const std::vector<std::size_t> alike = drives_climbing_alike(climbs, climb, ratio);
-  CalibratedCandidate c{"calibration with the remaining error per metre of the training drives climbing alike",
-                        refine_decision(base, test_as_applied(job, tested, corrected), job.calibrate), rate_of(alike)};
+  CalibratedCandidate c{what, refine_decision(base, test_as_applied(job, tested, corrected), job.calibrate),
+                        rate_of(alike)};
   if (c.decision.accepted && alike.size() < 2) {
     c.decision.accepted = false;
     c.decision.reason += fmt::format(", but {} training drives climb within {} times its {:.1f} % (two needed)",
