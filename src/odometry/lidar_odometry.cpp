@@ -119,15 +119,16 @@ void LidarOdometry::update_map(const std::vector<Sample>& samples, const State& 
   map_.remove_far(Tinv.topRightCorner<3, 1>(), config_.max_range);
 }
 
-void LidarOdometry::observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate,
-                                    double min_range) {
+void LidarOdometry::observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, const AtPose& how) {
   const std::vector<Sample> samples = prepare(keypoints);
   State x;
   x.T = se3_inverse(T_w_s);
   if (!poses_.empty()) {
     // A known pose leaves only the sensor's error in the residuals: a gate and kernel of its size.
-    const std::vector<Correspondence> matches = match(samples, map_, x, gate, false, config_);
-    calibration_.add_frame(samples, matches, x.T, Vec6::Zero(), false, gate / (3.0 * config_.plane_sigma), min_range);
+    std::vector<Correspondence> matches = match(samples, map_, x, how.gate, false, config_);
+    if (how.plane_radius > 0.0) matches = with_map_planes(std::move(matches), map_, how.plane_radius);
+    calibration_.add_frame(samples, matches, x.T, Vec6::Zero(), false, how.gate / (3.0 * config_.plane_sigma),
+                           how.min_range);
   }
   update_map(samples, x, false);
   poses_.push_back(T_w_s);

@@ -1,6 +1,7 @@
 #include "debias/odometry/registration.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "ceres_terms.hpp"
@@ -106,6 +107,43 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
   all.reserve(total);
   for (const auto& p : parts) all.insert(all.end(), p.begin(), p.end());
   return all;
+}
+
+bool fit_map_plane(const VoxelMap& map, Vec3 q, double radius, Vec3 towards, Vec3& centroid, Vec3& normal,
+                   std::vector<const MapPoint*>& scratch) {
+  // Flat enough: the thickness across the plane at most a fifth of the narrower extent within it
+  // (variances 1/25), and that extent at least a tenth of the wider one (not a line: one scan
+  // ring, a pole); enough points for a fit.
+  constexpr std::size_t kMinPoints = 6;
+  constexpr double kMaxVarianceRatio = 0.04;
+  constexpr double kMinSpreadRatio = 0.01;
+  scratch.clear();
+  map.within(q, radius, scratch);
+  if (scratch.size() < kMinPoints) return false;
+  Vec3 mean = Vec3::Zero();
+  for (const MapPoint* mp : scratch) mean += mp->position;
+  mean /= static_cast<double>(scratch.size());
+  Mat3 cov = Mat3::Zero();
+  for (const MapPoint* mp : scratch) cov += (mp->position - mean) * (mp->position - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);  // eigenvalues ascending
+  const Vec3 lambda = eig.eigenvalues();
+  if (eig.info() != Eigen::Success || lambda(0) > kMaxVarianceRatio * lambda(1) ||
+      lambda(1) < kMinSpreadRatio * lambda(2))
+    return false;
+  normal = eig.eigenvectors().col(0);
+  if (normal.dot(towards) < 0.0) normal = -normal;
+  centroid = mean;
+  return true;
+}
+
+std::vector<Correspondence> with_map_planes(std::vector<Correspondence> matches, const VoxelMap& map, double radius) {
+  std::vector<Correspondence> kept;
+  kept.reserve(matches.size());
+  std::vector<const MapPoint*> scratch;
+  for (Correspondence& c : matches) {
+    if (c.planar && fit_map_plane(map, c.q, radius, c.n, c.q, c.n, scratch)) kept.push_back(c);
+  }
+  return kept;
 }
 
 NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x, const GemanMcClure& loss,

@@ -83,4 +83,19 @@ std::size_t VoxelMap::size() const {
   return n;
 }
 
+void VoxelMap::within(const Eigen::Vector3d& q, double radius, std::vector<const MapPoint*>& out) const {
+  const double r2 = radius * radius;
+  const Eigen::Vector3i c = key(q);
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = voxels_.find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
+        if (it == voxels_.end()) continue;
+        for (const MapPoint& mp : it->second)
+          if ((mp.position - q).squaredNorm() <= r2) out.push_back(&mp);
+      }
+    }
+  }
+}
+
 }  // namespace debias::odometry

@@ -78,7 +78,8 @@ std::string apply_override(YAML::Node& root, const std::string& text) {
 }
 
 // Stage graph: each stage after those it reads. Run-level stages over sequences read the
-// per-sequence hashes of `over` (training: with ground truth; test: without).
+// per-sequence hashes of `over` (training: with ground truth; test: without). A stage's revision
+// is raised with every change of its code that changes its output at the same settings.
 const std::vector<StageInfo>& stage_defs() {
   static const std::vector<StageInfo> defs = {
       {"extract", true, {}, ""},
@@ -89,7 +90,8 @@ const std::vector<StageInfo>& stage_defs() {
       {"cv", false, {"cv_fit"}, ""},
       // Reads the training drives' odometry and ground truth (which the errors stage stands for).
       {"calibrate", false, {"errors"}, "training"},
-      {"correct", false, {"cv", "calibrate"}, ""},
+      // Revision 1: session 18's constant learned only on drives climbing alike, at the same settings.
+      {"correct", false, {"cv", "calibrate"}, "", 1},
       {"train", false, {"cv"}, ""},
       {"apply", false, {"train", "odometry"}, "test"},
       {"report", false, {"correct", "apply"}, ""},
@@ -115,6 +117,11 @@ std::string without_index(const std::string& path) {
     }
   }
   return out;
+}
+
+// A stage's code revision, as its key's text says it ("" before the first).
+std::string revision_line(const StageInfo& d) {
+  return d.revision > 0 ? "revision=" + std::to_string(d.revision) + "\n" : std::string();
 }
 
 /// Every resolved setting of `stage` that applies to `sequence` ("" = the run's), one a line.
@@ -159,7 +166,7 @@ std::string Job::hash(const std::string& stage, const std::string& sequence) con
   const StageInfo& d = stage_def(stage);
   if (!d.per_sequence) throw std::logic_error("stage '" + stage + "' is not per sequence");
   std::string text = std::string(kVersion) + "|" + stage + "|sequence=" + sequence + "\n";
-  text += stage_settings(*this, stage, sequence);
+  text += revision_line(d) + stage_settings(*this, stage, sequence);
   for (const auto& in : d.inputs) text += in + "=" + hash(in, sequence) + "\n";
   return digest(text);
 }
@@ -167,7 +174,7 @@ std::string Job::hash(const std::string& stage, const std::string& sequence) con
 std::string Job::hash(const std::string& stage) const {
   const StageInfo& d = stage_def(stage);
   if (d.per_sequence) throw std::logic_error("stage '" + stage + "' is per sequence: name the sequence");
-  std::string text = std::string(kVersion) + "|" + stage + "\n" + stage_settings(*this, stage, "");
+  std::string text = std::string(kVersion) + "|" + stage + "\n" + revision_line(d) + stage_settings(*this, stage, "");
   const auto over = d.over == "training" ? training_sequences(*this)
                     : d.over == "test"   ? test_sequences(*this)
                                          : std::vector<std::string>{};

@@ -721,6 +721,8 @@ const FieldTable<CalibrateStage>& calibrate_table() {
       number<C>("gate", &C::gate, {0.0, 10.0, true}, "match distance at a ground-truth pose [m]"),
       integer<C>("passes", &C::passes, {1, 10}, "passes over each drive at its truth, each corrected by the last"),
       number<C>("min_range", &C::min_range, {0.0, 1000.0}, "keypoints nearer than this teach no laser [m]; 0 = all"),
+      number<C>("plane_radius", &C::plane_radius, {0.0, 10.0},
+                "compare keypoints with the plane the map's points within this radius fit [m]; 0 = their own normal"),
       number<C>("max_harm", &C::max_harm, {0.0, 1e6}, "no training drive's drift may grow by more than this fraction")
           .in_stage("correct"),
       number<C>("min_t", &C::min_t, {0.0, 1e6}, "paired t of the training drives' mean relative drift gain")

@@ -64,12 +64,16 @@ Equations equations_at_truth(const Job& job, const SequenceSource& seq) {
   const auto& truth = seq.ground_truth_velodyne();
   std::vector<LaserError> estimate;
   Equations eq;
+  odometry::LidarOdometry::AtPose how;
+  how.gate = job.calibrate.gate;
+  how.min_range = job.calibrate.min_range;
+  how.plane_radius = job.calibrate.plane_radius;
   for (int pass = 0; pass < job.calibrate.passes; ++pass) {
     odometry::LidarOdometry odom(job.odometry);
     odom.set_laser_errors(estimate);
     for (std::size_t f = 0; f < seq.size(); ++f) {
       stop_point("calibrate " + seq.name() + " frame " + std::to_string(f));
-      odom.observe_at_pose(read_keypoints(store, f), truth[f], job.calibrate.gate, job.calibrate.min_range);
+      odom.observe_at_pose(read_keypoints(store, f), truth[f], how);
     }
     eq = odom.laser_calibration().equations();
     LaserCalibration own(job.odometry);

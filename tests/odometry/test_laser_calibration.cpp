@@ -217,7 +217,8 @@ TEST(LaserCalibration, AtTheTruePosesTheSharedLiftIsLearnedTooAndTheOdometryDrif
   const CalibrationDrive& d = calibration_drive();
   OdometryConfig config;
   LidarOdometry observer(config);
-  for (std::size_t k = 0; k < d.keypoints.size(); ++k) observer.observe_at_pose(d.keypoints[k], d.truth[k], 0.5);
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    observer.observe_at_pose(d.keypoints[k], d.truth[k], {.gate = 0.5});
   LaserCalibration learned(config);
   learned.add_equations(observer.laser_calibration().equations());
   learned.update();
@@ -246,7 +247,7 @@ TEST(LaserCalibration, KeypointsNearerThanMinRangeTeachNoLaserAndTheFarLiftsStil
   LidarOdometry observer(config);
   const double min_range = 8.0;
   for (std::size_t k = 0; k < d.keypoints.size(); ++k)
-    observer.observe_at_pose(d.keypoints[k], d.truth[k], 0.5, min_range);
+    observer.observe_at_pose(d.keypoints[k], d.truth[k], {.gate = 0.5, .min_range = min_range});
   LaserCalibration learned(config);
   learned.add_equations(observer.laser_calibration().equations());
   learned.update();
@@ -267,6 +268,30 @@ TEST(LaserCalibration, KeypointsNearerThanMinRangeTeachNoLaserAndTheFarLiftsStil
   const double height_error = drive_with(config, learned.errors()).end_height_error;
   // Measured: 1.41 -> 0.33 m (0.54 m with the near keypoints, the test above).
   EXPECT_LT(height_error, 0.4 * plain.end_height_error)
+      << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
+}
+
+TEST(LaserCalibration, MapPlanesAtTheTruePosesStillLearnTheLifts) {
+  // calibrate.plane_radius: each keypoint compared with the plane of the map's points around its
+  // match (earlier frames, other rings) instead of its own normal. A wrong fit (a normal not the
+  // least-variance axis, a centroid off the plane) would teach noise; on this drive it learns
+  // the lifts and takes the drift down, though less than the keypoints' own normals (measured:
+  // rms elevation error 4.7 against 4.5 mrad, lift correlation 0.49 against 0.55, end height
+  // error 1.41 -> 0.51 m against 0.33 m), and over the suite it is no better either
+  // (results/suite/calibration.md, session 19), so it is off by default.
+  const CalibrationDrive& d = calibration_drive();
+  OdometryConfig config;
+  LidarOdometry observer(config);
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    observer.observe_at_pose(d.keypoints[k], d.truth[k], {.gate = 0.5, .min_range = 8.0, .plane_radius = 0.5});
+  LaserCalibration learned(config);
+  learned.add_equations(observer.laser_calibration().equations());
+  learned.update();
+  ASSERT_EQ(learned.errors().size(), d.elevation.size());
+  EXPECT_GT(lift_correlation(learned.errors(), false), 0.35) << "learned ground lifts (means kept)";
+  const DriveResult plain = drive_with(config);
+  const double height_error = drive_with(config, learned.errors()).end_height_error;
+  EXPECT_LT(height_error, 0.5 * plain.end_height_error)
       << "end-point height error " << height_error << " m with, " << plain.end_height_error << " m without";
 }
 

@@ -280,6 +280,40 @@ TEST(Registration, MapNormalsTakeTheStoredPlaneAndKeepTheTermWithoutOne) {
   EXPECT_LT((own[0].n - Vec3::UnitZ()).norm(), 1e-12);
 }
 
+TEST(Registration, MapPlanesAreFittedToTheMapPointsAroundTheMatch) {
+  // with_map_planes (calibrate.plane_radius): a keypoint whose own normal is tilted is compared
+  // with the plane of the map's points around its match; a match on a line (no plane) is dropped.
+  OdometryConfig config;
+  VoxelMap map(config.voxel_size, config.max_points_per_voxel, config.min_point_distance);
+  const Vec3 normal = Vec3(0.05, -0.02, 1.0).normalized();
+  std::vector<MapPoint> plane, line;
+  for (int i = -2; i <= 2; ++i) {
+    for (int j = -2; j <= 2; ++j) {
+      const Vec3 p(0.15 * i, 0.15 * j, 0.0);
+      // On the plane through (20.3, 0.4, -1.7) with that normal.
+      const Vec3 in_plane = p - normal * normal.dot(p);
+      plane.push_back({Vec3(20.3, 0.4, -1.7) + in_plane, Vec3::UnitZ(), true});
+    }
+    for (int j = 0; j < 3; ++j) line.push_back({Vec3(5.3 + 0.01 * j, 8.4 + 0.15 * i, 0.3), Vec3::UnitX(), true});
+  }
+  map.add(plane);
+  map.add(line);
+  std::vector<Correspondence> matches(2);
+  matches[0].q = plane[12].position;
+  matches[0].n = Vec3(0.3, 0.0, -1.0).normalized();  // tilted, and pointing the other way
+  matches[0].planar = true;
+  matches[1].q = line[4].position;
+  matches[1].n = Vec3::UnitX();
+  matches[1].planar = true;
+  const auto fitted = with_map_planes(matches, map, 0.5);
+  ASSERT_EQ(fitted.size(), 1U) << "the line has no plane";
+  EXPECT_LT((fitted[0].n + normal).norm(), 1e-9) << "the fitted normal, oriented like the keypoint's";
+  EXPECT_NEAR(normal.dot(fitted[0].q - Vec3(20.3, 0.4, -1.7)), 0.0, 1e-12) << "the centroid lies on the plane";
+  std::vector<const MapPoint*> near;
+  map.within(plane[12].position, 0.16, near);
+  EXPECT_EQ(near.size(), 5U) << "the point and its four neighbours 0.15 m away";
+}
+
 TEST(Odometry, InvalidConfigThrows) {
   OdometryConfig c;
   c.voxel_size = -1.0;

@@ -65,11 +65,20 @@ class LidarOdometry {
   /// Corrects every later frame's keypoints with these per-laser errors (learned elsewhere).
   void set_laser_errors(const std::vector<LaserError>& errors) { calibration_.set_errors(errors); }
 
+  /// How observe_at_pose matches a frame at its known pose.
+  struct AtPose {
+    double gate = 0.5;       ///< [m] match distance (the Geman-McClure scale is gate / 3)
+    double min_range = 0.0;  ///< [m] nearer keypoints teach no laser
+    /// [m] > 0: each keypoint is compared with the plane fitted to the map's points within this
+    /// radius of its match (earlier frames, other rings, other ranges) instead of its own
+    /// normal, which its scan computes across neighbouring rings whose lifts are the errors to
+    /// be learned; a match without a planar neighbourhood teaches nothing. 0: its own normal.
+    double plane_radius = 0.0;
+  };
   /// Instead of registering: places the frame at a known pose T_w_s (ground truth), adds its
   /// planar keypoints' residuals against the map to the per-laser equations, and maps it. A
-  /// drive observed this way (matches within `gate` metres, a Geman-McClure scale of gate / 3) teaches the sensor's
-  /// calibration without the pose absorbing any of it.
-  void observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, double gate, double min_range = 0.0);
+  /// drive observed this way teaches the sensor's calibration without the pose absorbing any of it.
+  void observe_at_pose(const cloud::KeypointCloud& keypoints, const Mat4& T_w_s, const AtPose& how);
 
  private:
   std::vector<Sample> prepare(const cloud::KeypointCloud& keypoints) const;

@@ -33,6 +33,9 @@ class VoxelMap {
   /// wider than one voxel is effectively narrowed, as in KISS-ICP). Ties go to the first stored
   /// point, so the answer is deterministic.
   [[nodiscard]] Neighbour nearest(const Eigen::Vector3d& q, double max_distance) const;
+  /// Every map point within `radius` of q (at most one voxel: the 27 voxels around q are
+  /// searched), appended to `out` in a fixed order (voxels by offset, points as stored).
+  void within(const Eigen::Vector3d& q, double radius, std::vector<const MapPoint*>& out) const;
 
   [[nodiscard]] std::size_t size() const;
   [[nodiscard]] bool empty() const { return voxels_.empty(); }

@@ -228,6 +228,10 @@ struct CalibrateStage {
   /// 0.16 mrad and 1 cm with 8 m (checked against the simulator's own errors); over the suite
   /// it also removed the held-out drive the calibration made worse (results/suite/calibration.md).
   double min_range = 8.0;
+  /// [m] > 0: a keypoint's residual is taken against the plane fitted to the map's points within
+  /// this radius of its match (many frames and rings) instead of its own normal, computed in its
+  /// scan across neighbouring rings whose differing lifts tilt it (LidarOdometry::AtPose).
+  double plane_radius = 0.0;
   double max_harm = 0.05;   ///< no training drive's drift may grow by more than this fraction with it
   double min_t = 1.0;       ///< paired t of the training drives' mean relative drift gain
   double harm_level = 0.9;  ///< level of the predictive bound on a new drive's change (within max_harm)
@@ -324,6 +328,11 @@ struct StageInfo {
   /// A run-level stage reading per-sequence ones reads those of these sequences: "training"
   /// (with ground truth) or "test" (without).
   std::string over;
+  /// Raised when a change of the stage's code changes what it writes for the same settings and
+  /// inputs, so stores written before recompute it (and, through its key, what reads it); 0 adds
+  /// nothing to the key. Settings, inputs and this make the skip key; the software version
+  /// invalidates every stage at once.
+  int revision = 0;
 };
 /// Every stage with a hash, each after the stages it reads.
 const std::vector<StageInfo>& stage_graph();
