@@ -276,9 +276,9 @@ TEST(LaserCalibration, MapPlanesAtTheTruePosesStillLearnTheLifts) {
   // match (earlier frames, other rings) instead of its own normal. A wrong fit (a normal not the
   // least-variance axis, a centroid off the plane) would teach noise; on this drive it learns
   // the lifts and takes the drift down, though less than the keypoints' own normals (measured:
-  // rms elevation error 4.7 against 4.5 mrad, lift correlation 0.49 against 0.55, end height
-  // error 1.41 -> 0.51 m against 0.33 m), and over the suite it is no better either
-  // (results/suite/calibration.md, session 19), so it is off by default.
+  // lift correlation 0.49 against 0.55, end height error 1.41 -> 0.51 m against 0.33 m). Over
+  // the suite it learns the elevation errors closer to the simulator's but fails two
+  // configurations' do-no-harm checks, so it is off (results/suite/calibration.md, session 19).
   const CalibrationDrive& d = calibration_drive();
   OdometryConfig config;
   LidarOdometry observer(config);
