@@ -25,6 +25,13 @@ GP_ALL = "the cv stage's GP, every DOF corrected (no model selection)"
 # The issue's acceptance thresholds (#16).
 MAX_TOTAL_INCREASE = 1.0  # % of the uncorrected total drift
 MAX_SEQUENCE_INCREASE = 10.0  # % of a sequence's own drift
+# Variant columns run with older code or with the calibrate stage off (sessions 10-17): kept, in
+# their own table, but not comparable to today's default.
+HISTORICAL = {"calibrated-constant", "calibrated-constant-always", "calibrated-constant-scale-1",
+              "calibrated-min-range-0", "calibrated-min-range-12", "calibrated-min-range-8",
+              "calibrated-min-range-8-constant", "calibrated-min-range-8-scale-1",
+              "calibrated-min-range-8-scale-1-constant", "calibration-over-gp", "constant-after-calibration",
+              "effect-off", "gated", "gp-seed", "no-gate", "per-window"}
 MIN_MEAN_CAPTURE = 0.5  # of the oracle z/roll/pitch gain, averaged over the suite
 
 
@@ -111,6 +118,19 @@ def pct(after, before):
     return 100.0 * (after - before) / before if before else float("nan")
 
 
+def variant_cells(r, names):
+    """One configuration's cells for these variant columns: total change (its worst sequence)."""
+    cells = []
+    for v in names:
+        if v in r["variants"]:
+            va, vch = r["variants"][v]
+            vw = max((c for _, c in vch), default=float("nan"))
+            cells.append(f"{pct(va, r['before']):+.1f} % (worst {vw:+.0f} %)")
+        else:
+            cells.append("")
+    return cells
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -158,6 +178,8 @@ def main():
         raise SystemExit("suite_table: no configuration has results on disk (run scripts/suite.sh)")
 
     variants_seen.sort(key=lambda v: (v != "paper", v))  # the paper's setting first
+    older = [v for v in variants_seen if v in HISTORICAL]
+    variants_seen = [v for v in variants_seen if v not in HISTORICAL]
     md = ["# The correction's benchmark suite", "",
           "Written by `scripts/suite_table.py` from what `scripts/suite.sh` ran (`scripts/suite.sh` runs every",
           "job in `jobs/suite/`, `--full` adds `jobs/suite/full/`). Every configuration is simulated with its",
@@ -175,13 +197,7 @@ def main():
                  f"**{r['after']:.4f} % ({pct(r['after'], r['before']):+.1f} %)**",
                  f"{improved} / {len(r['worse'])} of {len(r['changes'])}",
                  f"{r['worst'][0]} {r['worst'][1]:+.1f} %"]
-        for v in variants_seen:
-            if v in r["variants"]:
-                va, vch = r["variants"][v]
-                vw = max((c for _, c in vch), default=float("nan"))
-                cells.append(f"{pct(va, r['before']):+.1f} % (worst {vw:+.0f} %)")
-            else:
-                cells.append("")
+        cells += variant_cells(r, variants_seen)
         for key in ("gp_all", "constant", "oracle"):
             cells.append(f"{pct(r[key], r['before']):+.1f} %" if r[key] is not None else "")
         cells.append(f"{100 * r['capture']:.0f} %" if r["capture"] == r["capture"] else "")
@@ -191,6 +207,17 @@ def main():
            "follows on the default run's stores, the default settings with these overrides):", ""]
     for v in variants_seen:
         md.append(f"- `{v}`: `{variant_settings.get(v, '?')}`")
+    if older:
+        md += ["", "## Older variants", "",
+               "Run with older code or with the calibrate stage off (sessions 10-17), so not comparable to",
+               "today's default; each column's change is against the uncorrected odometry, as above.", "",
+               "| configuration | uncorrected |" + "".join(f" {v} |" for v in older),
+               "|---|---|" + "---|" * len(older)]
+        for r in rows:
+            md.append("| " + " | ".join([f"`{r['name']}`", f"{r['before']:.4f} %"] + variant_cells(r, older)) + " |")
+        md += ["", "What they ran:", ""]
+        for v in older:
+            md.append(f"- `{v}`: `{variant_settings.get(v, '?')}`")
     md += ["", "What each configuration is:", ""]
     for r in rows:
         wall = f" One `debias run` {r['wall'] // 60} min {r['wall'] % 60} s." if r["wall"] else ""
