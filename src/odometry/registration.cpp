@@ -109,8 +109,12 @@ std::vector<Correspondence> match(const std::vector<Sample>& samples, const Voxe
   return all;
 }
 
-bool fit_map_plane(const VoxelMap& map, Vec3 q, double radius, Vec3 towards, Vec3& centroid, Vec3& normal,
-                   std::vector<const MapPoint*>& scratch) {
+namespace {
+
+// Replaces c's map point and normal by the centroid and least-variance axis of the map's points
+// within `radius` of that point (the axis oriented like c's normal); false when they are too few
+// or not flat. `scratch` is reused across matches.
+bool refit_plane(Correspondence& c, const VoxelMap& map, double radius, std::vector<const MapPoint*>& scratch) {
   // Flat enough: the thickness across the plane at most a fifth of the narrower extent within it
   // (variances 1/25), and that extent at least a tenth of the wider one (not a line: one scan
   // ring, a pole); enough points for a fit.
@@ -118,7 +122,7 @@ bool fit_map_plane(const VoxelMap& map, Vec3 q, double radius, Vec3 towards, Vec
   constexpr double kMaxVarianceRatio = 0.04;
   constexpr double kMinSpreadRatio = 0.01;
   scratch.clear();
-  map.within(q, radius, scratch);
+  map.within(c.q, radius, scratch);
   if (scratch.size() < kMinPoints) return false;
   Vec3 mean = Vec3::Zero();
   for (const MapPoint* mp : scratch) mean += mp->position;
@@ -130,20 +134,21 @@ bool fit_map_plane(const VoxelMap& map, Vec3 q, double radius, Vec3 towards, Vec
   if (eig.info() != Eigen::Success || lambda(0) > kMaxVarianceRatio * lambda(1) ||
       lambda(1) < kMinSpreadRatio * lambda(2))
     return false;
-  normal = eig.eigenvectors().col(0);
-  if (normal.dot(towards) < 0.0) normal = -normal;
-  centroid = mean;
+  const Vec3 normal = eig.eigenvectors().col(0);
+  c.n = normal.dot(c.n) < 0.0 ? Vec3(-normal) : normal;
+  c.q = mean;
   return true;
 }
 
+}  // namespace
+
 std::vector<Correspondence> with_map_planes(std::vector<Correspondence> matches, const VoxelMap& map, double radius) {
-  std::vector<Correspondence> kept;
-  kept.reserve(matches.size());
   std::vector<const MapPoint*> scratch;
-  for (Correspondence& c : matches) {
-    if (c.planar && fit_map_plane(map, c.q, radius, c.n, c.q, c.n, scratch)) kept.push_back(c);
-  }
-  return kept;
+  std::size_t kept = 0;
+  for (Correspondence& c : matches)
+    if (c.planar && refit_plane(c, map, radius, scratch)) matches[kept++] = c;
+  matches.resize(kept);
+  return matches;
 }
 
 NormalEquations accumulate(const std::vector<Correspondence>& matches, const State& x, const GemanMcClure& loss,

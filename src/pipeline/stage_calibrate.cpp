@@ -64,10 +64,8 @@ Equations equations_at_truth(const Job& job, const SequenceSource& seq) {
   const auto& truth = seq.ground_truth_velodyne();
   std::vector<LaserError> estimate;
   Equations eq;
-  odometry::LidarOdometry::AtPose how;
-  how.gate = job.calibrate.gate;
-  how.min_range = job.calibrate.min_range;
-  how.plane_radius = job.calibrate.plane_radius;
+  const odometry::LidarOdometry::AtPose how{
+      .gate = job.calibrate.gate, .min_range = job.calibrate.min_range, .plane_radius = job.calibrate.plane_radius};
   for (int pass = 0; pass < job.calibrate.passes; ++pass) {
     odometry::LidarOdometry odom(job.odometry);
     odom.set_laser_errors(estimate);

@@ -86,12 +86,6 @@ struct RegistrationResult {
 std::vector<Correspondence> match(const std::vector<Sample>& samples, const VoxelMap& map, const State& x, double gate,
                                   bool continuous, const OdometryConfig& config);
 
-/// The plane of the map's points within `radius` of q: their centroid and least-variance axis
-/// (oriented along `towards`); false when they are too few or not flat. `scratch` is reused; q and
-/// towards are copies, so centroid and normal may be the variables they came from.
-bool fit_map_plane(const VoxelMap& map, Vec3 q, double radius, Vec3 towards, Vec3& centroid, Vec3& normal,
-                   std::vector<const MapPoint*>& scratch);
-
 /// The planar matches with each plane replaced by the one fitted to the map's points within
 /// `radius` of its map point (their centroid and least-variance axis); a match whose
 /// neighbourhood is too sparse or not flat is dropped. For matching at known poses
