@@ -231,7 +231,7 @@ struct CalibrateStage {
   /// [m] > 0: a keypoint's residual is taken against the plane fitted to the map's points within
   /// this radius of its match (many frames and rings) instead of its own normal, computed in its
   /// scan across neighbouring rings whose differing lifts tilt it (LidarOdometry::AtPose). Off:
-  /// at 0.5 m it learns the elevation errors closer to the simulator's (81 of 104 ring quarters
+  /// at 0.5 m it learns the elevation errors closer to the simulator's (84 of 107 ring quarters
   /// over the suite) but the calibrated odometry, whose normals stay the scan's, fails two
   /// configurations' do-no-harm checks (results/suite/calibration.md, session 19).
   double plane_radius = 0.0;
