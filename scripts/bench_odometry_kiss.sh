@@ -23,14 +23,15 @@ declare -A settings=(
   [ideal-map-normals]="dataset.sim.biases.preset=none stages.odometry.normal_source=map"
 )
 # The calibrated runs start from the scans the plain ones extracted (hard links: the extract
-# stage's key does not depend on the odometry settings, so it is current there too).
+# stage's key does not depend on the odometry settings, so it is current there too). The plain
+# run goes first and brings its extract store up to date, so its link replaces an older one.
 share_extract() {
   local from=$1 to=$2
   [ -d "$root/$from/store" ] || return 0
   for f in "$root/$from"/store/*/extract.h5; do
     local seq; seq=$(basename "$(dirname "$f")")
     mkdir -p "$root/$to/store/$seq"
-    [ -e "$root/$to/store/$seq/extract.h5" ] || ln "$f" "$root/$to/store/$seq/extract.h5"
+    ln -f "$f" "$root/$to/store/$seq/extract.h5"
   done
 }
 for name in all all-calibrated all-map-normals ideal ideal-calibrated ideal-map-normals; do

@@ -42,10 +42,10 @@ def main(runs, estimate):
             truth_path = run / "poses" / "ground_truth" / odometry.name
             if not truth_path.exists():
                 continue
-            truth, estimate = load(truth_path), load(odometry)
-            n = min(len(truth), len(estimate))
-            mean = per_frame_errors(truth[:n], estimate[:n]).mean(axis=0)
-            end = (np.linalg.inv(truth[n - 1]) @ estimate[n - 1])[:3, 3]
+            truth, estimated = load(truth_path), load(odometry)
+            n = min(len(truth), len(estimated))
+            mean = per_frame_errors(truth[:n], estimated[:n]).mean(axis=0)
+            end = (np.linalg.inv(truth[n - 1]) @ estimated[n - 1])[:3, 3]
             t = " / ".join(f"{v * 1e3:+.2f}" for v in mean[:3])
             rot = " / ".join(f"{np.degrees(v) * 1e3:+.2f}" for v in mean[3:])
             e = " / ".join(f"{v:+.2f}" for v in end)
