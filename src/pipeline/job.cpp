@@ -94,7 +94,8 @@ const std::vector<StageInfo>& stage_defs() {
       {"correct", false, {"cv", "calibrate"}, "", 1},
       {"train", false, {"cv"}, ""},
       {"apply", false, {"train", "odometry"}, "test"},
-      {"report", false, {"correct", "apply"}, ""},
+      // Revision 1: session 20's warning for a drive whose odometry is likely lost.
+      {"report", false, {"correct", "apply"}, "", 1},
       {"diagnose", false, {"cv"}, ""},
   };
   return defs;

@@ -5,6 +5,7 @@
 #include "debias/base/error.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
+#include "debias/odometry/drive_check.hpp"
 #include "debias/odometry/lidar_odometry.hpp"
 #include "debias/pipeline/progress.hpp"
 #include "debias/pipeline/stages.hpp"
@@ -66,6 +67,9 @@ void odometry_sequence(const StageContext& ctx, const SequenceSource& seq) {
     progress.advance();
   }
   progress.finish();
+  const std::string lost = odometry::lost_drive_warning(
+      seq.name(), odometry::median_inlier_fraction(std::vector<double>(stats.col(3).begin(), stats.col(3).end())));
+  if (!lost.empty()) spdlog::warn("odometry {}: {}", seq.name(), lost);
   io::H5Store result = begin_stage_file(out, kOdometry, "odometry", hash, inputs);
   result.write(kOdometry + "/poses", poses,
                {"m", "world<-velodyne", "T_w_s: maps velodyne points of frame k into the world (frame 0)"});

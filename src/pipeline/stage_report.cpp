@@ -1,8 +1,10 @@
 // report: the KITTI metric of the odometry and of its correction, as the paper's Table I.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <sstream>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -14,6 +16,7 @@
 #include "debias/eval/report.hpp"
 #include "debias/io/kitti.hpp"
 #include "debias/io/store.hpp"
+#include "debias/odometry/drive_check.hpp"
 #include "debias/pipeline/stages.hpp"
 #include "stage_common.hpp"
 #include "store_layout.hpp"
@@ -53,6 +56,7 @@ struct ReportData {
   std::string fills;  // measured ground truth only: a simulator's is exact wherever its path came from
   std::string calibrated, gp_corrected;  // the sequences each kind of correction was applied to
   std::string applied;                   // the sequences without ground truth `apply` corrected, and by what
+  std::vector<std::string> lost;         // a line for each sequence whose odometry is likely lost
 };
 
 // What `apply` gave each sequence without ground truth (its file's source: gp or calibration).
@@ -112,6 +116,13 @@ ReportData gather(const StageContext& ctx) {
                                "sequence " + seq->name());
     d.extract_s += store.read_matrix(kExtract + "/stats").col(5).sum();
     d.odometry_s += store.double_attribute(kOdometry, "seconds");
+    const Eigen::VectorXd inliers = store.read_matrix(kOdometry + "/stats").col(3);
+    const std::string lost = odometry::lost_drive_warning(
+        seq->name(), odometry::median_inlier_fraction(std::vector<double>(inliers.begin(), inliers.end())));
+    if (!lost.empty()) {
+      spdlog::warn("report: {}", lost);
+      d.lost.push_back(lost);
+    }
     d.total_frames += static_cast<double>(seq->size());
     d.frames.push_back(seq->size());
   }
@@ -248,16 +259,26 @@ void write_time(std::ostream& md, const ReportData& d, std::optional<double> cv_
   md << "\n";
 }
 
+// The report's settings are the correction's (cv's); its code revision (StageInfo) is added so
+// that a report written by older code is written again.
+std::string report_settings(const Job& job) {
+  const auto& graph = stage_graph();
+  const auto it = std::find_if(graph.begin(), graph.end(), [](const StageInfo& d) { return d.name == "report"; });
+  const int revision = it == graph.end() ? 0 : it->revision;
+  return revision > 0 ? job.hash("cv") + "|revision=" + std::to_string(revision) : job.hash("cv");
+}
+
 }  // namespace
 
 bool report_is_current(const StageContext& ctx) {
-  return record_is_current(ctx.job, "report", ctx.job.hash("cv"), report_inputs(ctx), ctx.job.output / "report.md");
+  return record_is_current(ctx.job, "report", report_settings(ctx.job), report_inputs(ctx),
+                           ctx.job.output / "report.md");
 }
 
 void run_report(const StageContext& ctx) {
   const Job& job = ctx.job;
   const Inputs inputs = report_inputs(ctx);
-  if (!ctx.options.force && record_is_current(job, "report", job.hash("cv"), inputs, job.output / "report.md")) {
+  if (!ctx.options.force && record_is_current(job, "report", report_settings(job), inputs, job.output / "report.md")) {
     spdlog::info("report: complete for this job, skipped");
     return;
   }
@@ -278,6 +299,7 @@ void run_report(const StageContext& ctx) {
   meta.notes.push_back({"dataset", to_string(job.dataset.kind)});
   if (!d.fills.empty()) meta.notes.push_back({"ground_truth_fills", d.fills});
   if (!d.applied.empty()) meta.notes.push_back({"applied", d.applied});
+  if (!d.lost.empty()) meta.notes.push_back({"odometry_lost", fmt::format("{}", fmt::join(d.lost, "; "))});
   eval::write_runs_json(job.output / "report.json", runs, meta);
 
   // report.md: the paper's Table I, then what a reader needs to trust it.
@@ -287,6 +309,7 @@ void run_report(const StageContext& ctx) {
   md << "Corrected trajectories are leave-one-sequence-out: each sequence is corrected by GPs fitted on the "
         "others. Where the error lives and what the features explain: `diagnosis.md`.\n\n";
   write_table(md, d);
+  for (const auto& line : d.lost) md << "**Warning:** " << line << ".\n\n";
   if (d.corrected && job.calibrate.enabled) {
     md << "Corrected by the odometry rerun with the other drives' per-laser calibration (calibrate stage, beyond "
           "the paper): "
@@ -317,7 +340,7 @@ void run_report(const StageContext& ctx) {
   md << "Plots: `plots/segment_errors.svg`, `plots/trajectory_<seq>.svg`. Trajectories (KITTI format, camera frame): "
         "`poses/odometry/`, `poses/corrected/`.\n";
   base::write_file_atomically(job.output / "report.md", md.str());
-  write_record(job, "report", job.hash("cv"), inputs);
+  write_record(job, "report", report_settings(job), inputs);
   spdlog::info("report: {} (total t_err {} % -> {} %)", (job.output / "report.md").string(),
                fixed4(d.odo.totals.pooled.t_err_pct), d.corrected ? fixed4(d.cor.totals.pooled.t_err_pct) : "n/a");
 }

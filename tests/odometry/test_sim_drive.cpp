@@ -11,6 +11,7 @@
 #include <random>
 
 #include "debias/cloud/extract.hpp"
+#include "debias/odometry/drive_check.hpp"
 #include "debias/odometry/lidar_odometry.hpp"
 #include "debias/sim/simulator.hpp"
 #include "debias/sim/trajectory.hpp"
@@ -88,6 +89,18 @@ TEST(Odometry, SimulatedDriveFollowsAttitudeJitter) {
   OdometryConfig with_points;
   with_points.use_nonplanar = true;
   EXPECT_GT(mean_rotation_error_deg(with_points), planar_only + 0.03);
+}
+
+// A drive the odometry follows is not flagged as lost by the drive-level check.
+TEST(Odometry, SimulatedDriveIsNotFlaggedAsLost) {
+  const JitterDrive& d = jitter_drive();
+  LidarOdometry odo{OdometryConfig{}};
+  std::vector<double> inliers;
+  for (std::size_t k = 0; k < d.keypoints.size(); ++k)
+    inliers.push_back(odo.register_frame(d.keypoints[k], d.times[k]).inlier_fraction);
+  const double median = median_inlier_fraction(inliers);
+  EXPECT_GE(median, kLostInlierFraction);
+  EXPECT_TRUE(lost_drive_warning("jitter", median).empty());
 }
 
 }  // namespace
