@@ -138,6 +138,7 @@ std::string stage_settings(const Job& job, const std::string& stage, const std::
 }  // namespace
 
 const std::vector<StageInfo>& stage_graph() { return stage_defs(); }
+const StageInfo& stage_info(const std::string& stage) { return stage_def(stage); }
 
 std::vector<std::string> training_sequences(const Job& job) {
   if (job.dataset.kind == DatasetSpec::Kind::kKitti) return job.dataset.sequences;

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 #include <sstream>
 
-#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -262,9 +261,7 @@ void write_time(std::ostream& md, const ReportData& d, std::optional<double> cv_
 // The report's settings are the correction's (cv's); its code revision (StageInfo) is added so
 // that a report written by older code is written again.
 std::string report_settings(const Job& job) {
-  const auto& graph = stage_graph();
-  const auto it = std::find_if(graph.begin(), graph.end(), [](const StageInfo& d) { return d.name == "report"; });
-  const int revision = it == graph.end() ? 0 : it->revision;
+  const int revision = stage_info("report").revision;
   return revision > 0 ? job.hash("cv") + "|revision=" + std::to_string(revision) : job.hash("cv");
 }
 

@@ -339,6 +339,8 @@ struct StageInfo {
 };
 /// Every stage with a hash, each after the stages it reads.
 const std::vector<StageInfo>& stage_graph();
+/// One stage of stage_graph() by name; throws std::logic_error for an unknown one.
+const StageInfo& stage_info(const std::string& stage);
 
 /// Sequences with ground truth (what cv and train learn from) and those without, in job order.
 std::vector<std::string> training_sequences(const Job& job);
